@@ -1,0 +1,80 @@
+"""Input validation shared by every public function.
+
+Every check raises :class:`ValueError` (or :class:`TypeError` for a value
+that is not a number at all) whose message names the parameter, its unit
+and the offending value, so that a student reads *what* is wrong, not a
+traceback from deep inside numpy.
+"""
+
+from __future__ import annotations
+
+import math
+from numbers import Real
+
+import numpy as np
+
+__all__ = ["real", "positive", "nonnegative", "times"]
+
+
+def _fmt(value) -> str:
+    return repr(value)
+
+
+def _label(name: str, unit: str) -> str:
+    return f"{name} ({unit})" if unit else name
+
+
+def real(value, name: str, unit: str = "") -> float:
+    """Return `value` as a finite float or raise a message naming `name`."""
+    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
+        if isinstance(value, np.ndarray) and value.shape == ():
+            return real(value.item(), name, unit)
+        raise TypeError(
+            f"{_label(name, unit)} must be a real number, got {_fmt(value)} "
+            f"of type {type(value).__name__}"
+        )
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{_label(name, unit)} must be finite, got {_fmt(value)}")
+    return v
+
+
+def positive(value, name: str, unit: str = "") -> float:
+    """Return `value` as a finite float > 0 or raise a message naming `name`."""
+    v = real(value, name, unit)
+    if v <= 0.0:
+        raise ValueError(f"{_label(name, unit)} must be greater than 0, got {_fmt(value)}")
+    return v
+
+
+def nonnegative(value, name: str, unit: str = "") -> float:
+    """Return `value` as a finite float >= 0 or raise a message naming `name`."""
+    v = real(value, name, unit)
+    if v < 0.0:
+        raise ValueError(f"{_label(name, unit)} must be 0 or greater, got {_fmt(value)}")
+    return v
+
+
+def times(t, name: str = "t", unit: str = "s") -> np.ndarray:
+    """Return `t` as a float array of finite, non-negative times.
+
+    Accepts a scalar or any array-like; the shape is kept (a scalar gives a
+    0-d array).
+    """
+    try:
+        arr = np.asarray(t, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(
+            f"{_label(name, unit)} must be a number or an array of numbers, got {t!r}"
+        ) from None
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        raise ValueError(
+            f"{_label(name, unit)} must be finite, got {arr[bad].flat[0]!r}"
+        )
+    if np.any(arr < 0):
+        raise ValueError(
+            f"{_label(name, unit)} must be 0 or greater (the experiment starts at "
+            f"t = 0), got minimum {arr.min()!r}"
+        )
+    return arr

@@ -1,0 +1,148 @@
+"""``python -m flexjoint``: command-line tools for instructors and scripts.
+
+Subcommands are registered in :data:`COMMANDS` as ``name -> module``; each
+module provides ``add_arguments(parser)`` and ``run(args) -> int`` and is
+imported only when its subcommand is used, so ``readouts`` stays fast.
+
+Every input error prints one line on stderr that names the parameter and
+exits with status 2; no traceback reaches the user.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+
+from . import _checks
+
+__all__ = ["main", "COMMANDS", "UsageError"]
+
+#: Subcommand name -> (module implementing it, one-line help).
+COMMANDS: dict[str, tuple[str, str]] = {
+    "readouts": ("flexjoint.cli", "print the lab's readouts for one experiment"),
+}
+
+
+class UsageError(Exception):
+    """Bad command-line input; the message is printed as one line, exit 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, no usage dump
+        raise UsageError(message)
+
+
+# -- readouts --------------------------------------------------------------------
+#: option -> (attribute, unit, check)
+_NUMBERS = {
+    "--k": ("k", "N m/rad", _checks.positive),
+    "--c": ("c", "N m s/rad", _checks.nonnegative),
+    "--jm": ("Jm", "kg m^2", _checks.positive),
+    "--jl": ("Jl", "kg m^2", _checks.positive),
+    "--theta0": ("theta0", "rad", _checks.real),
+    "--q0": ("q0", "rad", _checks.real),
+    "--twist": ("twist", "rad", _checks.real),
+    "--theta-dot0": ("theta_dot0", "rad/s", _checks.real),
+    "--q-dot0": ("q_dot0", "rad/s", _checks.real),
+    "--u": ("u", "N m", _checks.real),
+    "--load": ("load", "N m", _checks.real),
+    "--time": ("time", "s", _checks.nonnegative),
+    "--quadrature-step": ("quadrature_step", "s", _checks.positive),
+}
+
+
+def add_arguments(parser):
+    from .presets import PRESETS
+
+    parser.add_argument("--preset", default="free", metavar="NAME",
+                        help=f"start from a preset: {', '.join(PRESETS)} (default free)")
+    for opt, (dest, unit, _) in _NUMBERS.items():
+        extra = " (sets theta0 = q0 + twist)" if dest == "twist" else ""
+        parser.add_argument(opt, dest=dest, metavar="X", help=f"{dest} in {unit}{extra}")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def _number(opt, text):
+    dest, unit, check = _NUMBERS[opt]
+    try:
+        value = float(text)
+    except ValueError:
+        raise UsageError(f"{opt} ({unit}) must be a number, got {text!r}") from None
+    try:
+        return check(value, opt, unit)
+    except ValueError as exc:
+        raise UsageError(str(exc)) from None
+
+
+def run(args) -> int:
+    from .exact import solve
+    from .model import Joint
+    from .presets import preset
+    from .readouts import format_readouts, readouts
+
+    try:
+        base = preset(args.preset)
+    except ValueError as exc:
+        raise UsageError(f"--preset: {exc}") from None
+    given = {_NUMBERS[o][0]: _number(o, getattr(args, _NUMBERS[o][0]))
+             for o in _NUMBERS if getattr(args, _NUMBERS[o][0]) is not None}
+    q0 = given.get("q0", 0.0)
+    if "twist" in given and "theta0" in given:
+        raise UsageError("--twist (rad) and --theta0 (rad) both set theta0; give one")
+    theta0 = given.get("theta0", q0 + given.get("twist", base.twist))
+    joint = Joint(k=given.get("k", base.k), c=given.get("c", base.c),
+                  Jm=given.get("Jm", 0.02), Jl=given.get("Jl", 0.08))
+    time = given.get("time", base.time)
+    r = solve(joint, time, theta0=theta0, q0=q0,
+              theta_dot0=given.get("theta_dot0", 0.0), q_dot0=given.get("q_dot0", 0.0),
+              u=given.get("u", base.u), load=given.get("load", base.load),
+              quadrature_step=given.get("quadrature_step", 0.002))
+    values = readouts(r)
+    if args.json:
+        print(json.dumps(values, indent=2))
+    else:
+        print(format_readouts(values, time))
+    return 0
+
+
+# -- entry point -------------------------------------------------------------------
+def main(argv=None) -> int:
+    """Run the command line; return the exit status.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments without the program name; defaults to ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        0 on success, 2 on bad input, or the subcommand's own status.
+    """
+    parser = _Parser(prog="python -m flexjoint",
+                     description="Tools for the flexjoint course.")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    modules = {}
+    argv = sys.argv[1:] if argv is None else list(argv)
+    for name, (module, help_) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_, description=help_)
+        p.error = parser.error  # keep one-line errors in subcommands too
+        # Import a subcommand's module only when it is the one being run.
+        if argv[:1] == [name]:
+            modules[name] = importlib.import_module(module)
+            modules[name].add_arguments(p)
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return 2
+        return int(modules[args.command].run(args) or 0)
+    except UsageError as exc:
+        print(f"python -m flexjoint {argv[0] if argv else ''}: error: {exc}".replace("  ", " "),
+              file=sys.stderr)
+        return 2
+    except (ValueError, TypeError) as exc:  # a validated model input
+        print(f"python -m flexjoint {argv[0] if argv else ''}: error: {exc}", file=sys.stderr)
+        return 2

@@ -1,0 +1,407 @@
+"""Exact response of the flexible joint to constant torques, from any initial state.
+
+The front function is :func:`solve`; it returns a :class:`Response` whose
+fields are computed lazily, so asking for the twist of a million instants
+does not pay for any energy term.
+
+How it works (see ``docs/conventions.md`` for the symbols). With
+``J = Jm + Jl`` and ``mu = Jm*Jl/J`` the model splits into two decoupled
+parts:
+
+* the inertia-weighted mean angle ``alpha = (Jm*theta + Jl*q)/J`` moves with
+  constant acceleration ``(u - load)/J``;
+* the twist obeys ``mu*twist'' + c*twist' + k*twist = (Jl*u + Jm*load)/J``,
+  a damped oscillator about ``twist_eq = (Jl*u + Jm*load)/(J*k)``.
+
+With ``x = twist - twist_eq``, ``sigma = c/(2 mu)`` and ``omega_n**2 = k/mu``,
+every regime is written as ``x(t) = E(t) * (x0*C(t) + (v0 + sigma*x0)*S(t))``
+and ``x'(t) = E(t) * (v0*D(t) - omega_n**2*x0*S(t))`` with bounded factors:
+
+=============  ==========================  ===============================
+regime         ``E(t)``                    ``C``, ``S``
+=============  ==========================  ===============================
+underdamped    ``exp(-sigma t)``           ``cos(wd t)``, ``sin(wd t)/wd``
+critical /     ``exp(-s1 t)``,             ``1 + m/2``, ``-m/(2 gamma)``
+overdamped     ``s1 = omega_n**2/(sigma    with ``m = expm1(-2 gamma t)``
+               + gamma)``                  (``S = t`` when ``gamma = 0``)
+=============  ==========================  ===============================
+
+and ``D = C - sigma*S`` (``1 + m*(sigma+gamma)/(2 gamma)`` when overdamped).
+No factor grows with time, so heavy damping and long times neither overflow
+nor lose accuracy, and both branches tend to ``exp(-sigma t)(x0 + ...t)`` as
+``zeta -> 1``: the response is continuous across critical damping.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cached_property
+
+import numpy as np
+
+from . import _checks
+from .model import Joint
+
+__all__ = ["solve", "Response", "DEFAULT_QUADRATURE_STEP"]
+
+#: Longest Simpson interval used for the lab-style damper-loss ledger, s.
+DEFAULT_QUADRATURE_STEP = 0.002
+
+
+class _TwistMode:
+    """The relative (twist) oscillator, with its regime-specific basis."""
+
+    def __init__(self, joint: Joint):
+        mu = joint.reduced_inertia
+        self.wn = joint.natural_frequency
+        self.wn2 = joint.k / mu
+        self.sigma = joint.c / (2.0 * mu)
+        wd2 = (self.wn - self.sigma) * (self.wn + self.sigma)
+        self.oscillatory = wd2 > 0.0
+        if self.oscillatory:
+            self.wd = math.sqrt(wd2)
+            self.gamma = 0.0
+            # Eigenvalues -sigma +- i wd: both of modulus omega_n.
+            self.rates = (self.wn, self.wn)
+        else:
+            self.wd = 0.0
+            self.gamma = math.sqrt(-wd2)
+            self.s1 = self.wn2 / (self.sigma + self.gamma)  # slow rate, stable form
+            self.s2 = self.sigma + self.gamma  # fast rate
+            self.rates = (self.s1, self.s2)
+
+    def basis(self, t):
+        """Return ``(E, C, S)`` at times `t` (arrays of t's shape)."""
+        if self.oscillatory:
+            wt = self.wd * t
+            E = np.exp(-self.sigma * t) if self.sigma else None
+            return E, np.cos(wt), np.sin(wt) * (1.0 / self.wd)
+        E = np.exp(-self.s1 * t)
+        if self.gamma == 0.0:
+            return E, np.ones_like(t), t
+        m = np.expm1((-2.0 * self.gamma) * t)
+        return E, 1.0 + 0.5 * m, m * (-0.5 / self.gamma)
+
+    def dbasis(self, t, C, S):
+        """Return ``D = C - sigma*S``, the factor multiplying ``v0`` in ``x'``."""
+        if self.oscillatory or self.gamma == 0.0 or 2.0 * self.gamma < self.sigma:
+            return C - self.sigma * S
+        # Strongly overdamped: C - sigma*S cancels; use 1 + m*s2/(2 gamma).
+        m = -2.0 * self.gamma * S
+        return 1.0 + m * (self.s2 / (2.0 * self.gamma))
+
+
+class _Experiment:
+    """A joint, an initial state and constant torques: everything but the times."""
+
+    def __init__(self, joint, theta0, q0, theta_dot0, q_dot0, u, load, quadrature_step):
+        if not isinstance(joint, Joint):
+            raise TypeError(f"joint must be a flexjoint.Joint, got {type(joint).__name__}")
+        self.joint = joint
+        self.theta0 = _checks.real(theta0, "theta0", "rad")
+        self.q0 = _checks.real(q0, "q0", "rad")
+        self.theta_dot0 = _checks.real(theta_dot0, "theta_dot0", "rad/s")
+        self.q_dot0 = _checks.real(q_dot0, "q_dot0", "rad/s")
+        self.u = _checks.real(u, "u", "N m")
+        self.load = _checks.real(load, "load", "N m")
+        self.quadrature_step = _checks.positive(quadrature_step, "quadrature_step", "s")
+
+        J = joint.total_inertia
+        self.mode = _TwistMode(joint)
+        self.common_acceleration = (self.u - self.load) / J
+        self.relative_equilibrium_twist = (joint.Jl * self.u + joint.Jm * self.load) / (J * joint.k)
+        self.alpha0 = (joint.Jm * self.theta0 + joint.Jl * self.q0) / J
+        self.alpha_dot0 = (joint.Jm * self.theta_dot0 + joint.Jl * self.q_dot0) / J
+        self.twist0 = self.theta0 - self.q0
+        self.twist_rate0 = self.theta_dot0 - self.q_dot0
+        self.x0 = self.twist0 - self.relative_equilibrium_twist
+        self.v0 = self.twist_rate0
+        self.initial_energy = 0.5 * (joint.Jm * self.theta_dot0 ** 2
+                                     + joint.Jl * self.q_dot0 ** 2
+                                     + joint.k * self.twist0 ** 2)
+
+    # Both functions return the change since t = 0, which is exactly 0 at t = 0.
+    def twist_change(self, E, C, S):
+        x0, v0 = self.x0, self.v0
+        core = x0 * C + (v0 + self.mode.sigma * x0) * S
+        return (core if E is None else E * core) - x0
+
+    def twist_rate_change(self, E, D, S):
+        core = self.v0 * D - (self.mode.wn2 * self.x0) * S
+        return (core if E is None else E * core) - self.v0
+
+    def twist_rate_at(self, t):
+        """Twist rate at arbitrary times (used by the quadratures)."""
+        E, C, S = self.mode.basis(t)
+        return self.twist_rate0 + self.twist_rate_change(E, self.mode.dbasis(t, C, S), S)
+
+
+class Response:
+    """The exact response of one experiment at an array of times.
+
+    Created by :func:`solve`. Every field is computed on first access and
+    then cached. Array fields have the shape of the times passed to
+    :func:`solve` (a scalar time gives 0-d values); angles in rad, speeds in
+    rad/s, torques in N m, energies and work in J (``docs/conventions.md``).
+
+    Calling the response, ``r(t_new)``, returns the same experiment evaluated
+    at other times (scalar or any array shape).
+
+    Attributes
+    ----------
+    joint : Joint
+        The parameters of the experiment.
+    t : ndarray, shape S
+        Times, s (``S`` is the shape passed to :func:`solve`).
+    theta, q : ndarray, shape S
+        Motor coordinate (joint side) and load angle, rad.
+    theta_dot, q_dot : ndarray, shape S
+        Motor and load speeds, rad/s.
+    state : ndarray, shape (4,) + S
+        ``[theta, q, theta_dot, q_dot]`` stacked along the first axis.
+    theta_ddot, q_ddot : ndarray, shape S
+        Accelerations, rad/s^2.
+    twist, twist_rate : ndarray, shape S
+        ``theta - q`` (rad) and ``theta_dot - q_dot`` (rad/s).
+    mean_angle, mean_speed : ndarray, shape S
+        ``alpha = (Jm*theta + Jl*q)/(Jm + Jl)`` (rad) and its rate (rad/s).
+    spring_torque, damper_torque, transmitted_torque : ndarray, shape S
+        ``k*twist``, ``c*twist_rate`` and their sum (torque on the load), N m.
+    kinetic_energy, spring_energy, stored_energy : ndarray, shape S
+        ``(Jm*theta_dot**2 + Jl*q_dot**2)/2``, ``k*twist**2/2`` and their sum, J.
+    initial_energy : float
+        Stored energy at ``t = 0``, J.
+    motor_work : ndarray, shape S
+        ``u * (theta - theta0)``, J: work of the reflected motor torque.
+    load_work : ndarray, shape S
+        ``load * (q - q0)``, J: signed load work (negative when the load
+        supplies energy).
+    damper_loss : ndarray, shape S
+        Energy dissipated by the damper, ``integral of c*twist_rate**2``, J,
+        by composite Simpson quadrature with even interval counts and
+        intervals no longer than ``quadrature_step`` (the lab's ledger).
+    damper_loss_exact : ndarray, shape S
+        The same integral by composite Gauss-Legendre quadrature of the exact
+        twist rate (accurate to ~1e-13 relative), independent of the energy
+        balance.
+    energy_residual : ndarray, shape S
+        ``motor_work - load_work - (stored_energy - initial_energy) -
+        damper_loss``, J. Zero for a perfect ledger; here it measures the
+        Simpson quadrature error.
+    relative_equilibrium_twist : float
+        ``(Jl*u + Jm*load) / ((Jm + Jl)*k)``, rad.
+    common_acceleration : float
+        ``(u - load) / (Jm + Jl)``, rad/s^2.
+    theta0, q0, theta_dot0, q_dot0, u, load, quadrature_step : float
+        The inputs of :func:`solve`.
+    """
+
+    def __init__(self, experiment: _Experiment, t):
+        self._x = experiment
+        self.t = _checks.times(t, "t", "s")
+
+    def __call__(self, t) -> "Response":
+        """Return this experiment evaluated at times `t` (s; scalar or array)."""
+        return Response(self._x, t)
+
+    def __repr__(self):
+        x = self._x
+        return (f"Response({x.joint!r}, t.shape={self.t.shape}, theta0={x.theta0!r}, "
+                f"q0={x.q0!r}, theta_dot0={x.theta_dot0!r}, q_dot0={x.q_dot0!r}, "
+                f"u={x.u!r}, load={x.load!r})")
+
+    # -- inputs and scalars ------------------------------------------------------
+    joint = property(lambda self: self._x.joint)
+    theta0 = property(lambda self: self._x.theta0)
+    q0 = property(lambda self: self._x.q0)
+    theta_dot0 = property(lambda self: self._x.theta_dot0)
+    q_dot0 = property(lambda self: self._x.q_dot0)
+    u = property(lambda self: self._x.u)
+    load = property(lambda self: self._x.load)
+    quadrature_step = property(lambda self: self._x.quadrature_step)
+    relative_equilibrium_twist = property(lambda self: self._x.relative_equilibrium_twist)
+    common_acceleration = property(lambda self: self._x.common_acceleration)
+    initial_energy = property(lambda self: self._x.initial_energy)
+
+    # -- kinematics --------------------------------------------------------------
+    @cached_property
+    def _basis(self):
+        return self._x.mode.basis(self.t)
+
+    @cached_property
+    def _twist_change(self):
+        return self._x.twist_change(*self._basis)
+
+    @cached_property
+    def _twist_rate_change(self):
+        E, C, S = self._basis
+        return self._x.twist_rate_change(E, self._x.mode.dbasis(self.t, C, S), S)
+
+    @cached_property
+    def _mean_change(self):
+        x, t = self._x, self.t
+        return t * (x.alpha_dot0 + 0.5 * x.common_acceleration * t)
+
+    @cached_property
+    def _mean_speed_change(self):
+        return self._x.common_acceleration * self.t
+
+    @cached_property
+    def twist(self):
+        return (self._x.twist0 + self._twist_change)[()]
+
+    @cached_property
+    def twist_rate(self):
+        return (self._x.twist_rate0 + self._twist_rate_change)[()]
+
+    @cached_property
+    def mean_angle(self):
+        return (self._x.alpha0 + self._mean_change)[()]
+
+    @cached_property
+    def mean_speed(self):
+        return (self._x.alpha_dot0 + self._mean_speed_change)[()]
+
+    @cached_property
+    def theta(self):
+        j = self._x.joint
+        return (self._x.theta0 + self._mean_change + j.motor_share * self._twist_change)[()]
+
+    @cached_property
+    def q(self):
+        j = self._x.joint
+        return (self._x.q0 + self._mean_change - j.load_share * self._twist_change)[()]
+
+    @cached_property
+    def theta_dot(self):
+        j = self._x.joint
+        return (self._x.theta_dot0 + self._mean_speed_change
+                + j.motor_share * self._twist_rate_change)[()]
+
+    @cached_property
+    def q_dot(self):
+        j = self._x.joint
+        return (self._x.q_dot0 + self._mean_speed_change
+                - j.load_share * self._twist_rate_change)[()]
+
+    @property
+    def state(self):
+        return np.stack([np.asarray(v) for v in (self.theta, self.q, self.theta_dot, self.q_dot)])
+
+    @cached_property
+    def theta_ddot(self):
+        return ((self._x.u - self.transmitted_torque) / self._x.joint.Jm)[()]
+
+    @cached_property
+    def q_ddot(self):
+        return ((self.transmitted_torque - self._x.load) / self._x.joint.Jl)[()]
+
+    # -- torques -------------------------------------------------------------------
+    @cached_property
+    def spring_torque(self):
+        return self._x.joint.spring_torque(self.twist)
+
+    @cached_property
+    def damper_torque(self):
+        return self._x.joint.damper_torque(self.twist_rate)
+
+    @cached_property
+    def transmitted_torque(self):
+        return self.spring_torque + self.damper_torque
+
+    # -- energy ----------------------------------------------------------------------
+    @cached_property
+    def kinetic_energy(self):
+        j = self._x.joint
+        return 0.5 * (j.Jm * self.theta_dot ** 2 + j.Jl * self.q_dot ** 2)
+
+    @cached_property
+    def spring_energy(self):
+        return 0.5 * self._x.joint.k * self.twist ** 2
+
+    @cached_property
+    def stored_energy(self):
+        return self.kinetic_energy + self.spring_energy
+
+    @cached_property
+    def motor_work(self):
+        return self._x.u * (self.theta - self._x.theta0)
+
+    @cached_property
+    def load_work(self):
+        return self._x.load * (self.q - self._x.q0)
+
+    @cached_property
+    def damper_loss(self):
+        from .energy import simpson_damper_loss
+
+        return simpson_damper_loss(self._x.joint.c, self._x.twist_rate_at, self.t,
+                                   self._x.quadrature_step)
+
+    @cached_property
+    def damper_loss_exact(self):
+        from .energy import exact_damper_loss
+
+        return exact_damper_loss(self._x.joint.c, self._x.twist_rate_at, self.t,
+                                 self._x.mode.rates)
+
+    @cached_property
+    def energy_residual(self):
+        return (self.motor_work - self.load_work
+                - (self.stored_energy - self._x.initial_energy) - self.damper_loss)
+
+    def energy_residual_with(self, loss):
+        """Energy-balance residual for a given damper loss (J, shape of ``t``)."""
+        return (self.motor_work - self.load_work
+                - (self.stored_energy - self._x.initial_energy) - loss)
+
+
+def solve(joint: Joint, t, *, theta0=0.0, q0=0.0, theta_dot0=0.0, q_dot0=0.0,
+          u=0.0, load=0.0, quadrature_step=DEFAULT_QUADRATURE_STEP) -> Response:
+    """Exact response of a flexible joint to constant torques.
+
+    Parameters
+    ----------
+    joint : Joint
+        Stiffness, damping and the two inertias.
+    t : float or array_like
+        Times at which to evaluate, s; any shape, all finite and >= 0.
+    theta0, q0 : float, default 0.0
+        Initial motor coordinate (joint side) and load angle, rad.
+    theta_dot0, q_dot0 : float, default 0.0
+        Initial motor and load speeds, rad/s.
+    u : float, default 0.0
+        Constant reflected motor torque, N m.
+    load : float, default 0.0
+        Constant signed load torque, N m; a positive value applies ``-load``
+        to the load.
+    quadrature_step : float, default 0.002
+        Longest Simpson interval for :attr:`Response.damper_loss`, s (> 0).
+
+    Returns
+    -------
+    Response
+        Lazily computed fields, each of the shape of `t`; see
+        :class:`Response` for the list.
+
+    Raises
+    ------
+    ValueError, TypeError
+        An input is not finite, out of range or not a number; the message
+        names the parameter and its unit.
+
+    See Also
+    --------
+    flexjoint.numeric.simulate : RK4 integration of the same equations.
+    docs/conventions.md : signs, units, state order and shapes.
+
+    Examples
+    --------
+    >>> r = solve(Joint(k=8), 0.1, theta0=0.1)
+    >>> print(f"{r.theta:.6f} {r.q:.6f} {r.twist:.6f}")
+    -0.029382 0.032345 -0.061727
+    >>> r([0.0, 0.1]).twist.shape
+    (2,)
+    """
+    x = _Experiment(joint, theta0, q0, theta_dot0, q_dot0, u, load, quadrature_step)
+    return Response(x, t)

@@ -1,0 +1,181 @@
+"""Readouts of one experiment at one instant: the numbers the lab shows.
+
+:func:`readouts` returns a flat dict (the CLI's ``--json`` object);
+:func:`format_readouts` lays it out as the lab's table; :func:`status`
+writes the plain-language sentence under it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .exact import Response
+
+__all__ = ["READOUT_KEYS", "readouts", "status", "format_readouts", "fmt"]
+
+#: Keys of :func:`readouts`, in display order, with (label, unit).
+READOUT_KEYS: dict[str, tuple[str, str]] = {
+    "theta": ("Motor coordinate (joint side)", "rad"),
+    "q": ("Load angle", "rad"),
+    "theta_dot": ("Motor speed (joint side)", "rad/s"),
+    "q_dot": ("Load speed", "rad/s"),
+    "twist": ("Twist", "rad"),
+    "twist_rate": ("Twist rate", "rad/s"),
+    "transmitted_torque": ("Transmitted torque", "N m"),
+    "spring_torque": ("Spring torque", "N m"),
+    "damper_torque": ("Damper torque", "N m"),
+    "relative_equilibrium_twist": ("Relative equilibrium twist", "rad"),
+    "common_acceleration": ("Common acceleration", "rad/s^2"),
+    "mean_angle": ("Inertia-weighted mean angle", "rad"),
+    "natural_frequency_rad_s": ("Natural frequency", "rad/s"),
+    "natural_frequency_hz": ("Natural frequency", "Hz"),
+    "damping_ratio": ("Damping ratio", ""),
+    "critical_damping": ("Critical damping", "N m s/rad"),
+    "regime": ("Regime", ""),
+    "kinetic_energy": ("Kinetic energy", "J"),
+    "spring_energy": ("Spring energy", "J"),
+    "stored_energy": ("Stored energy", "J"),
+    "initial_energy": ("Initial energy", "J"),
+    "motor_work": ("Motor input work", "J"),
+    "load_work": ("Signed load work", "J"),
+    "damper_loss": ("Damper loss (Simpson)", "J"),
+    "damper_loss_exact": ("Damper loss (exact)", "J"),
+    "energy_residual": ("Energy balance residual", "J"),
+    "status": ("Status", ""),
+}
+
+_GROUPS = (
+    ("State", ("theta", "q", "theta_dot", "q_dot", "twist", "twist_rate", "mean_angle")),
+    ("Torque", ("transmitted_torque", "spring_torque", "damper_torque",
+                "relative_equilibrium_twist", "common_acceleration")),
+    ("Joint", ("natural_frequency_rad_s", "natural_frequency_hz", "damping_ratio",
+               "critical_damping", "regime")),
+    ("Energy and work", ("kinetic_energy", "spring_energy", "stored_energy",
+                         "initial_energy", "motor_work", "load_work", "damper_loss",
+                         "damper_loss_exact", "energy_residual")),
+)
+
+
+def fmt(value, digits: int = 6) -> str:
+    """Format a number with fixed decimals, never showing ``-0.000000``.
+
+    Parameters
+    ----------
+    value : float
+        The number.
+    digits : int, default 6
+        Decimals.
+
+    Returns
+    -------
+    str
+    """
+    text = f"{float(value):.{digits}f}"
+    return text[1:] if text.startswith("-") and not text.strip("-0.") else text
+
+
+def status(response: Response) -> str:
+    """A plain-language sentence on the regime and what the mean angle does.
+
+    Parameters
+    ----------
+    response : Response
+        Any response; only the experiment (not the times) matters.
+
+    Returns
+    -------
+    str
+        Two short sentences, e.g. ``"Undamped twist: it oscillates ... "``.
+    """
+    joint = response.joint
+    zeta = joint.damping_ratio
+    regime = {
+        "undamped": "Undamped twist: it oscillates forever and no energy is lost.",
+        "underdamped": f"Underdamped twist (zeta = {zeta:.3f}): it oscillates inside "
+                       "a shrinking envelope.",
+        "critical": "Critically damped twist (zeta = 1): it settles as fast as it can "
+                    "without overshooting its equilibrium.",
+        "overdamped": f"Overdamped twist (zeta = {zeta:.3f}): two real modes decay "
+                      "without oscillation.",
+    }[joint.regime]
+    alpha0 = float(np.asarray(response(0.0).mean_angle))
+    speed0 = float(np.asarray(response(0.0).mean_speed))
+    accel = response.common_acceleration
+    if accel != 0.0:
+        mean = (f"The net external torque u - load = {fmt(response.u - response.load, 3)} "
+                f"N m accelerates the mean angle at {fmt(accel, 3)} rad/s^2.")
+    elif speed0 != 0.0:
+        mean = (f"The mean angle keeps turning at {fmt(speed0, 3)} rad/s: with no net "
+                "external torque, coupling damping cannot brake the common rotation.")
+    elif response.u != 0.0:
+        mean = ("The balanced external torques leave the inertia-weighted mean angle "
+                f"fixed at {fmt(alpha0, 3)} rad.")
+    else:
+        mean = ("With no external torque, the inertia-weighted mean angle stays fixed "
+                f"at {fmt(alpha0, 3)} rad.")
+    return f"{regime} {mean}"
+
+
+def readouts(response: Response) -> dict:
+    """Every readout of the lab for a response at a single instant.
+
+    Parameters
+    ----------
+    response : Response
+        Evaluated at a scalar time (``solve(joint, 0.1, ...)``).
+
+    Returns
+    -------
+    dict
+        The keys of :data:`READOUT_KEYS`: floats in SI units (see their
+        units there), plus ``regime`` and ``status`` strings.
+
+    Raises
+    ------
+    ValueError
+        The response holds more than one time.
+    """
+    if np.ndim(response.t) != 0:
+        raise ValueError(f"readouts need a single time t (s), got shape {np.shape(response.t)}")
+    j = response.joint
+    out = {}
+    for key in READOUT_KEYS:
+        if key == "natural_frequency_rad_s":
+            out[key] = j.natural_frequency
+        elif key == "natural_frequency_hz":
+            out[key] = j.natural_frequency_hz
+        elif key in ("damping_ratio", "critical_damping", "regime"):
+            out[key] = getattr(j, key)
+        elif key == "status":
+            out[key] = status(response)
+        else:
+            out[key] = float(getattr(response, key))
+    return out
+
+
+def format_readouts(values: dict, time: float | None = None) -> str:
+    """Lay out :func:`readouts` as an aligned plain-text table.
+
+    Parameters
+    ----------
+    values : dict
+        From :func:`readouts`.
+    time : float, optional
+        The instant, s, shown in the heading.
+
+    Returns
+    -------
+    str
+    """
+    width = max(len(f"{READOUT_KEYS[k][0]} ({READOUT_KEYS[k][1]})") for k in READOUT_KEYS)
+    lines = [] if time is None else [f"Readouts at t = {fmt(time, 3)} s", ""]
+    for title, keys in _GROUPS:
+        lines.append(title)
+        for key in keys:
+            label, unit = READOUT_KEYS[key]
+            label = f"{label} ({unit})" if unit else label
+            v = values[key]
+            lines.append(f"  {label:<{width}}  {v if isinstance(v, str) else fmt(v):>12}")
+        lines.append("")
+    lines.append(values["status"])
+    return "\n".join(lines)
