@@ -1,0 +1,45 @@
+"""Colours and line styles shared by every figure and chart of the course.
+
+The palette is Okabe and Ito's colour-blind-safe set. Each physical quantity
+keeps one colour everywhere (motor blue, load orange, references dashed
+vermillion), so a student recognises a curve across lessons.
+"""
+
+from __future__ import annotations
+
+__all__ = ["OKABE_ITO", "COLORS", "DASHED"]
+
+#: The eight Okabe-Ito colours, by name.
+OKABE_ITO = {
+    "black": "#000000",
+    "orange": "#E69F00",
+    "sky_blue": "#56B4E9",
+    "bluish_green": "#009E73",
+    "yellow": "#F0E442",
+    "blue": "#0072B2",
+    "vermillion": "#D55E00",
+    "reddish_purple": "#CC79A7",
+}
+
+#: Colour for each quantity drawn in the course.
+COLORS = {
+    "motor": OKABE_ITO["blue"],
+    "load": OKABE_ITO["orange"],
+    "twist": OKABE_ITO["blue"],
+    "reference": OKABE_ITO["vermillion"],
+    "mean": OKABE_ITO["bluish_green"],
+    "cursor": OKABE_ITO["black"],
+    "kinetic": OKABE_ITO["sky_blue"],
+    "spring": OKABE_ITO["bluish_green"],
+    "stored": OKABE_ITO["blue"],
+    "loss": OKABE_ITO["vermillion"],
+    "motor_work": OKABE_ITO["reddish_purple"],
+    "load_work": OKABE_ITO["orange"],
+    "undamped": OKABE_ITO["blue"],
+    "underdamped": OKABE_ITO["bluish_green"],
+    "critical": OKABE_ITO["vermillion"],
+    "overdamped": OKABE_ITO["reddish_purple"],
+}
+
+#: Line style for reference (equilibrium, exact) curves.
+DASHED = (0, (5, 3))
