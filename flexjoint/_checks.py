@@ -67,12 +67,11 @@ def times(t, name: str = "t", unit: str = "s") -> np.ndarray:
         raise TypeError(
             f"{_label(name, unit)} must be a number or an array of numbers, got {t!r}"
         ) from None
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        raise ValueError(
-            f"{_label(name, unit)} must be finite, got {arr[bad].flat[0]!r}"
-        )
-    if np.any(arr < 0):
+    if arr.size and not (arr.min() >= 0.0 and arr.max() < math.inf):  # NaN fails both
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            raise ValueError(
+                f"{_label(name, unit)} must be finite, got {arr[bad].flat[0]!r}")
         raise ValueError(
             f"{_label(name, unit)} must be 0 or greater (the experiment starts at "
             f"t = 0), got minimum {arr.min()!r}"

@@ -48,6 +48,20 @@ __all__ = ["solve", "Response", "DEFAULT_QUADRATURE_STEP"]
 DEFAULT_QUADRATURE_STEP = 0.002
 
 
+def _cos_sin(x):
+    """``(cos x, sin x)`` from one half-angle tangent.
+
+    numpy vectorises ``tan`` with SIMD but evaluates float64 ``cos`` and
+    ``sin`` one element at a time; the rational half-angle forms are exact
+    identities and stay within about one ulp of ``cos``/``sin`` (including at
+    the poles of the tangent, where ``T**2`` is large but finite).
+    """
+    T = np.tan(0.5 * x)
+    T2 = T * T
+    d = 1.0 / (1.0 + T2)
+    return (1.0 - T2) * d, (2.0 * T) * d
+
+
 class _TwistMode:
     """The relative (twist) oscillator, with its regime-specific basis."""
 
@@ -73,9 +87,10 @@ class _TwistMode:
     def basis(self, t):
         """Return ``(E, C, S)`` at times `t` (arrays of t's shape)."""
         if self.oscillatory:
-            wt = self.wd * t
             E = np.exp(-self.sigma * t) if self.sigma else None
-            return E, np.cos(wt), np.sin(wt) * (1.0 / self.wd)
+            C, S = _cos_sin(self.wd * t)
+            S *= 1.0 / self.wd
+            return E, C, S
         E = np.exp(-self.s1 * t)
         if self.gamma == 0.0:
             return E, np.ones_like(t), t
