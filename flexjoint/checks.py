@@ -1,0 +1,406 @@
+"""Checking answers: the one-line check in a notebook, and the scorer the grader uses.
+
+:func:`evaluate` decides one answer against one question and returns a
+:class:`Verdict` -- ``correct``, ``wrong`` (with the matching hint, or a
+plain "not yet") or ``unanswered``. It never raises for a bad answer: a
+string, ``None``, ``...``, an array, a function that raises or returns
+nonsense all get a sentence, not a traceback.
+
+In a notebook a sheet's first cell makes a :class:`Checker`::
+
+    from flexjoint.checks import Checker
+    check = Checker("02_twist_under_load", seed=0)
+
+and a check cell is just ``check("hold_twist")``: it reads the variable
+``hold_twist`` from the notebook and prints one line. The batch grader
+(:mod:`flexjoint.grading`) uses the same :func:`evaluate`, in its own
+process, on values it reads out of the student's kernel.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+from dataclasses import dataclass
+from numbers import Real
+
+import numpy as np
+
+from .questions import Question, sheet as _sheet
+
+__all__ = ["Verdict", "Raised", "Opaque", "MISSING", "evaluate", "call_outputs",
+           "describe", "Checker"]
+
+#: States of a verdict.
+CORRECT, WRONG, UNANSWERED = "correct", "wrong", "unanswered"
+
+
+class _Missing:
+    def __repr__(self):
+        return "MISSING"
+
+
+#: The answer's name is not defined in the notebook at all.
+MISSING = _Missing()
+
+
+@dataclass(frozen=True)
+class Raised:
+    """A call of the student's function raised; `text` is ``"Type: message"``."""
+
+    text: str
+
+
+@dataclass(frozen=True)
+class Opaque:
+    """A value the grader could not carry out of the kernel (its type and repr)."""
+
+    type: str
+    repr: str
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The outcome of checking one answer.
+
+    Attributes
+    ----------
+    state : {"correct", "wrong", "unanswered"}
+    points : int
+        Points earned (the question's points when correct, else 0).
+    max_points : int
+    message : str
+        The reason, in one sentence: a hint, or what was wrong with the value.
+    shown : str
+        The student's value, as quoted in the feedback.
+    """
+
+    state: str
+    points: int
+    max_points: int
+    message: str
+    shown: str
+
+    def line(self, qid: str) -> str:
+        """The one-line check output for question `qid`."""
+        if self.state == CORRECT:
+            return f"✓ {qid}: correct ({self.shown})"
+        if self.state == UNANSWERED:
+            return f"… {qid}: not answered yet — {self.message}"
+        return f"✗ {qid}: not yet — {self.message}"
+
+
+def _num(x) -> str:
+    """A number for messages: 6 significant digits, never -0."""
+    if isinstance(x, float) and (math.isnan(x) or math.isinf(x)):
+        return repr(x)
+    s = f"{x:.6g}"
+    return "0" if s in ("-0", "0") else s
+
+
+def describe(value) -> str:
+    """A short, safe description of any answer value (for messages and feedback)."""
+    try:
+        if value is MISSING:
+            return "not defined"
+        if value is None or value is Ellipsis:
+            return repr(value)
+        if isinstance(value, Raised):
+            return f"raised {value.text}"
+        if isinstance(value, Opaque):
+            return f"a {value.type}: {value.repr[:60]}"
+        if isinstance(value, str):
+            return repr(value[:60])
+        if isinstance(value, bool):
+            return repr(value)
+        if isinstance(value, (Real, np.number)) and not isinstance(value, np.bool_):
+            return _num(float(value))
+        if callable(value):
+            return f"a function {getattr(value, '__name__', '?')}"
+        arr = np.asarray(value, dtype=float)
+        if arr.ndim == 1 and arr.size <= 6:
+            return "[" + ", ".join(_num(float(v)) for v in arr) + "]"
+        return f"an array of shape {arr.shape}"
+    except Exception:  # a value whose repr or conversion misbehaves
+        return f"a {type(value).__name__}"
+
+
+def _unit(q: Question) -> str:
+    return f" {q.unit}" if q.unit and q.unit != "rad, rad/s" else ""
+
+
+def _as_number(value):
+    """``(float, None)`` or ``(None, reason)`` for a scalar answer."""
+    if isinstance(value, bool) or isinstance(value, np.bool_):
+        return None, f"expected a number, got the boolean {value!r}"
+    if isinstance(value, str):
+        return None, f"expected a number, got the text {value[:40]!r} (drop the quotes)"
+    if isinstance(value, (Raised, Opaque)) or callable(value):
+        return None, f"expected a number, got {describe(value)}"
+    if isinstance(value, (Real, np.integer, np.floating)):
+        x = float(value)
+    else:
+        try:
+            arr = np.asarray(value, dtype=float)
+        except Exception:
+            return None, f"expected a number, got {describe(value)}"
+        if arr.size != 1:
+            return None, f"expected one number, got {describe(value)}"
+        x = float(arr.reshape(()))
+    if not math.isfinite(x):
+        return None, f"your value is {x!r}; expected a finite number"
+    return x, None
+
+
+def _as_vector(value, n):
+    if isinstance(value, (str, bytes, Raised, Opaque)) or callable(value) or value is None:
+        return None, f"expected {n} numbers, got {describe(value)}"
+    try:
+        arr = np.asarray(value, dtype=float).reshape(-1)
+    except Exception:
+        return None, f"expected {n} numbers, got {describe(value)}"
+    if arr.size != n:
+        return None, f"expected {n} numbers, got {arr.size}"
+    if not np.all(np.isfinite(arr)):
+        return None, "the result contains a non-finite number"
+    return arr, None
+
+
+def _close(x, ref, q: Question) -> bool:
+    x, ref = np.asarray(x, dtype=float), np.asarray(ref, dtype=float)
+    return bool(x.shape == ref.shape and np.all(np.abs(x - ref) <= q.atol + q.rtol * np.abs(ref)))
+
+
+def _norm_choice(value, choices):
+    """The option a choice answer names, or None."""
+    if isinstance(value, str):
+        text = " ".join(value.strip().lower().replace("_", " ").replace("-", " ").split())
+        for c in choices:
+            if text == " ".join(c.lower().replace("-", " ").split()):
+                return c
+        return None
+    x, _ = _as_number(value)
+    if x is not None:
+        for c in choices:
+            try:
+                if math.isclose(float(c), x, rel_tol=1e-12):
+                    return c
+            except ValueError:
+                continue
+    return None
+
+
+def _fmt_hint(message: str, params: dict) -> str:
+    try:
+        return message.format(**params)
+    except (KeyError, IndexError, ValueError):
+        return message
+
+
+def _auto_hints(q: Question, expected: float):
+    """Mistakes recognised for every number question of a given unit."""
+    out = []
+    if q.unit == "rad":
+        out.append((expected * 180.0 / math.pi,
+                    "That looks like degrees; the course works in radians (multiply "
+                    "degrees by π/180)."))
+    if q.unit == "rad/s":
+        out.append((expected / (2.0 * math.pi),
+                    "That looks like Hz (cycles per second); angular frequency in rad/s "
+                    "is 2π times the frequency in Hz."))
+    out.append((-expected, "The sign is flipped; check the sign conventions "
+                           "(docs/conventions.md)."))
+    return out
+
+
+def call_outputs(q: Question, params: dict, func) -> list:
+    """Call a student's function on the question's inputs; never raises.
+
+    Parameters
+    ----------
+    q : Question
+        A function question.
+    params : dict
+        The sheet's parameters.
+    func : callable
+        The student's function.
+
+    Returns
+    -------
+    list
+        One entry per input: the returned value, or :class:`Raised`.
+    """
+    out = []
+    for args in q.call_inputs(params):
+        try:
+            out.append(func(*[list(a) if isinstance(a, (list, tuple)) else a for a in args]))
+        except Exception as exc:  # the student's code: report, never propagate
+            out.append(Raised(f"{type(exc).__name__}: {str(exc)[:80]}"))
+    return out
+
+
+def _args_text(args) -> str:
+    return ", ".join(describe(a) if not isinstance(a, (list, tuple)) else describe(list(a))
+                     for a in args)
+
+
+def _evaluate_function(q, params, value, outputs):
+    if value is MISSING:
+        return UNANSWERED, f"define the function {q.signature}"
+    if not callable(value) and outputs is None:
+        if value is None or value is Ellipsis:
+            return UNANSWERED, f"define the function {q.signature}"
+        return WRONG, f"{q.id} should be a function {q.signature}, got {describe(value)}"
+    if outputs is None:
+        outputs = call_outputs(q, params, value)
+    inputs = q.call_inputs(params)
+    if all(o is None or o is Ellipsis for o in outputs):
+        return UNANSWERED, "the function returns nothing yet; write its body"
+    ref = q.expected(params)
+    vector = len(np.atleast_1d(ref(*inputs[0]))) > 1 if inputs else False
+    for args, out in zip(inputs, outputs):
+        want = ref(*args)
+        got, problem = (_as_vector(out, len(want)) if vector else _as_number(out))
+        call = f"{q.id}({_args_text(args)})"
+        if isinstance(out, Raised):
+            return WRONG, f"{call} raised {out.text}"
+        if problem:
+            return WRONG, f"{call}: {problem}"
+        if _close(got, want, q):
+            continue
+        for h in q.hints:
+            try:
+                if _close(got, h.wrong(params)(*args), q):
+                    return WRONG, f"{call} returned {describe(out)}: {_fmt_hint(h.message, params)}"
+            except Exception:
+                continue
+        return WRONG, f"{call} returned {describe(out)}{_unit(q)}, which is not right"
+    return CORRECT, ""
+
+
+def evaluate(q: Question, params: dict, value, outputs=None) -> Verdict:
+    """Check one answer; never raises for a bad answer.
+
+    Parameters
+    ----------
+    q : Question
+    params : dict
+        The sheet's parameters for the student's variant.
+    value : object
+        The student's answer: any Python object, :data:`MISSING` when the
+        name is not defined. For a function question, the function itself
+        (it is called on the question's inputs) ...
+    outputs : list, optional
+        ... or, from the grader, what the function returned on each input
+        (values or :class:`Raised`), computed inside the student's kernel.
+
+    Returns
+    -------
+    Verdict
+    """
+    shown = describe(value)
+    try:
+        if q.kind == "function":
+            state, msg = _evaluate_function(q, params, value, outputs)
+            if outputs is not None and value is not MISSING:
+                shown = "returned " + "; ".join(describe(o) for o in outputs)
+        elif value is MISSING or value is None or value is Ellipsis:
+            what = "a number" if q.kind == "number" else "one of the options"
+            state = UNANSWERED
+            msg = (f"{q.id} is not defined; " if value is MISSING else "") + \
+                f"replace the ... with {what}"
+        elif q.kind == "choice":
+            choice = _norm_choice(value, q.choices)
+            expected = q.expected(params)
+            if choice is None:
+                state, msg = WRONG, (f"{shown} is not one of the options: "
+                                     + ", ".join(repr(c) for c in q.choices))
+            elif choice == expected:
+                state, msg = CORRECT, ""
+            else:
+                state = WRONG
+                msg = next((_fmt_hint(h.message, params) for h in q.hints
+                            if h.wrong(params) == choice), f"{choice!r} is not the answer")
+        else:
+            x, problem = _as_number(value)
+            if problem:
+                state, msg = WRONG, problem
+            else:
+                expected = float(q.expected(params))
+                shown = f"{_num(x)}{_unit(q)}"
+                if _close(x, expected, q):
+                    state, msg = CORRECT, ""
+                else:
+                    state, msg = WRONG, f"{_num(x)}{_unit(q)} is not right"
+                    candidates = [(h.wrong(params), _fmt_hint(h.message, params)) for h in q.hints]
+                    for wrong, text in candidates + _auto_hints(q, expected):
+                        if not _close(wrong, expected, q) and _close(x, wrong, q):
+                            msg = f"{_num(x)}{_unit(q)}: {text}"
+                            break
+    except Exception as exc:  # a bug or a hostile value: still one line
+        state, msg = WRONG, f"could not check this answer ({type(exc).__name__}: {exc})"
+    points = q.points if state == CORRECT else 0
+    return Verdict(state, points, q.points, msg, shown)
+
+
+class Checker:
+    """The in-notebook check of one sheet variant.
+
+    Parameters
+    ----------
+    sheet_id : str
+        A sheet of :data:`flexjoint.questions.SHEETS`.
+    seed : int, default 0
+        The variant seed written by ``build-exercises`` (0: the lesson's numbers).
+
+    Examples
+    --------
+    >>> check = Checker("02_twist_under_load")
+    >>> hold_twist = 0.0625
+    >>> check("hold_twist", hold_twist)
+    ✓ hold_twist: correct (0.0625 rad)
+    """
+
+    def __init__(self, sheet_id: str, seed: int = 0):
+        self.sheet = _sheet(sheet_id)
+        self.seed = seed
+        self.params = self.sheet.params(seed)
+
+    def __repr__(self):
+        return f"Checker({self.sheet.id!r}, seed={self.seed})"
+
+    def verdict(self, qid: str, *value, namespace=None) -> Verdict:
+        """The :class:`Verdict` for question `qid` (value given, or read by name)."""
+        q = self.sheet.question(qid)
+        if value:
+            v = value[0]
+        else:
+            ns = namespace if namespace is not None else {}
+            v = ns.get(qid, MISSING)
+        return evaluate(q, self.params, v)
+
+    def __call__(self, qid: str, *value) -> None:
+        """Print one line: correct, not yet (with a hint) or not answered yet.
+
+        Parameters
+        ----------
+        qid : str
+            The question id, which is also the answer's variable name.
+        *value : object, optional
+            The answer; by default the notebook variable named `qid` is read.
+        """
+        try:
+            ns = inspect.currentframe().f_back.f_globals
+            print(self.verdict(qid, *value, namespace=ns).line(qid))
+        except KeyError as exc:
+            print(f"? {qid}: {exc.args[0]}")
+
+    def summary(self) -> None:
+        """Print every question's line and the points so far."""
+        ns = inspect.currentframe().f_back.f_globals
+        total = 0
+        for q in self.sheet.questions:
+            v = self.verdict(q.id, namespace=ns)
+            total += v.points
+            print(f"{v.points}/{q.points}  " + v.line(q.id))
+        print(f"Score so far: {total}/{self.sheet.max_score}")
