@@ -33,7 +33,8 @@ from .style import COLORS, DASHED, OKABE_ITO
 
 __all__ = [
     "DPI", "WIDTH", "PANEL_HEIGHT", "Curve", "Plot", "Chart", "chart",
-    "new_figure", "finish_axes",
+    "new_figure", "finish_axes", "time_grid", "angle_plot", "twist_plot", "torque_plot",
+    "modal_plots", "release_chart", "torque_split_chart", "restart_chart",
 ]
 
 #: Resolution of every PNG, dots per inch.
@@ -305,7 +306,8 @@ def chart(plots: Sequence[Plot], description: str, *, height: float | None = Non
     Parameters
     ----------
     plots : sequence of Plot
-        One per axes, top to bottom; they share the x axis.
+        One per axes, top to bottom; they share the x axis when all have the
+        same x label and scale.
     description : str
         One-line description of the figure in words.
     height : float, optional
@@ -325,7 +327,8 @@ def chart(plots: Sequence[Plot], description: str, *, height: float | None = Non
     if isinstance(plots, Plot):
         plots = [plots]
     description = _one_line(description)
-    fig, axes = new_figure(len(plots), height=height)
+    same_x = len({(p.xlabel, p.xscale) for p in plots}) == 1
+    fig, axes = new_figure(len(plots), height=height, sharex=same_x)
     lines = {}
     cursors = []
     for ax, plot in zip(axes, plots):
@@ -352,4 +355,733 @@ def chart(plots: Sequence[Plot], description: str, *, height: float | None = Non
     return out
 
 
+# --- lessons 0-3 ------------------------------------------------------------------
+# Building blocks shared by the lessons' static charts and live panels: each
+# ``*_plot`` turns a Response (evaluated on a time grid) into one Plot.
+
+def time_grid(duration: float = 1.0, points: int = 501) -> np.ndarray:
+    """Evenly spaced times ``0 .. duration`` for the course's charts, s.
+
+    Parameters
+    ----------
+    duration : float, default 1.0
+        Last time, s (> 0).
+    points : int, default 501
+        Number of samples (2 ms apart for the default one second).
+
+    Returns
+    -------
+    ndarray, shape (points,)
+    """
+    if not duration > 0:
+        raise ValueError(f"duration (s) must be greater than 0, got {duration!r}")
+    return np.linspace(0.0, float(duration), int(points))
+
+
+def _fmt(x, digits=6):
+    from .readouts import fmt
+
+    return fmt(x, digits)
+
+
+def angle_plot(r, *, cursor: float | None = None, mean: bool = True) -> Plot:
+    """Motor coordinate and load angle (and optionally the mean angle) against time.
+
+    Parameters
+    ----------
+    r : flexjoint.Response
+        Evaluated on a 1-D time grid, s.
+    cursor : float, optional
+        Time marked by a dotted vertical line, s.
+    mean : bool, default True
+        Add the inertia-weighted mean angle alpha as a dashed curve.
+
+    Returns
+    -------
+    Plot
+        Curve keys ``theta``, ``q`` and (if `mean`) ``mean``; angles in rad.
+    """
+    curves = [Curve("theta", "Motor coordinate θ (joint side)", r.t, r.theta, "motor"),
+              Curve("q", "Load angle q", r.t, r.q, "load")]
+    if mean:
+        curves.append(Curve("mean", "Mean angle α", r.t, r.mean_angle, "mean", dashed=True))
+    return Plot(curves, "Time (s)", "Angle (rad)", cursor=cursor)
+
+
+def twist_plot(r, *, cursor: float | None = None) -> Plot:
+    """Twist and its relative-equilibrium reference against time.
+
+    Parameters
+    ----------
+    r : flexjoint.Response
+        Evaluated on a 1-D time grid, s.
+    cursor : float, optional
+        Time marked by a dotted vertical line, s.
+
+    Returns
+    -------
+    Plot
+        Curve keys ``twist`` and ``equilibrium`` (dashed); twist in rad.
+    """
+    return Plot([Curve("twist", "Twist δ = θ − q", r.t, r.twist, "twist"),
+                 Curve("equilibrium", "Relative equilibrium δ_eq", r.t,
+                       r.relative_equilibrium_twist, "reference", dashed=True)],
+                "Time (s)", "Twist (rad)", cursor=cursor)
+
+
+def torque_plot(r, *, cursor: float | None = None) -> Plot:
+    """Spring, damper and transmitted torque on the load against time.
+
+    Parameters
+    ----------
+    r : flexjoint.Response
+        Evaluated on a 1-D time grid, s.
+    cursor : float, optional
+        Time marked by a dotted vertical line, s.
+
+    Returns
+    -------
+    Plot
+        Curve keys ``spring``, ``damper``, ``transmitted``; torques in N m.
+    """
+    return Plot([Curve("spring", "Spring kδ", r.t, r.spring_torque, "spring"),
+                 Curve("damper", "Damper cδ̇", r.t, r.damper_torque, "loss", dashed=True),
+                 Curve("transmitted", "Transmitted τs", r.t, r.transmitted_torque, "stored")],
+                "Time (s)", "Torque on the load (N m)", cursor=cursor)
+
+
+def modal_plots(r, *, cursor: float | None = None) -> list[Plot]:
+    """The two coordinates (top) and the two modal coordinates (bottom).
+
+    Parameters
+    ----------
+    r : flexjoint.Response
+        Evaluated on a 1-D time grid, s.
+    cursor : float, optional
+        Time marked by a dotted vertical line, s.
+
+    Returns
+    -------
+    list of Plot
+        Top: keys ``theta``, ``q`` (rad). Bottom: keys ``mean`` (alpha),
+        ``twist`` and ``equilibrium`` (rad).
+    """
+    top = angle_plot(r, cursor=cursor, mean=False)
+    bottom = Plot([Curve("mean", "Mean angle α", r.t, r.mean_angle, "mean"),
+                   Curve("twist", "Twist δ", r.t, r.twist, "twist"),
+                   Curve("equilibrium", "δ_eq", r.t, r.relative_equilibrium_twist,
+                         "reference", dashed=True)],
+                  "Time (s)", "Modal coordinate (rad)", cursor=cursor)
+    return [top, bottom]
+
+
+def release_chart(twist: float = 0.1, k: float = 8.0, *, time: float = 0.1,
+                  duration: float = 1.0) -> Chart:
+    """The free release: twist (top) and the two angles around the mean (bottom).
+
+    Parameters
+    ----------
+    twist : float, default 0.1
+        Initial twist, rad (``theta0 = twist``, ``q0 = 0``, both at rest).
+    k : float, default 8.0
+        Stiffness, N m/rad (no damping, default inertias).
+    time : float, default 0.1
+        Time marked by the cursor, s.
+    duration : float, default 1.0
+        Length of the response, s.
+
+    Returns
+    -------
+    Chart
+    """
+    from .exact import solve
+    from .model import Joint
+
+    r = solve(Joint(k=k), time_grid(duration), theta0=twist)
+    alpha = float(r.mean_angle[0])
+    return chart([twist_plot(r, cursor=time), angle_plot(r, cursor=time)],
+                 f"Free release from a {_fmt(twist, 3)} rad twist at k = {_fmt(k, 1)} N m/rad: "
+                 f"the twist swings between ±{_fmt(abs(twist), 3)} rad while θ and q move in "
+                 f"opposite directions around the fixed mean angle {_fmt(alpha, 3)} rad.")
+
+
+def torque_split_chart(k: float = 8.0, c: float = 0.2, twist: float = 0.1, *,
+                       time: float = 0.1, duration: float = 1.0) -> Chart:
+    """Spring and damper parts of the transmitted torque in a damped release.
+
+    Parameters
+    ----------
+    k : float, default 8.0
+        Stiffness, N m/rad.
+    c : float, default 0.2
+        Coupling damping, N m s/rad.
+    twist : float, default 0.1
+        Initial twist, rad.
+    time : float, default 0.1
+        Time marked by the cursor, s.
+    duration : float, default 1.0
+        Length of the response, s.
+
+    Returns
+    -------
+    Chart
+    """
+    from .exact import solve
+    from .model import Joint
+
+    r = solve(Joint(k=k, c=c), time_grid(duration), theta0=twist)
+    at = r(time)
+    return chart([torque_plot(r, cursor=time)],
+                 f"Damped release (k = {_fmt(k, 1)} N m/rad, c = {_fmt(c, 2)} N m s/rad): the "
+                 f"transmitted torque is the spring part plus the damper part; at t = "
+                 f"{_fmt(time, 2)} s they are {_fmt(at.spring_torque)} and "
+                 f"{_fmt(at.damper_torque)} N m.")
+
+
+def restart_chart(load: float = 0.5, k_old: float = 8.0, k_new: float = 16.0, *,
+                  c: float = 0.2, duration: float = 1.0) -> Chart:
+    """Why an old twist is not an equilibrium after the stiffness changes.
+
+    Both experiments hold `load` with ``u = load`` and start at rest with the
+    twist ``load / k_old`` that holds it at `k_old`.
+
+    Parameters
+    ----------
+    load : float, default 0.5
+        Signed load torque, N m (also the motor torque ``u``).
+    k_old, k_new : float, default 8.0, 16.0
+        Stiffness the initial twist was set for, and the new stiffness, N m/rad.
+    c : float, default 0.2
+        Coupling damping, N m s/rad.
+    duration : float, default 1.0
+        Length of the response, s.
+
+    Returns
+    -------
+    Chart
+    """
+    from .exact import solve
+    from .model import Joint
+
+    t = time_grid(duration)
+    old_twist = load / k_old
+    held = solve(Joint(k=k_old, c=c), t, theta0=old_twist, u=load, load=load)
+    moved = solve(Joint(k=k_new, c=c), t, theta0=old_twist, u=load, load=load)
+    return chart([Plot([
+        Curve("held", f"k = {_fmt(k_old, 0)}: held", t, held.twist, "twist"),
+        Curve("moved", f"k = {_fmt(k_new, 0)}, same twist", t, moved.twist, "underdamped"),
+        Curve("new_equilibrium", f"Equilibrium at k = {_fmt(k_new, 0)}", t,
+              moved.relative_equilibrium_twist, "reference", dashed=True)],
+        "Time (s)", "Twist (rad)")],
+        f"Starting from the {_fmt(old_twist, 4)} rad twist that holds {_fmt(load, 2)} N m at "
+        f"k = {_fmt(k_old, 0)}, the joint stays put; at k = {_fmt(k_new, 0)} the same twist "
+        f"rings down towards the new equilibrium {_fmt(moved.relative_equilibrium_twist, 5)} rad.")
+
+
 # --- lessons 4-6 (L2) ---
+# Lessons 4 (damping regimes), 5 (energy and work) and 6 (numerical check).
+# Every builder computes what it draws with flexjoint and writes its one-line
+# description from the same numbers.
+
+from .readouts import fmt  # noqa: E402  (numpy only; flexjoint is imported already)
+
+
+#: Times the figures of lessons 4 and 5 draw: 0 to 1 s every 1 ms, s.
+LESSON_TIMES = np.linspace(0.0, 1.0, 1001)
+
+
+def _tidy(out, ncols=None, left=0.14):
+    """Widen a chart's left margin and, if `ncols` is given, re-lay its legends.
+
+    Long legend entries do not fit the default single row above each axes;
+    with `ncols` the legends wrap and the top margin grows to leave room.
+    Tick labels such as ``-0.025`` need the wider margin for the y label.
+    """
+    fig = out.figure
+    rows = 1
+    if ncols is not None:
+        for ax in fig.axes:
+            handles, labels = ax.get_legend_handles_labels()
+            if handles:
+                rows = max(rows, -(-len(handles) // ncols))
+                ax.legend(handles, labels, **{**_LEGEND, "ncols": ncols})
+    fig.subplots_adjust(left=left)
+    if rows > 1:
+        fig.subplots_adjust(top=1.0 - (0.15 + 0.22 * rows) / fig.get_figheight())
+    return out
+
+
+def damping_cases(joint):
+    """The four damping values lesson 4 compares, at the stiffness of `joint`.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        Its ``k`` (N m/rad) and inertias are kept; ``c`` is replaced.
+
+    Returns
+    -------
+    list of flexjoint.Joint
+        Undamped (``c = 0``), underdamped (the seed's ``c = 0.2`` N m s/rad,
+        or ``0.3*c_crit`` when 0.2 is not below critical), critical
+        (``c = c_crit``) and overdamped (``c = 2.5*c_crit``), in that order.
+    """
+    crit = joint.critical_damping
+    under = 0.2 if 0.2 < crit else 0.3 * crit
+    return [joint.replace(c=c) for c in (0.0, under, crit, 2.5 * crit)]
+
+
+def _regime_label(joint):
+    return f"{joint.regime}, ζ = {fmt(joint.damping_ratio, 2)}"
+
+
+def _num(value) -> str:
+    """A parameter the caller chose, written as briefly as it was given (``8``, ``0.2``)."""
+    return f"{float(value):g}"
+
+
+def _again(response, t, **changes):
+    """The experiment of `response` (same joint, initial state and torques) at times `t`."""
+    from .exact import solve
+
+    args = dict(theta0=response.theta0, q0=response.q0, theta_dot0=response.theta_dot0,
+                q_dot0=response.q_dot0, u=response.u, load=response.load,
+                quadrature_step=response.quadrature_step)
+    joint = changes.pop("joint", response.joint)
+    args.update(changes)
+    return solve(joint, t, **args)
+
+
+def damping_regimes_figure(k=8.0, twist=0.1, t=LESSON_TIMES) -> Chart:
+    """Lesson 4: one released twist in the four damping regimes, on one axes.
+
+    Parameters
+    ----------
+    k : float, default 8.0
+        Stiffness, N m/rad (course inertias ``Jm = 0.02``, ``Jl = 0.08`` kg m^2).
+    twist : float, default 0.1
+        Initial twist, rad (``theta0 = twist``, ``q0 = 0``, both at rest, no torques).
+    t : array_like, shape (n,), default :data:`LESSON_TIMES`
+        Times, s.
+
+    Returns
+    -------
+    Chart
+        Twist (rad) against time (s), one curve per joint of
+        :func:`damping_cases`; the curve keys are the regime names.
+    """
+    from .exact import solve
+    from .model import Joint
+
+    joints = damping_cases(Joint(k=k))
+    curves = [Curve(j.regime, _regime_label(j), t, solve(j, t, theta0=twist).twist, j.regime)
+              for j in joints]
+    desc = (f"Twist after releasing {_num(twist)} rad at k = {_num(k)} N m/rad with four "
+            f"dampers: c = 0 swings forever, c = {fmt(joints[1].c, 3)} N m s/rad swings inside "
+            f"a shrinking envelope, the critical c = {fmt(joints[2].c)} N m s/rad returns "
+            f"fastest without crossing zero, and c = {fmt(joints[3].c, 3)} N m s/rad creeps "
+            f"back more slowly.")
+    return _tidy(chart([Plot(curves, "Time (s)", "Twist (rad)")], desc, height=3.6), ncols=2)
+
+
+def common_rotation_figure(joint, spin=1.0, twist=0.1, t=LESSON_TIMES) -> Chart:
+    """Lesson 4: the damper stops the twist but not the common rotation.
+
+    Top: both sides start at speed `spin` with an initial `twist` and no
+    external torque; the two speeds merge but keep turning at `spin`.
+    Bottom: the free release (zero initial speeds) settles at its mean angle.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        Use a damped joint (``c > 0``) to see the settling.
+    spin : float, default 1.0
+        Initial speed of both inertias, rad/s.
+    twist : float, default 0.1
+        Initial twist of both experiments, rad (``theta0 = twist``, ``q0 = 0``).
+    t : array_like, shape (n,), default :data:`LESSON_TIMES`
+        Times, s.
+
+    Returns
+    -------
+    Chart
+        Two stacked plots: speeds (rad/s) and angles (rad) against time (s).
+    """
+    from .exact import solve
+
+    moving = solve(joint, t, theta0=twist, theta_dot0=spin, q_dot0=spin)
+    still = solve(joint, t, theta0=twist)
+    speeds = Plot([Curve("theta_dot", "motor speed", t, moving.theta_dot, "motor"),
+                   Curve("q_dot", "load speed", t, moving.q_dot, "load"),
+                   Curve("mean_speed", "mean speed", t, moving.mean_speed, "mean", dashed=True)],
+                  "Time (s)", "Speed (rad/s)")
+    angles = Plot([Curve("theta", "motor angle", t, still.theta, "motor"),
+                   Curve("q", "load angle", t, still.q, "load"),
+                   Curve("mean_angle", "mean angle", t, still.mean_angle, "mean", dashed=True)],
+                  "Time (s)", "Angle (rad)")
+    desc = (f"With c = {_num(joint.c)} N m s/rad: top, both sides spun at {_num(spin)} rad/s "
+            f"merge and keep turning at {fmt(moving.mean_speed[-1], 3)} rad/s; bottom, the "
+            f"free release of {_num(twist)} rad settles with both angles at the mean angle "
+            f"{fmt(still.mean_angle[-1])} rad.")
+    return _tidy(chart([speeds, angles], desc))
+
+
+def stiffness_figure(stiffnesses=(8.0, 32.0), twist=0.1, t=LESSON_TIMES) -> Chart:
+    """Lesson 4: a stiffer spring released from the same twist is faster, not smaller.
+
+    Parameters
+    ----------
+    stiffnesses : pair of float, default (8.0, 32.0)
+        The two stiffnesses, N m/rad (undamped, course inertias).
+    twist : float, default 0.1
+        Initial twist, rad, the same for both.
+    t : array_like, shape (n,), default :data:`LESSON_TIMES`
+        Times, s.
+
+    Returns
+    -------
+    Chart
+        Top: twist (rad); bottom: spring energy (J); against time (s).
+    """
+    from .exact import solve
+    from .model import Joint
+
+    if len(stiffnesses) != 2:
+        raise ValueError(f"stiffnesses (N m/rad) must be two values, got {stiffnesses!r}")
+    soft, stiff = (solve(Joint(k=k), t, theta0=twist) for k in stiffnesses)
+    names = [f"k = {_num(r.joint.k)} N m/rad" for r in (soft, stiff)]
+    twist_plot = Plot([Curve("soft", names[0], t, soft.twist, "motor"),
+                       Curve("stiff", names[1], t, stiff.twist, "load")],
+                      "Time (s)", "Twist (rad)")
+    energy_plot = Plot([Curve("soft_energy", names[0], t, soft.spring_energy, "motor"),
+                        Curve("stiff_energy", names[1], t, stiff.spring_energy, "load")],
+                       "Time (s)", "Spring energy (J)")
+    desc = (f"Both springs start at {_num(twist)} rad and swing to the same "
+            f"{fmt(max(abs(soft.twist).max(), abs(stiff.twist).max()), 3)} rad, but the stiffer "
+            f"one at {fmt(stiff.joint.natural_frequency_hz, 3)} Hz instead of "
+            f"{fmt(soft.joint.natural_frequency_hz, 3)} Hz, starting with "
+            f"{fmt(stiff.initial_energy, 3)} J of spring energy instead of "
+            f"{fmt(soft.initial_energy, 3)} J.")
+    return _tidy(chart([twist_plot, energy_plot], desc))
+
+
+#: Ledger entries drawn by :func:`energy_ledger_figure`: (field, legend, colour).
+LEDGER_CURVES = (
+    ("kinetic_energy", "kinetic", "kinetic"),
+    ("spring_energy", "spring", "spring"),
+    ("damper_loss", "damper loss", "loss"),
+    ("motor_work", "motor work", "motor_work"),
+    ("load_work", "signed load work", "load_work"),
+)
+
+
+def ledger_plot(response, cursor=None) -> Plot:
+    """The energy ledger of `response` over its times, as a :class:`Plot`.
+
+    Parameters
+    ----------
+    response : flexjoint.Response
+        Evaluated at a 1-D array of times, s.
+    cursor : float, optional
+        Replay time to mark, s.
+
+    Returns
+    -------
+    Plot
+        Curves keyed by the :data:`LEDGER_CURVES` fields (J) plus ``"balance"``:
+        stored energy + damper loss + signed load work - motor work, which
+        the ledger says stays equal to the initial energy (dashed).
+    """
+    t = response.t
+    curves = [Curve(key, label, t, getattr(response, key), color)
+              for key, label, color in LEDGER_CURVES]
+    balance = (response.stored_energy + response.damper_loss + response.load_work
+               - response.motor_work)
+    curves.append(Curve("balance", "stored + loss + load work - motor work", t, balance,
+                        "black", dashed=True))
+    return Plot(curves, "Time (s)", "Energy (J)", cursor=cursor)
+
+
+def energy_ledger_figure(response, cursor=None) -> Chart:
+    """Lesson 5: every entry of the energy ledger against time, and its balance.
+
+    Parameters
+    ----------
+    response : flexjoint.Response
+        Evaluated at a 1-D array of times, s (e.g. :data:`LESSON_TIMES`).
+    cursor : float, optional
+        A time to mark, s.
+
+    Returns
+    -------
+    Chart
+        One plot, energy (J) against time (s); see :func:`ledger_plot`.
+    """
+    plot = ledger_plot(response, cursor)
+    end = response(float(response.t[-1]))
+    desc = (f"Energy ledger over {fmt(end.t, 1)} s for c = {_num(response.joint.c)} N m s/rad, "
+            f"u = {_num(response.u)} N m, load = {_num(response.load)} N m: at the end the joint "
+            f"stores {fmt(end.stored_energy)} J, the damper has taken {fmt(end.damper_loss)} J, "
+            f"the motor has done {fmt(end.motor_work)} J and the signed load work is "
+            f"{fmt(end.load_work)} J; the dashed balance stays at the initial "
+            f"{fmt(end.initial_energy)} J.")
+    return _tidy(chart([plot], desc, height=3.8), ncols=3)
+
+
+#: Studies fit their log-log slope to the steps (intervals) no longer than this, s:
+#: the coarsest points are not yet in the asymptotic range.
+FIT_BELOW = 0.006
+
+
+def _ratios(error):
+    out = np.full(np.shape(error), np.nan)
+    out[1:] = np.abs(error[:-1]) / np.abs(error[1:])
+    return out
+
+
+def fitted_order(step, error, below=FIT_BELOW) -> float:
+    """Slope of log|error| against log step, fitted where ``step <= below``.
+
+    Parameters
+    ----------
+    step, error : array_like, shape (n,)
+        Steps (s) and errors (any unit); at least two steps <= `below`.
+    below : float, default :data:`FIT_BELOW`
+        Longest step included, s.
+
+    Returns
+    -------
+    float
+        The observed order of convergence (4 for RK4 and Simpson).
+    """
+    step, error = np.asarray(step, dtype=float), np.asarray(error, dtype=float)
+    keep = step <= below
+    if keep.sum() < 2:
+        raise ValueError(f"step (s) needs at least two values <= {below}, got {step!r}")
+    return float(np.polyfit(np.log(step[keep]), np.log(np.abs(error[keep])), 1)[0])
+
+
+def _order_reference(x, y, order=4):
+    """``y`` of a line of slope `order` on log-log axes through the smallest-x point."""
+    x = np.asarray(x, dtype=float)
+    i = int(np.argmin(x))
+    return abs(y[i]) * (x / x[i]) ** order
+
+
+#: Simpson intervals of the lesson-5 convergence study, s (0.002 s is the lab's).
+QUADRATURE_STEPS = (0.02, 0.01, 0.005, 0.0025, 0.00125, 0.000625)
+
+
+def damper_loss_study(response, steps=QUADRATURE_STEPS) -> dict:
+    """Simpson's damper loss against the exact one as the interval shrinks.
+
+    Parameters
+    ----------
+    response : flexjoint.Response
+        The experiment, evaluated at one time ``t`` (s, > 0).
+    steps : sequence of float, default :data:`QUADRATURE_STEPS`
+        Longest Simpson intervals to try, s (> 0).
+
+    Returns
+    -------
+    dict of ndarray, each shape (len(steps),)
+        ``step`` (s), ``simpson`` and ``exact`` damper loss (J), ``residual``
+        (the energy-balance residual with Simpson's loss, J) and ``ratio``
+        (previous |residual| / this one; ``nan`` for the first).
+    """
+    if np.ndim(response.t) != 0 or float(response.t) <= 0.0:
+        raise ValueError(f"response must be at one time t (s) > 0, got t = {response.t!r}")
+    t = float(response.t)
+    runs = [_again(response, t, quadrature_step=h) for h in steps]
+    residual = np.array([float(r.energy_residual) for r in runs])
+    return {"step": np.array([r.quadrature_step for r in runs]),
+            "simpson": np.array([float(r.damper_loss) for r in runs]),
+            "exact": np.array([float(r.damper_loss_exact) for r in runs]),
+            "residual": residual, "ratio": _ratios(residual)}
+
+
+def damper_loss_convergence_figure(response, steps=QUADRATURE_STEPS) -> Chart:
+    """Lesson 5: the energy residual against the Simpson interval, log-log.
+
+    Parameters
+    ----------
+    response : flexjoint.Response
+        At one time, s (e.g. the damped preset at 0.1 s).
+    steps : sequence of float, default :data:`QUADRATURE_STEPS`
+        Simpson intervals, s.
+
+    Returns
+    -------
+    Chart
+        |residual| and |Simpson - exact| (J) against the interval (s) on
+        log-log axes, with a dashed slope-4 reference.
+    """
+    study = damper_loss_study(response, steps)
+    h = study["step"]
+    curves = [Curve("residual", "|energy residual|", h, np.abs(study["residual"]), "stored",
+                    marker="o"),
+              Curve("error", "|Simpson - exact loss|", h, np.abs(study["simpson"] - study["exact"]),
+                    "loss", marker="x"),
+              Curve("slope4", "slope 4", h, _order_reference(h, study["residual"]), "black",
+                    dashed=True)]
+    desc = (f"Energy residual at t = {fmt(response.t, 3)} s against the Simpson interval on "
+            f"log-log axes: it falls along a line of slope "
+            f"{fmt(fitted_order(h, study['residual']), 2)} "
+            f"(the last halving divides it by {fmt(study['ratio'][-1], 1)}), matching the "
+            f"Simpson-minus-exact loss error point for point.")
+    return chart([Plot(curves, "Simpson interval h (s)", "Error (J)", xscale="log",
+                       yscale="log")], desc, height=3.4)
+
+
+#: RK4 steps of the lesson-6 convergence study, s (0.1 s in 10, 20, ..., 320 steps).
+RK4_STEPS = (0.01, 0.005, 0.0025, 0.00125, 0.000625, 0.0003125)
+def rk4_study(joint, duration=0.1, steps=RK4_STEPS, **initial) -> dict:
+    """RK4's error at `duration` against the exact solution, for several steps.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+    duration : float, default 0.1
+        End time, s; a whole number of every step.
+    steps : sequence of float, default :data:`RK4_STEPS`
+        RK4 steps, s.
+    **initial
+        ``theta0, q0`` (rad), ``theta_dot0, q_dot0`` (rad/s), ``u, load`` (N m),
+        as for :func:`flexjoint.simulate`.
+
+    Returns
+    -------
+    dict of ndarray, each shape (len(steps),)
+        ``step`` (s); ``twist``, the RK4 twist at `duration` (rad);
+        ``twist_error`` and ``q_error``, |RK4 - exact| of the twist and of
+        the load angle (rad); ``ratio``, previous twist error / this one
+        (``nan`` for the first).
+    """
+    from .exact import solve
+    from .numeric import simulate
+
+    exact = solve(joint, duration, **initial)
+    finals = np.array([simulate(joint, duration, h=h, **initial).final for h in steps])
+    twist = finals[:, 0] - finals[:, 1]
+    twist_error = np.abs(twist - float(exact.twist))
+    return {"step": np.asarray(steps, dtype=float), "twist": twist,
+            "twist_error": twist_error, "q_error": np.abs(finals[:, 1] - float(exact.q)),
+            "ratio": _ratios(twist_error)}
+
+
+def rk4_convergence_figure(joint, duration=0.1, steps=RK4_STEPS, **initial) -> Chart:
+    """Lesson 6: RK4's error against its step on log-log axes.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+    duration : float, default 0.1
+        End time, s.
+    steps : sequence of float, default :data:`RK4_STEPS`
+        RK4 steps, s.
+    **initial
+        Initial state and torques, as for :func:`flexjoint.simulate`.
+
+    Returns
+    -------
+    Chart
+        Twist and load-angle errors at `duration` (rad) against the step (s),
+        with a dashed slope-4 reference.
+    """
+    study = rk4_study(joint, duration, steps, **initial)
+    h = study["step"]
+    curves = [Curve("twist_error", "twist error", h, study["twist_error"], "twist", marker="o"),
+              Curve("q_error", "load angle error", h, study["q_error"], "load", marker="x"),
+              Curve("slope4", "slope 4", h, _order_reference(h, study["twist_error"]), "black",
+                    dashed=True)]
+    desc = (f"RK4 error at t = {_num(duration)} s against the exact solution, on log-log axes: "
+            f"the twist error falls along a slope of "
+            f"{fmt(fitted_order(h, study['twist_error']), 2)}, and the last halving of the "
+            f"step divides it by {fmt(study['ratio'][-1], 1)} (fourth order predicts 16).")
+    return _tidy(chart([Plot(curves, "RK4 step h (s)", f"Error at {_num(duration)} s (rad)",
+                             xscale="log", yscale="log")], desc, height=3.4))
+
+
+def solve_ivp_state(joint, t, *, theta0=0.0, q0=0.0, theta_dot0=0.0, q_dot0=0.0, u=0.0,
+                    load=0.0, rtol=1e-12, atol=1e-14):
+    """The state by :func:`scipy.integrate.solve_ivp` (DOP853) of the original equations.
+
+    An independent reference: scipy's adaptive eighth-order Runge-Kutta
+    applied to :func:`flexjoint.rates`. Imports scipy when called.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+    t : array_like, shape (n,)
+        Increasing times, s (>= 0).
+    theta0, q0 : float, default 0.0
+        Initial angles, rad.
+    theta_dot0, q_dot0 : float, default 0.0
+        Initial speeds, rad/s.
+    u, load : float, default 0.0
+        Constant torques, N m.
+    rtol, atol : float, default 1e-12, 1e-14
+        Tolerances passed to ``solve_ivp``.
+
+    Returns
+    -------
+    ndarray, shape (4, n)
+        ``[theta, q, theta_dot, q_dot]`` at `t`.
+    """
+    from scipy.integrate import solve_ivp
+
+    from .model import rates
+
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    start = [theta0, q0, theta_dot0, q_dot0]
+    sol = solve_ivp(lambda _, y: rates(joint, y, u, load), (0.0, float(t[-1])), start,
+                    method="DOP853", t_eval=t, rtol=rtol, atol=atol)
+    if not sol.success:
+        raise RuntimeError(f"solve_ivp failed: {sol.message}")
+    return sol.y
+
+
+def agreement_figure(preset_name="damped", duration=1.0, h=1e-4) -> Chart:
+    """Lesson 6: RK4, scipy's solve_ivp and the exact twist of one preset.
+
+    Parameters
+    ----------
+    preset_name : str, default "damped"
+        A key of :data:`flexjoint.PRESETS`.
+    duration : float, default 1.0
+        End time, s (a whole number of steps `h`).
+    h : float, default 1e-4
+        RK4 step, s.
+
+    Returns
+    -------
+    Chart
+        Top: the exact twist (rad) with RK4 and solve_ivp points; bottom: the
+        largest |RK4 - exact| and |solve_ivp - exact| twist so far (rad), log scale.
+    """
+    from .numeric import simulate
+    from .presets import preset
+
+    p = preset(preset_name)
+    initial = dict(theta0=p.twist, u=p.u, load=p.load)
+    rk4 = simulate(p.joint, duration, h=h, **initial)
+    t = rk4.t
+    exact = p.solve(t)
+    ivp = solve_ivp_state(p.joint, t, **initial)
+    ivp_twist = ivp[0] - ivp[1]
+    every = max(1, (t.size - 1) // 40)
+    # Largest difference so far: a readable envelope of round-off-sized noise.
+    worst_rk4 = np.maximum.accumulate(np.abs(rk4.twist - exact.twist))
+    worst_ivp = np.maximum.accumulate(np.abs(ivp_twist - exact.twist))
+    later = t >= 10 * h
+    top = Plot([Curve("exact", "exact", t, exact.twist, "motor"),
+                Curve("rk4", "RK4", t[::every], rk4.twist[::every], "load", marker="o"),
+                Curve("ivp", "solve_ivp", t[::every], ivp_twist[::every], "mean", marker="x")],
+               "Time (s)", "Twist (rad)")
+    bottom = Plot([Curve("d_rk4", "RK4", t[later], worst_rk4[later], "load"),
+                   Curve("d_ivp", "solve_ivp", t[later], worst_ivp[later], "mean")],
+                  "Time (s)", "Largest |difference| (rad)", yscale="log")
+    desc = (f"{p.title} over {_num(duration)} s: RK4 with h = {_num(h)} s and scipy's "
+            f"solve_ivp lie on the exact twist (top); the largest differences so far (bottom) "
+            f"reach only about {worst_rk4[-1]:.0e} rad and {worst_ivp[-1]:.0e} rad.")
+    return _tidy(chart([top, bottom], desc))

@@ -30,10 +30,14 @@ from __future__ import annotations
 import html
 from typing import Callable, NamedTuple, Sequence
 
+import numpy as np
+
 from . import plots
 from .plots import Chart, Plot
 
-__all__ = ["View", "LivePanel", "Snapshot", "slider", "readout_text", "readout_html"]
+__all__ = ["View", "LivePanel", "Snapshot", "slider", "readout_text", "readout_html",
+           "release_view", "release_panel", "GEAR_ROTOR_INERTIA", "gear_view", "gear_panel",
+           "hold_view", "hold_panel", "modal_view", "modal_panel"]
 
 
 class View(NamedTuple):
@@ -249,6 +253,219 @@ class LivePanel:
         bundle = self.widget._repr_mimebundle_(include=include, exclude=exclude) or {}
         bundle["text/plain"] = repr(self)
         return bundle
+
+
+# --- lessons 0-3 ------------------------------------------------------------------
+# One view function (values -> View) and one panel builder per lesson.
+
+def _fmt(x, digits=6):
+    from .readouts import fmt
+
+    return fmt(x, digits)
+
+
+def release_view(twist: float = 0.1, time: float = 0.1, k: float = 8.0) -> View:
+    """Lesson 0: the free release, read at a chosen instant.
+
+    Parameters
+    ----------
+    twist : float, default 0.1
+        Initial twist, rad (``theta0 = twist``, ``q0 = 0``, at rest).
+    time : float, default 0.1
+        Readout instant, s (the chart's cursor).
+    k : float, default 8.0
+        Stiffness, N m/rad (no damping, default inertias).
+
+    Returns
+    -------
+    View
+        Twist and angle plots over one second; readouts at `time`.
+    """
+    from .exact import solve
+    from .model import Joint
+
+    r = solve(Joint(k=k), plots.time_grid(), theta0=twist)
+    at = r(time)
+    return View(
+        [plots.twist_plot(r, cursor=time), plots.angle_plot(r, cursor=time)],
+        f"Free release from a {_fmt(twist, 3)} rad twist; the dotted line marks the readout "
+        f"time {_fmt(time, 2)} s, where the twist is {_fmt(at.twist)} rad.",
+        [("Motor coordinate θ (rad)", _fmt(at.theta)), ("Load angle q (rad)", _fmt(at.q)),
+         ("Twist δ (rad)", _fmt(at.twist)),
+         ("Transmitted torque (N m)", _fmt(at.transmitted_torque)),
+         ("Stored energy (J)", _fmt(at.stored_energy))])
+
+
+def release_panel() -> LivePanel:
+    """Lesson 0's panel: sliders for the initial twist and the readout time."""
+    return LivePanel(release_view, {
+        "twist": slider("initial twist", 0.1, -0.2, 0.2, 0.01, "rad"),
+        "time": slider("readout time", 0.1, 0.0, 1.0, 0.01, "s")},
+        title="Free release: move the sliders and watch the readouts follow")
+
+
+#: Rotor inertia of lesson 1's gear panel, kg m^2 (gives Jm = 0.02 at N = 10).
+GEAR_ROTOR_INERTIA = 2.0e-4
+
+
+def gear_view(N: float = 10.0, *, J_rotor: float = GEAR_ROTOR_INERTIA, u: float = 0.5,
+              theta_dot: float = 1.0, k: float = 8.0, twist: float = 0.1) -> View:
+    """Lesson 1: what an ideal gear of ratio `N` does to the motor's quantities.
+
+    Parameters
+    ----------
+    N : float, default 10.0
+        Gear ratio (rotor turns per joint turn), dimensionless, > 0.
+    J_rotor : float, default :data:`GEAR_ROTOR_INERTIA`
+        Physical rotor inertia, kg m^2.
+    u : float, default 0.5
+        Reflected motor torque the readouts convert back to the rotor, N m.
+    theta_dot : float, default 1.0
+        Joint-side motor speed the energy and power readouts use, rad/s.
+    k : float, default 8.0
+        Stiffness of the release shown in the lower plot, N m/rad.
+    twist : float, default 0.1
+        Initial twist of that release, rad.
+
+    Returns
+    -------
+    View
+        Top: reflected inertia ``N**2 * J_rotor`` against N, with the load
+        inertia for comparison. Bottom: the free release with that ``Jm``.
+    """
+    from .exact import solve
+    from .model import (Joint, motor_torque, reflect_rotor_inertia, rotor_angle)
+
+    Jm = reflect_rotor_inertia(J_rotor, N)
+    joint = Joint(k=k, Jm=Jm)
+    ratios = np.linspace(1.0, 40.0, 157)
+    top = Plot([
+        plots.Curve("inertia", "Jm = N² J_rotor", ratios, ratios ** 2 * J_rotor, "motor"),
+        plots.Curve("load_inertia", "Load inertia Jl", ratios, joint.Jl, "load", dashed=True),
+        plots.Curve("now", "Chosen N", N, Jm, "black", marker="o")],
+        "Gear ratio N (rotor turns per joint turn)", "Inertia (kg m²)")
+    r = solve(joint, plots.time_grid(0.5), theta0=twist)
+    bottom = plots.angle_plot(r)
+    phi_dot = float(rotor_angle(theta_dot, N))
+    tau = float(motor_torque(u, N))
+    return View(
+        [top, bottom],
+        f"At N = {_fmt(N, 1)} the reflected motor inertia is {_fmt(Jm)} kg m² (top); the "
+        f"heavier the motor side, the less it moves in the release below.",
+        [("Reflected motor inertia Jm (kg m²)", _fmt(Jm)),
+         (f"Rotor torque for u = {_fmt(u, 2)} N m (N m)", _fmt(tau)),
+         (f"Rotor speed at a motor speed of {_fmt(theta_dot, 2)} rad/s (rad/s)", _fmt(phi_dot)),
+         ("Rotor kinetic energy (J)", _fmt(0.5 * J_rotor * phi_dot ** 2)),
+         ("Joint-side kinetic energy (J)", _fmt(0.5 * Jm * theta_dot ** 2)),
+         ("Rotor power (W)", _fmt(tau * phi_dot)),
+         ("Joint-side power (W)", _fmt(u * theta_dot)),
+         ("Twist natural frequency (Hz)", _fmt(joint.natural_frequency_hz))])
+
+
+def gear_panel() -> LivePanel:
+    """Lesson 1's panel: a gear-ratio slider."""
+    return LivePanel(gear_view, {"N": slider("N", 10.0, 1.0, 40.0, 0.5, "gear ratio")},
+                     title="Gear reflection: the rotor behind an ideal gear of ratio N")
+
+
+def hold_view(load: float = 0.5, k: float = 8.0, *, c: float = 0.2) -> View:
+    """Lesson 2: the static hold and the balanced-torques start from zero twist.
+
+    Parameters
+    ----------
+    load : float, default 0.5
+        Signed load torque, N m; the motor applies ``u = load``.
+    k : float, default 8.0
+        Stiffness, N m/rad.
+    c : float, default 0.2
+        Coupling damping, N m s/rad.
+
+    Returns
+    -------
+    View
+        Twist of the start from rest at zero twist against its equilibrium
+        (top) and the two angles (bottom); readouts of the static hold.
+    """
+    from .exact import solve
+    from .model import Joint, static_hold
+
+    joint = Joint(k=k, c=c)
+    hold = static_hold(joint, load)
+    r = solve(joint, plots.time_grid(), u=load, load=load)
+    peak = float(r.twist[np.argmax(np.abs(r.twist))])
+    ratio = _fmt(peak / hold.twist, 3) if hold.twist != 0 else "n/a"
+    return View(
+        [plots.twist_plot(r), plots.angle_plot(r)],
+        f"Balanced torques of {_fmt(load, 2)} N m applied to an untwisted joint at k = "
+        f"{_fmt(k, 1)} N m/rad: the twist overshoots to {_fmt(peak, 4)} rad before settling "
+        f"at the static twist {_fmt(hold.twist, 5)} rad.",
+        [("Holding motor torque u (N m)", _fmt(hold.u)),
+         ("Static twist δ = τl/k (rad)", _fmt(hold.twist)),
+         ("Static twist (degrees)", _fmt(np.degrees(hold.twist), 3)),
+         ("Spring energy at the hold (J)", _fmt(hold.spring_energy)),
+         ("Peak twist from zero twist (rad)", _fmt(peak)),
+         ("Peak / static twist", ratio),
+         ("Twist at 0.1 s from zero twist (rad)", _fmt(r(0.1).twist))])
+
+
+def hold_panel() -> LivePanel:
+    """Lesson 2's panel: sliders for the load torque and the stiffness."""
+    return LivePanel(hold_view, {
+        "load": slider("load τl", 0.5, -1.0, 1.0, 0.05, "N m"),
+        "k": slider("k", 8.0, 2.0, 32.0, 0.5, "N m/rad")},
+        title="Twist under load: hold it still, or start from zero twist")
+
+
+def modal_view(k: float = 8.0, u: float = 0.0, load: float = 0.0, *,
+               twist: float = 0.1) -> View:
+    """Lesson 3: the two coordinates and the two modal coordinates.
+
+    Parameters
+    ----------
+    k : float, default 8.0
+        Stiffness, N m/rad (no damping, default inertias).
+    u : float, default 0.0
+        Reflected motor torque, N m.
+    load : float, default 0.0
+        Signed load torque, N m.
+    twist : float, default 0.1
+        Initial twist, rad (``theta0 = twist``, ``q0 = 0``, at rest).
+
+    Returns
+    -------
+    View
+        Top: theta and q. Bottom: alpha, delta and delta_eq. Readouts of the
+        modal quantities.
+    """
+    from .exact import solve
+    from .model import Joint
+
+    joint = Joint(k=k)
+    r = solve(joint, plots.time_grid(), theta0=twist, u=u, load=load)
+    half = r(joint.period / 2)
+    return View(
+        plots.modal_plots(r),
+        f"θ and q (top) mix two simple motions (bottom): the mean angle α moves with "
+        f"acceleration {_fmt(r.common_acceleration, 3)} rad/s² and the twist δ oscillates "
+        f"at {_fmt(joint.natural_frequency_hz, 3)} Hz about {_fmt(r.relative_equilibrium_twist, 4)} rad.",
+        [("Reduced inertia μ (kg m²)", _fmt(joint.reduced_inertia)),
+         ("Natural frequency ωn (rad/s)", _fmt(joint.natural_frequency)),
+         ("Natural frequency (Hz)", _fmt(joint.natural_frequency_hz)),
+         ("Period (s)", _fmt(joint.period)),
+         ("Initial mean angle α (rad)", _fmt(r(0.0).mean_angle)),
+         ("Relative equilibrium δ_eq (rad)", _fmt(r.relative_equilibrium_twist)),
+         ("Common acceleration (rad/s²)", _fmt(r.common_acceleration)),
+         ("θ after half a period (rad)", _fmt(half.theta)),
+         ("q after half a period (rad)", _fmt(half.q))])
+
+
+def modal_panel() -> LivePanel:
+    """Lesson 3's panel: sliders for k, u and the load torque."""
+    return LivePanel(modal_view, {
+        "k": slider("k", 8.0, 2.0, 32.0, 0.5, "N m/rad"),
+        "u": slider("u", 0.0, -1.0, 1.0, 0.05, "N m"),
+        "load": slider("load τl", 0.0, -1.0, 1.0, 0.05, "N m")},
+        title="Two coordinates, two modes: common motion and twist")
 
 
 # --- lessons 4-6 (L2) ---

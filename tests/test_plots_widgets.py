@@ -1,0 +1,228 @@
+"""Charts and live panels: labels with units, legends, descriptions, in-place updates.
+
+Reference values come from the seed lesson or from flexjoint's core
+functions evaluated independently of the chart/panel code.
+"""
+
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import flexjoint as fj
+from flexjoint import plots, widgets
+
+UNIT = re.compile(r"\(.+\)\s*$")
+
+
+def _charts():
+    yield plots.release_chart()
+    yield plots.torque_split_chart()
+    yield plots.restart_chart()
+    for view in (widgets.release_view, widgets.gear_view, widgets.hold_view,
+                 widgets.modal_view):
+        v = view()
+        yield plots.chart(v.plots, v.description)
+
+
+@pytest.mark.parametrize("chart", list(_charts()), ids=lambda c: c.description[:30])
+def test_every_chart_is_labelled_with_units_legend_and_description(chart):
+    from matplotlib.figure import Figure
+
+    assert isinstance(chart.figure, Figure)
+    for ax in chart.axes:
+        assert UNIT.search(ax.get_xlabel()), ax.get_xlabel()
+        assert UNIT.search(ax.get_ylabel()), ax.get_ylabel()
+        legend = ax.get_legend()
+        assert legend is not None and len(legend.get_texts()) >= 1
+        labels = {t.get_text() for t in legend.get_texts()}
+        assert labels == {ln.get_label() for ln in ax.get_lines() if not
+                          ln.get_label().startswith("_")}
+    assert chart.description and "\n" not in chart.description
+    png = chart.png()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    bundle = chart._repr_mimebundle_()
+    assert set(bundle) == {"image/png", "text/plain"}
+    assert bundle["text/plain"] == chart.description
+    assert "0x" not in repr(chart)
+
+
+def test_chart_colours_are_okabe_ito():
+    from matplotlib.colors import to_hex
+
+    from flexjoint.style import OKABE_ITO
+
+    allowed = {v.lower() for v in OKABE_ITO.values()}
+    for chart in _charts():
+        for ax in chart.axes:
+            for line in ax.get_lines():
+                assert to_hex(line.get_color()) in allowed
+
+
+def test_png_has_fixed_size_and_is_deterministic():
+    a, b = plots.release_chart(), plots.release_chart()
+    assert a.png() == b.png()
+    w, h = a._canvas.get_width_height()
+    assert (w, h) == (int(plots.WIDTH * plots.DPI), int(a.figure.get_figheight() * plots.DPI))
+
+
+def test_chart_update_changes_line_data_in_place():
+    t = plots.time_grid()
+    first = fj.solve(fj.Joint(k=8), t, theta0=0.1)
+    c = plots.chart([plots.twist_plot(first)], "twist")
+    line = c.lines["twist"]
+    n_artists = len(c.axes[0].get_children())
+    second = fj.solve(fj.Joint(k=16), t, theta0=0.05)
+    c.update([plots.twist_plot(second)], "new description")
+    assert c.lines["twist"] is line
+    assert len(c.axes[0].get_children()) == n_artists
+    np.testing.assert_allclose(line.get_ydata(), second.twist, rtol=0, atol=0)
+    lo, hi = c.axes[0].get_ylim()
+    assert lo <= second.twist.min() and hi >= second.twist.max() and hi < 0.1
+    assert c.description == "new description"
+
+
+def test_chart_rejects_bad_declarations():
+    t = plots.time_grid()
+    with pytest.raises(ValueError, match="unit"):
+        plots.chart([plots.Plot([plots.Curve("a", "a", t, t)], "Time", "Twist (rad)")], "d")
+    with pytest.raises(ValueError, match="description"):
+        plots.chart([plots.Plot([plots.Curve("a", "a", t, t)], "Time (s)", "Twist (rad)")], " ")
+    with pytest.raises(ValueError, match="twice"):
+        plots.chart([plots.Plot([plots.Curve("a", "a", t, t), plots.Curve("a", "b", t, t)],
+                                "Time (s)", "Twist (rad)")], "d")
+    with pytest.raises(ValueError, match="color"):
+        plots.chart([plots.Plot([plots.Curve("a", "a", t, t, "red")],
+                                "Time (s)", "Twist (rad)")], "d")
+    c = plots.release_chart()
+    with pytest.raises(ValueError, match="not in this chart"):
+        c.update([plots.Plot([plots.Curve("zzz", "z", t, t)], "Time (s)", "Twist (rad)"),
+                  plots.Plot([], "Time (s)", "Angle (rad)")])
+
+
+def test_chart_values_come_from_the_model():
+    # seed: damped release at 0.10 s, transmitted torque -0.337821 N m
+    c = plots.torque_split_chart()
+    t, y = c.lines["transmitted"].get_data()
+    i = int(np.argmin(np.abs(t - 0.1)))
+    assert t[i] == pytest.approx(0.1, abs=1e-12)
+    assert y[i] == pytest.approx(-0.337821, abs=5e-7)
+    # restart chart: new equilibrium is load / k_new = 0.03125 rad
+    r = plots.restart_chart()
+    assert np.all(r.lines["new_equilibrium"].get_ydata() == pytest.approx(0.5 / 16))
+    assert "0.03125" in r.description
+
+
+def test_no_pyplot_figures_left_open():
+    import matplotlib.pyplot as plt
+
+    before = plt.get_fignums()
+    list(_charts())
+    widgets.hold_panel().set(k=16)
+    assert plt.get_fignums() == before == []
+
+
+def test_import_flexjoint_stays_light():
+    code = ("import sys, flexjoint; "
+            "print(any(m.startswith(('matplotlib', 'ipywidgets', 'flexjoint.plots', "
+            "'flexjoint.widgets')) for m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+# -- live panels -----------------------------------------------------------------------
+def test_release_panel_matches_the_seed_default():
+    p = widgets.release_panel()
+    got = p.readout_values()
+    assert got["Motor coordinate θ (rad)"] == "-0.029382"
+    assert got["Load angle q (rad)"] == "0.032345"
+    assert got["Twist δ (rad)"] == "-0.061727"
+    assert got["Transmitted torque (N m)"] == "-0.493818"
+
+
+def test_hold_panel_update_changes_readouts_and_lines():
+    p = widgets.hold_panel()
+    assert p.readout_values()["Static twist δ = τl/k (rad)"] == "0.062500"   # seed
+    assert p.readout_values()["Static twist (degrees)"] == "3.581"             # seed: about 3.58
+    assert p.readout_values()["Twist at 0.1 s from zero twist (rad)"] == "0.072559"  # seed
+    line = p.chart.lines["twist"]
+    png_before = p.image.value
+    p.set(k=16.0)
+    assert p.chart.lines["twist"] is line
+    expected = fj.solve(fj.Joint(k=16, c=0.2), plots.time_grid(), u=0.5, load=0.5)
+    np.testing.assert_allclose(line.get_ydata(), expected.twist, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(p.chart.lines["equilibrium"].get_ydata(), 0.03125)
+    assert p.readout_values()["Static twist δ = τl/k (rad)"] == "0.031250"    # seed
+    assert "0.031250" in p.readouts.value
+    assert p.image.value != png_before
+    assert p.controls["k"].value == 16.0
+
+
+def test_moving_a_slider_updates_the_panel():
+    p = widgets.modal_panel()
+    p.controls["u"].value = 0.5          # what a browser drag does
+    got = p.readout_values()
+    assert got["Relative equilibrium δ_eq (rad)"] == "0.050000"      # seed
+    assert got["Common acceleration (rad/s²)"] == "5.000000"         # seed
+    r = fj.solve(fj.Joint(k=8), plots.time_grid(), theta0=0.1, u=0.5)
+    np.testing.assert_allclose(p.chart.lines["mean"].get_ydata(), r.mean_angle, atol=1e-15)
+    assert "5.000" in p.caption.value
+
+
+def test_modal_panel_default_is_the_seed_release():
+    got = widgets.modal_panel().readout_values()
+    assert got["Reduced inertia μ (kg m²)"] == "0.016000"
+    assert got["Natural frequency ωn (rad/s)"] == "22.360680"
+    assert got["Natural frequency (Hz)"] == "3.558813"
+    assert float(got["Period (s)"]) == pytest.approx(0.281, abs=5e-4)
+    assert got["Initial mean angle α (rad)"] == "0.020000"
+    assert got["θ after half a period (rad)"] == "-0.060000"
+    assert got["q after half a period (rad)"] == "0.040000"
+
+
+def test_gear_panel_preserves_energy_and_power():
+    p = widgets.gear_panel()
+    got = p.readout_values()
+    assert got["Reflected motor inertia Jm (kg m²)"] == "0.020000"   # the seed's Jm at N = 10
+    p.set(N=25.0)
+    got = p.readout_values()
+    assert float(got["Reflected motor inertia Jm (kg m²)"]) == pytest.approx(
+        fj.reflect_rotor_inertia(widgets.GEAR_ROTOR_INERTIA, 25.0), abs=5e-7)
+    assert got["Rotor kinetic energy (J)"] == got["Joint-side kinetic energy (J)"]
+    assert got["Rotor power (W)"] == got["Joint-side power (W)"]
+    x, y = p.chart.lines["now"].get_data()
+    assert x[0] == 25.0 and y[0] == pytest.approx(25.0 ** 2 * widgets.GEAR_ROTOR_INERTIA)
+
+
+def test_panel_set_rejects_unknown_controls_and_shows_errors_as_text():
+    p = widgets.hold_panel()
+    with pytest.raises(ValueError, match="unknown control"):
+        p.set(stiffness=3)
+
+    def bad_view(k=1.0):
+        return widgets.hold_view(k=k) if k > 0 else fj.Joint(k=k)
+
+    q = widgets.LivePanel(bad_view, {"k": widgets.slider("k", 8.0, -1.0, 10.0, 0.5, "N m/rad")})
+    q.set(k=-1.0)
+    assert "k (N m/rad) must be greater than 0" in q.readouts.value
+
+
+def test_panel_and_snapshot_reprs_are_stable():
+    p = widgets.hold_panel()
+    assert repr(p) == "LivePanel(load = 0.5, k = 8.0)"
+    bundle = p._repr_mimebundle_()
+    assert bundle["text/plain"] == repr(p)
+    assert "application/vnd.jupyter.widget-view+json" in bundle
+    s = p.snapshot()
+    assert "0x" not in repr(s)
+    assert repr(s).splitlines()[0] == p.chart.description
+    assert "Static twist δ = τl/k (rad)" in widgets.readout_text(p.current)
+
+
+def test_slider_validates_its_default():
+    with pytest.raises(ValueError, match=r"k \(N m/rad\)"):
+        widgets.slider("k", 50.0, 1.0, 32.0, 0.5, "N m/rad")
+    s = widgets.slider("k", 8.0, 1.0, 32.0, 0.5, "N m/rad")
+    assert s.description == "k (N m/rad)" and s.readout_format == ".1f"
