@@ -828,36 +828,35 @@ def energy_ledger_figure(response, cursor=None) -> Chart:
     return _tidy(chart([plot], desc, height=3.8), ncols=3)
 
 
-#: Studies fit their log-log slope to the steps (intervals) no longer than this, s:
-#: the coarsest points are not yet in the asymptotic range.
-FIT_BELOW = 0.006
-
-
 def _ratios(error):
-    out = np.full(np.shape(error), np.nan)
-    out[1:] = np.abs(error[:-1]) / np.abs(error[1:])
+    """Previous |error| over this one, per entry (``nan`` for the first)."""
+    error = np.abs(np.asarray(error, dtype=float))
+    out = np.full(error.shape, np.nan)
+    out[1:] = error[:-1] / error[1:]
     return out
 
 
-def fitted_order(step, error, below=FIT_BELOW) -> float:
-    """Slope of log|error| against log step, fitted where ``step <= below``.
+def fitted_order(step, error, points=4) -> float:
+    """Observed order of convergence: slope of log|error| against log step.
 
     Parameters
     ----------
     step, error : array_like, shape (n,)
-        Steps (s) and errors (any unit); at least two steps <= `below`.
-    below : float, default :data:`FIT_BELOW`
-        Longest step included, s.
+        Steps (s) and errors (any unit), n >= 2.
+    points : int, default 4
+        Fit only the `points` smallest steps, where the error is in its
+        asymptotic range (the coarsest steps are not yet).
 
     Returns
     -------
     float
-        The observed order of convergence (4 for RK4 and Simpson).
+        The slope; 4 for RK4 and for Simpson's rule.
     """
     step, error = np.asarray(step, dtype=float), np.asarray(error, dtype=float)
-    keep = step <= below
-    if keep.sum() < 2:
-        raise ValueError(f"step (s) needs at least two values <= {below}, got {step!r}")
+    if step.size < 2 or step.shape != error.shape:
+        raise ValueError(f"step (s) and error need the same length >= 2, got shapes "
+                         f"{step.shape} and {error.shape}")
+    keep = np.argsort(step)[:max(2, points)]
     return float(np.polyfit(np.log(step[keep]), np.log(np.abs(error[keep])), 1)[0])
 
 
@@ -868,74 +867,79 @@ def _order_reference(x, y, order=4):
     return abs(y[i]) * (x / x[i]) ** order
 
 
-#: Simpson intervals of the lesson-5 convergence study, s (0.002 s is the lab's).
-QUADRATURE_STEPS = (0.02, 0.01, 0.005, 0.0025, 0.00125, 0.000625)
+#: Simpson interval counts of the lesson-5 study (each even, each doubling the last).
+QUADRATURE_INTERVALS = (4, 8, 16, 32, 64, 128)
 
 
-def damper_loss_study(response, steps=QUADRATURE_STEPS) -> dict:
+def damper_loss_study(response, intervals=QUADRATURE_INTERVALS) -> dict:
     """Simpson's damper loss against the exact one as the interval shrinks.
 
     Parameters
     ----------
     response : flexjoint.Response
         The experiment, evaluated at one time ``t`` (s, > 0).
-    steps : sequence of float, default :data:`QUADRATURE_STEPS`
-        Longest Simpson intervals to try, s (> 0).
+    intervals : sequence of int, default :data:`QUADRATURE_INTERVALS`
+        Even numbers of Simpson intervals on ``[0, t]``; the interval is
+        ``t / n`` (passed as ``quadrature_step``).
 
     Returns
     -------
-    dict of ndarray, each shape (len(steps),)
-        ``step`` (s), ``simpson`` and ``exact`` damper loss (J), ``residual``
-        (the energy-balance residual with Simpson's loss, J) and ``ratio``
-        (previous |residual| / this one; ``nan`` for the first).
+    dict of ndarray, each shape (len(intervals),)
+        ``step``, the Simpson interval (s); ``simpson`` and ``exact`` damper
+        loss (J); ``residual``, the energy-balance residual with Simpson's
+        loss (J); ``ratio``, previous |residual| / this one (``nan`` first).
     """
     if np.ndim(response.t) != 0 or float(response.t) <= 0.0:
         raise ValueError(f"response must be at one time t (s) > 0, got t = {response.t!r}")
+    counts = np.asarray(intervals)
+    if counts.ndim != 1 or counts.size < 2 or np.any(counts < 2) or np.any(counts % 2):
+        raise ValueError(f"intervals must be at least two even counts >= 2, got {intervals!r}")
     t = float(response.t)
-    runs = [_again(response, t, quadrature_step=h) for h in steps]
+    runs = [_again(response, t, quadrature_step=t / n) for n in counts]
     residual = np.array([float(r.energy_residual) for r in runs])
-    return {"step": np.array([r.quadrature_step for r in runs]),
+    return {"step": t / counts.astype(float),
             "simpson": np.array([float(r.damper_loss) for r in runs]),
             "exact": np.array([float(r.damper_loss_exact) for r in runs]),
             "residual": residual, "ratio": _ratios(residual)}
 
 
-def damper_loss_convergence_figure(response, steps=QUADRATURE_STEPS) -> Chart:
+def damper_loss_convergence_figure(response, intervals=QUADRATURE_INTERVALS) -> Chart:
     """Lesson 5: the energy residual against the Simpson interval, log-log.
 
     Parameters
     ----------
     response : flexjoint.Response
         At one time, s (e.g. the damped preset at 0.1 s).
-    steps : sequence of float, default :data:`QUADRATURE_STEPS`
-        Simpson intervals, s.
+    intervals : sequence of int, default :data:`QUADRATURE_INTERVALS`
+        Even Simpson interval counts on ``[0, t]``.
 
     Returns
     -------
     Chart
-        |residual| and |Simpson - exact| (J) against the interval (s) on
+        |residual| and |Simpson - exact loss| (J) against the interval (s) on
         log-log axes, with a dashed slope-4 reference.
     """
-    study = damper_loss_study(response, steps)
+    study = damper_loss_study(response, intervals)
     h = study["step"]
     curves = [Curve("residual", "|energy residual|", h, np.abs(study["residual"]), "stored",
                     marker="o"),
-              Curve("error", "|Simpson - exact loss|", h, np.abs(study["simpson"] - study["exact"]),
-                    "loss", marker="x"),
+              Curve("error", "|Simpson - exact loss|", h,
+                    np.abs(study["simpson"] - study["exact"]), "loss", marker="x"),
               Curve("slope4", "slope 4", h, _order_reference(h, study["residual"]), "black",
                     dashed=True)]
     desc = (f"Energy residual at t = {fmt(response.t, 3)} s against the Simpson interval on "
-            f"log-log axes: it falls along a line of slope "
-            f"{fmt(fitted_order(h, study['residual']), 2)} "
-            f"(the last halving divides it by {fmt(study['ratio'][-1], 1)}), matching the "
+            f"log-log axes: it falls along a slope of {fmt(fitted_order(h, study['residual']), 2)}"
+            f" (the last halving divides it by {fmt(study['ratio'][-1], 1)}) and matches the "
             f"Simpson-minus-exact loss error point for point.")
-    return chart([Plot(curves, "Simpson interval h (s)", "Error (J)", xscale="log",
-                       yscale="log")], desc, height=3.4)
+    return _tidy(chart([Plot(curves, "Simpson interval h (s)", "Error (J)", xscale="log",
+                             yscale="log")], desc, height=3.4))
 
 
-#: RK4 steps of the lesson-6 convergence study, s (0.1 s in 10, 20, ..., 320 steps).
-RK4_STEPS = (0.01, 0.005, 0.0025, 0.00125, 0.000625, 0.0003125)
-def rk4_study(joint, duration=0.1, steps=RK4_STEPS, **initial) -> dict:
+#: RK4 step counts of the lesson-6 study (each doubling the last).
+RK4_STEP_COUNTS = (10, 20, 40, 80, 160, 320)
+
+
+def rk4_study(joint, duration=0.1, counts=RK4_STEP_COUNTS, **initial) -> dict:
     """RK4's error at `duration` against the exact solution, for several steps.
 
     Parameters
@@ -943,15 +947,15 @@ def rk4_study(joint, duration=0.1, steps=RK4_STEPS, **initial) -> dict:
     joint : flexjoint.Joint
     duration : float, default 0.1
         End time, s; a whole number of every step.
-    steps : sequence of float, default :data:`RK4_STEPS`
-        RK4 steps, s.
+    counts : sequence of int, default :data:`RK4_STEP_COUNTS`
+        Numbers of RK4 steps over `duration`; the step is ``duration / n``.
     **initial
         ``theta0, q0`` (rad), ``theta_dot0, q_dot0`` (rad/s), ``u, load`` (N m),
         as for :func:`flexjoint.simulate`.
 
     Returns
     -------
-    dict of ndarray, each shape (len(steps),)
+    dict of ndarray, each shape (len(counts),)
         ``step`` (s); ``twist``, the RK4 twist at `duration` (rad);
         ``twist_error`` and ``q_error``, |RK4 - exact| of the twist and of
         the load angle (rad); ``ratio``, previous twist error / this one
@@ -960,16 +964,17 @@ def rk4_study(joint, duration=0.1, steps=RK4_STEPS, **initial) -> dict:
     from .exact import solve
     from .numeric import simulate
 
+    steps = float(duration) / np.asarray(counts, dtype=float)
     exact = solve(joint, duration, **initial)
     finals = np.array([simulate(joint, duration, h=h, **initial).final for h in steps])
     twist = finals[:, 0] - finals[:, 1]
     twist_error = np.abs(twist - float(exact.twist))
-    return {"step": np.asarray(steps, dtype=float), "twist": twist,
+    return {"step": steps, "twist": twist,
             "twist_error": twist_error, "q_error": np.abs(finals[:, 1] - float(exact.q)),
             "ratio": _ratios(twist_error)}
 
 
-def rk4_convergence_figure(joint, duration=0.1, steps=RK4_STEPS, **initial) -> Chart:
+def rk4_convergence_figure(joint, duration=0.1, counts=RK4_STEP_COUNTS, **initial) -> Chart:
     """Lesson 6: RK4's error against its step on log-log axes.
 
     Parameters
@@ -977,8 +982,8 @@ def rk4_convergence_figure(joint, duration=0.1, steps=RK4_STEPS, **initial) -> C
     joint : flexjoint.Joint
     duration : float, default 0.1
         End time, s.
-    steps : sequence of float, default :data:`RK4_STEPS`
-        RK4 steps, s.
+    counts : sequence of int, default :data:`RK4_STEP_COUNTS`
+        Numbers of RK4 steps over `duration`.
     **initial
         Initial state and torques, as for :func:`flexjoint.simulate`.
 
@@ -988,7 +993,7 @@ def rk4_convergence_figure(joint, duration=0.1, steps=RK4_STEPS, **initial) -> C
         Twist and load-angle errors at `duration` (rad) against the step (s),
         with a dashed slope-4 reference.
     """
-    study = rk4_study(joint, duration, steps, **initial)
+    study = rk4_study(joint, duration, counts, **initial)
     h = study["step"]
     curves = [Curve("twist_error", "twist error", h, study["twist_error"], "twist", marker="o"),
               Curve("q_error", "load angle error", h, study["q_error"], "load", marker="x"),

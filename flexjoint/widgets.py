@@ -469,3 +469,226 @@ def modal_panel() -> LivePanel:
 
 
 # --- lessons 4-6 (L2) ---
+# Panels of lessons 4 (damping), 5 (energy) and 6 (RK4 step). Each view
+# function computes everything it shows with flexjoint; the panel only wires
+# it to sliders. The ``*_view`` functions are public so tests can call them.
+
+import numpy as np  # noqa: E402
+
+from .readouts import fmt  # noqa: E402
+
+
+def damping_view(k=8.0, c=0.2, twist=0.1) -> View:
+    """Lesson 4's panel: the released twist for one damping, with its regime named.
+
+    Parameters
+    ----------
+    k : float, default 8.0
+        Stiffness, N m/rad.
+    c : float, default 0.2
+        Coupling damping, N m s/rad.
+    twist : float, default 0.1
+        Initial twist, rad (``theta0 = twist``, ``q0 = 0``, at rest, no torques).
+
+    Returns
+    -------
+    View
+        Twist (rad) against time (s) with the undamped release dashed behind
+        it; readouts of zeta, the critical damping, the natural frequency and
+        the twist at 0.1 s; the note is :func:`flexjoint.status`.
+    """
+    from .exact import solve
+    from .model import Joint
+    from .readouts import status
+
+    joint = Joint(k=k, c=c)
+    t = plots.LESSON_TIMES
+    r = solve(joint, t, theta0=twist)
+    free = solve(joint.replace(c=0.0), t, theta0=twist)
+    reach = 1.05 * abs(twist)
+    chart_plots = [plots.Plot(
+        [plots.Curve("twist", "twist", t, r.twist, "twist"),
+         plots.Curve("undamped", "undamped, same k", t, free.twist, "reference", dashed=True)],
+        "Time (s)", "Twist (rad)", cursor=0.1, ylim=(-reach, reach))]
+    at = r(0.1)
+    description = (f"Twist released from {twist:g} rad with k = {k:g} N m/rad and "
+                   f"c = {c:g} N m s/rad: {joint.regime} (zeta = "
+                   f"{fmt(joint.damping_ratio, 3)}), with the undamped swing dashed.")
+    readouts = [
+        ("Damping ratio zeta", fmt(joint.damping_ratio)),
+        ("Critical damping (N m s/rad)", fmt(joint.critical_damping)),
+        ("Regime", joint.regime),
+        ("Natural frequency (Hz)", fmt(joint.natural_frequency_hz)),
+        ("Twist at 0.1 s (rad)", fmt(at.twist)),
+        ("Mean angle at 0.1 s (rad)", fmt(at.mean_angle)),
+    ]
+    return View(chart_plots, description, readouts, status(r))
+
+
+def damping_panel(k=8.0, c=0.2) -> LivePanel:
+    """Lesson 4: sliders for ``k`` and ``c`` over the released twist, regime named live.
+
+    Parameters
+    ----------
+    k : float, default 8.0
+        Initial stiffness, N m/rad, in [1, 32].
+    c : float, default 0.2
+        Initial damping, N m s/rad, in [0, 3].
+
+    Returns
+    -------
+    LivePanel
+        Controls ``k`` and ``c``; view :func:`damping_view`.
+    """
+    controls = {"k": slider("k", k, 1.0, 32.0, 0.5, "N m/rad"),
+                "c": slider("c", c, 0.0, 3.0, 0.01, "N m s/rad")}
+    return LivePanel(damping_view, controls, title="Damping regimes of the released twist")
+
+
+def energy_view(c=0.2, time=0.1, twist=0.1) -> View:
+    """Lesson 5's panel: the energy ledger of the free release for one damping.
+
+    Parameters
+    ----------
+    c : float, default 0.2
+        Coupling damping, N m s/rad.
+    time : float, default 0.1
+        Replay time at which the ledger is read, s (0 to 1).
+    twist : float, default 0.1
+        Initial twist, rad (k = 8 N m/rad, at rest, no torques).
+
+    Returns
+    -------
+    View
+        Kinetic, spring, damper loss and stored + loss (J) against time (s),
+        the cursor at `time`; readouts of every ledger entry at `time`.
+    """
+    from .exact import solve
+    from .model import Joint
+
+    joint = Joint(k=8.0, c=c)
+    t = plots.LESSON_TIMES
+    r = solve(joint, t, theta0=twist)
+    top = 1.05 * float(r.initial_energy)
+    chart_plots = [plots.Plot(
+        [plots.Curve("kinetic", "kinetic", t, r.kinetic_energy, "kinetic"),
+         plots.Curve("spring", "spring", t, r.spring_energy, "spring"),
+         plots.Curve("loss", "damper loss", t, r.damper_loss, "loss"),
+         plots.Curve("total", "stored + loss", t, r.stored_energy + r.damper_loss, "black",
+                     dashed=True)],
+        "Time (s)", "Energy (J)", cursor=time, ylim=(-0.02 * top, top))]
+    at = r(time)
+    description = (f"Energy of the free release of {twist:g} rad with c = {c:g} N m s/rad: "
+                   f"at {time:g} s the joint stores {fmt(at.stored_energy)} J and the damper "
+                   f"has taken {fmt(at.damper_loss)} J of the initial "
+                   f"{fmt(at.initial_energy)} J.")
+    readouts = [
+        (f"Kinetic energy at {time:g} s (J)", fmt(at.kinetic_energy)),
+        ("Spring energy (J)", fmt(at.spring_energy)),
+        ("Stored energy (J)", fmt(at.stored_energy)),
+        ("Damper loss, Simpson (J)", fmt(at.damper_loss)),
+        ("Damper loss, exact (J)", fmt(at.damper_loss_exact)),
+        ("Motor work (J)", fmt(at.motor_work)),
+        ("Signed load work (J)", fmt(at.load_work)),
+        ("Energy balance residual (J)", f"{float(at.energy_residual):.2e}"),
+    ]
+    note = ("No damper, no external torque: the stored energy never changes."
+            if c == 0.0 else
+            f"Stored energy plus damper loss: {fmt(at.stored_energy + at.damper_loss)} J, "
+            f"the initial {fmt(at.initial_energy)} J up to the Simpson residual.")
+    return View(chart_plots, description, readouts, note)
+
+
+def energy_panel(c=0.2, time=0.1) -> LivePanel:
+    """Lesson 5: sliders for ``c`` and the replay time over the energy ledger.
+
+    Parameters
+    ----------
+    c : float, default 0.2
+        Initial damping, N m s/rad, in [0, 1.5].
+    time : float, default 0.1
+        Initial replay time, s, in [0, 1].
+
+    Returns
+    -------
+    LivePanel
+        Controls ``c`` and ``time``; view :func:`energy_view`.
+    """
+    controls = {"c": slider("c", c, 0.0, 1.5, 0.01, "N m s/rad"),
+                "time": slider("time", time, 0.0, 1.0, 0.01, "s")}
+    return LivePanel(energy_view, controls, title="Energy ledger of the free release")
+
+
+#: RK4 steps offered by lesson 6's slider, s (whole divisions of 0.1 s and 0.5 s).
+RK4_PANEL_STEPS = (0.02, 0.01, 0.005, 0.0025, 0.002, 0.001, 0.0005, 0.00025, 0.0001)
+
+
+def rk4_step_view(h=0.005, duration=0.5) -> View:
+    """Lesson 6's panel: RK4's twist error for one step, against the exact solution.
+
+    The experiment is the free release (k = 8 N m/rad, 0.1 rad, at rest).
+
+    Parameters
+    ----------
+    h : float, default 0.005
+        RK4 step, s; `duration` and 0.1 s must be whole numbers of steps.
+    duration : float, default 0.5
+        Length of the run, s.
+
+    Returns
+    -------
+    View
+        |RK4 - exact| twist (rad, log scale) against time (s); readouts of the
+        RK4 and exact twist at 0.1 s, their difference, the largest error of
+        the run and the factor by which halving `h` shrinks it.
+    """
+    from .numeric import simulate
+    from .presets import preset
+
+    p = preset("free")
+    run = simulate(p.joint, duration, h=h, theta0=p.twist)
+    half = simulate(p.joint, duration, h=h / 2, theta0=p.twist)
+    t = run.t
+    exact = p.solve(t)
+    error = np.abs(run.twist - exact.twist)
+    worst = float(error.max())
+    worst_half = float(np.abs(half.twist - p.solve(half.t).twist).max())
+    i = int(round(0.1 / h))
+    later = t > 0.0
+    chart_plots = [plots.Plot(
+        [plots.Curve("error", "|RK4 - exact| twist", t[later], error[later], "twist")],
+        "Time (s)", "Twist error (rad)", yscale="log", cursor=0.1, ylim=(1e-16, 1e-1))]
+    description = (f"Twist error of RK4 with h = {h:g} s ({run.t.size - 1} steps) on the free "
+                   f"release: the largest over {duration:g} s is {worst:.2e} rad.")
+    readouts = [
+        ("RK4 twist at 0.1 s (rad)", fmt(run.twist[i])),
+        ("Exact twist at 0.1 s (rad)", fmt(exact.twist[i])),
+        ("Error at 0.1 s (rad)", f"{error[i]:.2e}"),
+        (f"Largest error over {duration:g} s (rad)", f"{worst:.2e}"),
+        ("Error shrinks when h is halved by", f"{worst / worst_half:.1f}x"),
+    ]
+    return View(chart_plots, description, readouts,
+                "Fourth order: halving the step should divide the error by about 16.")
+
+
+def rk4_step_panel(h=0.005) -> LivePanel:
+    """Lesson 6: a slider over RK4 steps showing the error against the exact twist.
+
+    Parameters
+    ----------
+    h : float, default 0.005
+        Initial step, s; one of :data:`RK4_PANEL_STEPS`.
+
+    Returns
+    -------
+    LivePanel
+        Control ``h`` (an ipywidgets ``SelectionSlider``); view :func:`rk4_step_view`.
+    """
+    import ipywidgets
+
+    if h not in RK4_PANEL_STEPS:
+        raise ValueError(f"h (s) must be one of {RK4_PANEL_STEPS}, got {h!r}")
+    control = ipywidgets.SelectionSlider(
+        options=[(f"{s:g}", s) for s in RK4_PANEL_STEPS], value=h, description="h (s)",
+        continuous_update=True, style={"description_width": "9em"}, layout={"width": "26em"})
+    return LivePanel(rk4_step_view, {"h": control}, title="RK4 step and its error")
