@@ -1,0 +1,49 @@
+"""Independent references for the core tests (scipy's matrix exponential).
+
+Kept small on purpose: other test folders add their own conftest files.
+
+The reference integrates nothing of flexjoint's modal split. It writes the two
+original equations of motion as ``z' = A z`` for the augmented state
+``z = [theta, q, theta_dot, q_dot, 1]`` (the constant row carries the torques)
+and evaluates ``expm(A t) z0`` with :func:`scipy.linalg.expm`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+
+def augmented_matrix(joint, u=0.0, load=0.0):
+    """5x5 matrix of the joint with constant torques, state ``[theta, q, theta_dot, q_dot, 1]``."""
+    k, c, Jm, Jl = joint.k, joint.c, joint.Jm, joint.Jl
+    return np.array([
+        [0.0, 0.0, 1.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 1.0, 0.0],
+        [-k / Jm, k / Jm, -c / Jm, c / Jm, u / Jm],
+        [k / Jl, -k / Jl, c / Jl, -c / Jl, -load / Jl],
+        [0.0, 0.0, 0.0, 0.0, 0.0],
+    ])
+
+
+def expm_state(joint, t, x0, u=0.0, load=0.0):
+    """Reference state ``[theta, q, theta_dot, q_dot]`` at times `t`, shape ``(4,) + shape(t)``."""
+    from scipy.linalg import expm
+
+    A = augmented_matrix(joint, u, load)
+    z0 = np.append(np.asarray(x0, dtype=float), 1.0)
+    t = np.asarray(t, dtype=float)
+    out = np.array([expm(A * ti) @ z0 for ti in t.ravel()]).T[:4]
+    return out.reshape((4,) + t.shape)
+
+
+@pytest.fixture(scope="session")
+def expm_reference():
+    """``expm_reference(joint, t, x0, u=0, load=0)``: the scipy.linalg.expm state."""
+    return expm_state
+
+
+@pytest.fixture(scope="session")
+def augmented():
+    """``augmented(joint, u=0, load=0)``: the 5x5 augmented system matrix."""
+    return augmented_matrix
