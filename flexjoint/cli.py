@@ -22,6 +22,8 @@ __all__ = ["main", "COMMANDS", "UsageError"]
 #: Subcommand name -> (module implementing it, one-line help).
 COMMANDS: dict[str, tuple[str, str]] = {
     "readouts": ("flexjoint.cli", "print the lab's readouts for one experiment"),
+    "build-exercises": ("flexjoint.sheets", "write the student sheets (exercises/) from solutions/"),
+    "grade": ("flexjoint.grading", "grade submitted sheets in fresh kernels and write a CSV"),
 }
 
 
