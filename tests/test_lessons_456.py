@@ -1,0 +1,295 @@
+"""Figures and live panels of lessons 04-06 (damping, energy, numerical check).
+
+Reference values come from the seed lesson, from closed-form formulas written
+out here, from scipy's matrix exponential (``expm_reference`` in conftest) or
+from scipy's own quadrature -- never from the chart code under test.
+"""
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+import flexjoint as fj
+from flexjoint import plots, widgets
+
+UNIT = re.compile(r"\(.+\)\s*$")
+MU = 0.02 * 0.08 / 0.10          # reduced inertia of the course joint, kg m^2
+
+
+def _l2_charts():
+    damped_at = fj.preset("damped").solve()
+    yield plots.damping_regimes_figure()
+    yield plots.common_rotation_figure(fj.Joint(k=8, c=0.2))
+    yield plots.stiffness_figure()
+    yield plots.energy_ledger_figure(fj.preset("damped").solve(plots.LESSON_TIMES), cursor=0.1)
+    yield plots.damper_loss_convergence_figure(damped_at)
+    yield plots.rk4_convergence_figure(fj.Joint(k=8), 0.1, theta0=0.1)
+    yield plots.agreement_figure("damped", duration=0.2)
+    for view in (widgets.damping_view(), widgets.energy_view(), widgets.rk4_step_view()):
+        yield plots.chart(view.plots, view.description)
+
+
+@pytest.fixture(scope="module")
+def charts():
+    return list(_l2_charts())
+
+
+def test_every_chart_has_units_legend_colours_and_one_line_description(charts):
+    from matplotlib.colors import to_hex
+
+    from flexjoint.style import OKABE_ITO
+
+    allowed = {v.lower() for v in OKABE_ITO.values()}
+    for chart in charts:
+        for ax in chart.axes:
+            assert UNIT.search(ax.get_xlabel()), ax.get_xlabel()
+            assert UNIT.search(ax.get_ylabel()), ax.get_ylabel()
+            legend = ax.get_legend()
+            assert legend is not None
+            drawn = {ln.get_label() for ln in ax.get_lines() if not ln.get_label().startswith("_")}
+            assert {t.get_text() for t in legend.get_texts()} == drawn
+            for line in ax.get_lines():
+                assert to_hex(line.get_color()) in allowed
+        assert chart.description and "\n" not in chart.description
+        assert chart._repr_mimebundle_()["text/plain"] == chart.description
+        assert "0x" not in repr(chart)
+
+
+def test_no_pyplot_state_left_behind(charts):
+    import matplotlib.pyplot as plt
+
+    assert plt.get_fignums() == []
+
+
+# -- lesson 04 ------------------------------------------------------------------------
+def test_damping_cases_cover_the_four_regimes_with_the_seed_values():
+    joints = plots.damping_cases(fj.Joint(k=8))
+    assert [j.regime for j in joints] == ["undamped", "underdamped", "critical", "overdamped"]
+    assert joints[1].c == 0.2
+    assert round(joints[1].damping_ratio, 6) == 0.279508            # seed
+    assert round(joints[2].c, 6) == 0.715542                        # seed
+    # a stiffness so low that 0.2 is no longer underdamped still gets an underdamped case
+    soft = plots.damping_cases(fj.Joint(k=0.1))
+    assert [j.regime for j in soft] == ["undamped", "underdamped", "critical", "overdamped"]
+
+
+def test_regime_curves_match_closed_forms():
+    c = plots.damping_regimes_figure(k=8.0, twist=0.1)
+    wn = math.sqrt(8.0 / MU)
+    t, free = c.lines["undamped"].get_data()
+    np.testing.assert_allclose(free, 0.1 * np.cos(wn * t), rtol=0, atol=1e-12)
+    t, crit = c.lines["critical"].get_data()
+    np.testing.assert_allclose(crit, 0.1 * (1 + wn * t) * np.exp(-wn * t), rtol=0, atol=1e-9)
+    sigma = 0.2 / (2 * MU)
+    wd = math.sqrt(wn ** 2 - sigma ** 2)
+    t, under = c.lines["underdamped"].get_data()
+    np.testing.assert_allclose(
+        under, 0.1 * np.exp(-sigma * t) * (np.cos(wd * t) + sigma / wd * np.sin(wd * t)),
+        rtol=0, atol=1e-12)
+    assert {"0.715542", "0.200"} <= set(re.findall(r"\d+\.\d+", c.description))
+    assert c.axes[0].get_ylabel() == "Twist (rad)"
+
+
+def test_common_rotation_keeps_the_shared_speed(expm_reference):
+    joint = fj.Joint(k=8, c=0.2)
+    c = plots.common_rotation_figure(joint, spin=1.0, twist=0.1)
+    t, mean_speed = c.lines["mean_speed"].get_data()
+    np.testing.assert_allclose(mean_speed, 1.0, rtol=0, atol=1e-12)
+    ref = expm_reference(joint, t[::100], [0.1, 0.0, 1.0, 1.0])
+    np.testing.assert_allclose(c.lines["theta_dot"].get_ydata()[::100], ref[2], atol=1e-9)
+    np.testing.assert_allclose(c.lines["q_dot"].get_ydata()[::100], ref[3], atol=1e-9)
+    # free release: both angles settle at the mean angle 0.02 rad (seed)
+    assert c.lines["theta"].get_ydata()[-1] == pytest.approx(0.02, abs=2e-4)
+    assert c.lines["q"].get_ydata()[-1] == pytest.approx(0.02, abs=2e-4)
+    np.testing.assert_allclose(c.lines["mean_angle"].get_ydata(), 0.02, atol=1e-15)
+    assert "0.020000" in c.description and "1.000 rad/s" in c.description
+
+
+def test_stiffer_spring_is_faster_not_smaller():
+    c = plots.stiffness_figure(stiffnesses=(8.0, 32.0), twist=0.1)
+    t, soft = c.lines["soft"].get_data()
+    _, stiff = c.lines["stiff"].get_data()
+
+    def first_crossing(y):
+        i = int(np.flatnonzero(np.diff(np.sign(y)) != 0)[0])
+        return t[i] - y[i] * (t[i + 1] - t[i]) / (y[i + 1] - y[i])
+
+    assert first_crossing(soft) / first_crossing(stiff) == pytest.approx(2.0, rel=1e-3)
+    assert soft.min() == pytest.approx(-0.1, abs=1e-4)
+    assert stiff.min() == pytest.approx(-0.1, abs=1e-4)
+    assert c.lines["soft_energy"].get_ydata()[0] == pytest.approx(0.5 * 8 * 0.01)     # 0.04 J
+    assert c.lines["stiff_energy"].get_ydata()[0] == pytest.approx(0.5 * 32 * 0.01)   # 0.16 J
+    assert "0.160 J" in c.description and "0.040 J" in c.description
+    with pytest.raises(ValueError, match="N m/rad"):
+        plots.stiffness_figure(stiffnesses=(8.0,))
+
+
+def test_damping_panel_names_the_regime_live(expm_reference):
+    p = widgets.damping_panel()
+    got = p.readout_values()
+    assert got["Damping ratio ζ"] == "0.279508"                     # seed
+    assert got["Critical damping c_crit (N m s/rad)"] == "0.715542"  # seed
+    assert got["Regime"] == "underdamped"
+    assert got["Twist δ at 0.1 s (rad)"] == "-0.016094"              # seed
+    line, png = p.chart.lines["twist"], p.image.value
+    p.set(c=1.0)
+    assert p.chart.lines["twist"] is line and p.image.value != png
+    assert p.readout_values()["Regime"] == "overdamped"
+    assert p.current.note == fj.status(fj.solve(fj.Joint(k=8, c=1.0), 0.1, theta0=0.1))
+    ref = expm_reference(fj.Joint(k=8, c=1.0), plots.LESSON_TIMES[::50], [0.1, 0, 0, 0])
+    np.testing.assert_allclose(line.get_ydata()[::50], ref[0] - ref[1], atol=1e-10)
+    p.set(k=32.0, c=0.0)
+    got = p.readout_values()
+    assert got["Regime"] == "undamped"
+    assert float(got["Critical damping c_crit (N m s/rad)"]) == pytest.approx(
+        2 * math.sqrt(32 * MU), abs=5e-7)
+    assert "undamped" in p.caption.value
+
+
+def test_damping_view_reaches_critical_exactly():
+    crit = 2 * math.sqrt(8 * MU)
+    view = widgets.damping_view(k=8.0, c=crit)
+    assert dict(view.readouts)["Regime"] == "critical"
+    assert view.note.startswith("Critically damped")
+
+
+# -- lesson 05 ------------------------------------------------------------------------
+def test_energy_ledger_figure_balances_and_shows_the_seed_values():
+    r = fj.preset("damped").solve(plots.LESSON_TIMES)
+    c = plots.energy_ledger_figure(r, cursor=0.1)
+    t = c.lines["balance"].get_xdata()
+    np.testing.assert_allclose(c.lines["balance"].get_ydata(), 0.04, rtol=0, atol=1e-8)
+    i = int(np.argmin(np.abs(t - 0.1)))
+    stored = c.lines["kinetic_energy"].get_ydata()[i] + c.lines["spring_energy"].get_ydata()[i]
+    assert stored == pytest.approx(0.009778, abs=5e-7)                         # seed
+    assert c.lines["damper_loss"].get_ydata()[i] == pytest.approx(0.030222, abs=5e-7)  # seed
+
+
+def test_positive_load_driving_the_load_backward_supplies_energy(expm_reference):
+    joint = fj.Joint(k=8, c=0.2)
+    c = plots.energy_ledger_figure(fj.solve(joint, plots.LESSON_TIMES, load=0.5))
+    work = c.lines["load_work"].get_ydata()
+    q_ref = expm_reference(joint, [1.0], [0, 0, 0, 0], load=0.5)[1, 0]
+    assert q_ref < 0
+    assert work[-1] == pytest.approx(0.5 * q_ref, rel=1e-9)
+    assert np.all(work[1:] < 0)
+    kinetic = c.lines["kinetic_energy"].get_ydata()
+    assert kinetic[-1] == pytest.approx(-work[-1], rel=2e-3)
+    assert "signed load work is -" in c.description
+
+
+def test_simpson_residual_converges_at_fourth_order(expm_reference):
+    from scipy.integrate import quad
+
+
+    damped = fj.preset("damped").solve()
+    study = plots.damper_loss_study(damped)
+    np.testing.assert_allclose(study["step"], 0.1 / np.array(plots.QUADRATURE_INTERVALS))
+    # independent exact loss: scipy quad of c * twist_rate^2 from the expm reference
+    joint = damped.joint
+
+    def power(s):
+        x = expm_reference(joint, np.array([s]), [0.1, 0, 0, 0])
+        return joint.c * float(x[2, 0] - x[3, 0]) ** 2
+
+    exact, _ = quad(power, 0.0, 0.1, epsabs=1e-15, epsrel=1e-12, limit=200)
+    np.testing.assert_allclose(study["exact"], exact, rtol=1e-10)
+    assert exact == pytest.approx(0.030222, abs=5e-7)                     # seed
+    np.testing.assert_allclose(study["residual"], exact - study["simpson"], rtol=1e-6, atol=1e-15)
+    assert study["ratio"][-1] == pytest.approx(16.0, abs=0.2)
+    assert plots.fitted_order(study["step"], study["residual"]) == pytest.approx(4.0, abs=0.05)
+    c = plots.damper_loss_convergence_figure(damped)
+    ax = c.axes[0]
+    assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+    assert "slope of 4.00" in c.description
+
+
+def test_damper_loss_study_rejects_bad_input():
+    with pytest.raises(ValueError, match="one time"):
+        plots.damper_loss_study(fj.preset("damped").solve([0.1, 0.2]))
+    with pytest.raises(ValueError, match="even"):
+        plots.damper_loss_study(fj.preset("damped").solve(), intervals=(3, 6))
+
+
+def test_energy_panel_updates_the_ledger():
+    p = widgets.energy_panel()
+    got = p.readout_values()
+    assert got["Stored energy (J)"] == "0.009778"               # seed
+    assert got["Damper loss, Simpson (J)"] == "0.030222"        # seed
+    line = p.chart.lines["total"]
+    p.set(c=0.0, time=0.5)
+    got = p.readout_values()
+    assert got["Stored energy (J)"] == "0.040000"               # seed: the free release keeps 0.04 J
+    assert got["Damper loss, Simpson (J)"] == "0.000000"
+    assert p.chart.lines["total"] is line
+    np.testing.assert_allclose(line.get_ydata(), 0.04, atol=1e-12)
+    p.set(c=0.5, time=1.0)
+    r = fj.solve(fj.Joint(k=8, c=0.5), 1.0, theta0=0.1)
+    assert p.readout_values()["Damper loss, exact (J)"] == fj.fmt(r.damper_loss_exact)
+    assert p.chart._cursors[0].get_xdata()[0] == 1.0
+
+
+# -- lesson 06 ------------------------------------------------------------------------
+def test_rk4_study_converges_at_fourth_order():
+    study = plots.rk4_study(fj.Joint(k=8), 0.1, theta0=0.1)
+    np.testing.assert_allclose(study["step"], 0.1 / np.array(plots.RK4_STEP_COUNTS))
+    wn = math.sqrt(8 / MU)
+    exact_twist = 0.1 * math.cos(wn * 0.1)
+    np.testing.assert_allclose(study["twist_error"], np.abs(study["twist"] - exact_twist),
+                               rtol=1e-6, atol=1e-15)
+    assert round(study["twist"][-1], 6) == -0.061727                     # seed
+    assert study["ratio"][-1] == pytest.approx(16.0, abs=0.5)
+    assert plots.fitted_order(study["step"], study["twist_error"]) == pytest.approx(4.0, abs=0.1)
+    c = plots.rk4_convergence_figure(fj.Joint(k=8), 0.1, theta0=0.1)
+    assert c.axes[0].get_xscale() == "log" and "slope 4" in [t.get_text() for t in
+                                                             c.axes[0].get_legend().get_texts()]
+
+
+def test_fitted_order_and_order_bound():
+    h = np.array([0.1, 0.05, 0.025, 0.0125])
+    assert plots.fitted_order(h, 3 * h ** 4) == pytest.approx(4.0, abs=1e-12)
+    assert plots.fitted_order(h, 3 * h ** 2, points=2) == pytest.approx(2.0, abs=1e-12)
+    with pytest.raises(ValueError, match="step"):
+        plots.fitted_order([0.1], [1.0])
+    assert plots.order_bound(2.8e-14) == "< 1e-13"
+    assert plots.order_bound(-5e-13) == "< 1e-12"
+    assert plots.order_bound(0.0) == "= 0"
+
+
+def test_solve_ivp_state_matches_expm(expm_reference):
+    joint = fj.Joint(k=8, c=0.2)
+    t = np.linspace(0, 1, 11)
+    got = plots.solve_ivp_state(joint, t, theta0=0.0, u=0.5)
+    np.testing.assert_allclose(got, expm_reference(joint, t, [0, 0, 0, 0], u=0.5), atol=1e-10)
+
+
+def test_agreement_figure_is_at_rounding_level():
+    c = plots.agreement_figure("damped", duration=0.2)
+    for key in ("d_rk4", "d_ivp"):
+        y = c.lines[key].get_ydata()
+        assert np.all(np.diff(y) >= 0) and y[-1] < 1e-11
+    assert c.axes[1].get_yscale() == "log"
+    assert "< 1e-" in c.description
+
+
+def test_rk4_step_panel_shows_the_error_live():
+    p = widgets.rk4_step_panel()
+    got = p.readout_values()
+    assert got["Exact twist δ at 0.1 s (rad)"] == "-0.061727"              # seed
+    assert float(got["Error shrinks when h is halved by"].rstrip("x")) == pytest.approx(16, abs=1)
+    line = p.chart.lines["error"]
+    before = float(got["Largest error over 0.5 s (rad)"])
+    p.set(h=0.0025)
+    after = float(p.readout_values()["Largest error over 0.5 s (rad)"])
+    assert p.chart.lines["error"] is line
+    assert before / after == pytest.approx(16, abs=1)
+    run = fj.simulate(fj.Joint(k=8), 0.5, h=0.0025, theta0=0.1)
+    wn = math.sqrt(8 / MU)
+    np.testing.assert_allclose(line.get_ydata(), np.abs(run.twist - 0.1 * np.cos(wn * run.t))[1:],
+                               rtol=1e-6, atol=1e-15)
+    p.set(h=0.0001)
+    assert p.readout_values()["RK4 twist δ at 0.1 s (rad)"] == "-0.061727"  # seed, at its step
+    with pytest.raises(ValueError, match=r"h \(s\)"):
+        widgets.rk4_step_panel(h=0.003)
