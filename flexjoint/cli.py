@@ -64,6 +64,14 @@ _NUMBERS = {
 
 
 def add_arguments(parser):
+    """Add the ``readouts`` options to a subcommand parser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The ``readouts`` subparser; gets ``--preset``, one option per number
+        (SI units, see ``docs/conventions.md``) and ``--json``.
+    """
     from .presets import PRESETS
 
     parser.add_argument("--preset", default="free", metavar="NAME",
@@ -87,6 +95,18 @@ def _number(opt, text):
 
 
 def run(args) -> int:
+    """Print the readouts of the experiment the options describe.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options of ``readouts``; unset numbers come from the preset.
+
+    Returns
+    -------
+    int
+        0. Bad input raises :class:`UsageError` (printed by :func:`main`).
+    """
     from .exact import solve
     from .model import Joint
     from .presets import preset

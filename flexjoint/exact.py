@@ -162,6 +162,14 @@ class Response:
     Calling the response, ``r(t_new)``, returns the same experiment evaluated
     at other times (scalar or any array shape).
 
+    Parameters
+    ----------
+    experiment : _Experiment
+        Internal: the joint, initial state and torques, as built by
+        :func:`solve` (use :func:`solve` rather than this constructor).
+    t : float or array_like
+        Times, s; any shape, all finite and >= 0.
+
     Attributes
     ----------
     joint : Joint
@@ -216,7 +224,18 @@ class Response:
         self.t = _checks.times(t, "t", "s")
 
     def __call__(self, t) -> "Response":
-        """Return this experiment evaluated at times `t` (s; scalar or array)."""
+        """Return this experiment evaluated at other times.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, s; any shape, all finite and >= 0.
+
+        Returns
+        -------
+        Response
+            Same joint, initial state and torques; fields of the shape of `t`.
+        """
         return Response(self._x, t)
 
     def __repr__(self):
@@ -366,7 +385,20 @@ class Response:
                 - (self.stored_energy - self._x.initial_energy) - self.damper_loss)
 
     def energy_residual_with(self, loss):
-        """Energy-balance residual for a given damper loss (J, shape of ``t``)."""
+        """Energy-balance residual for a given damper loss.
+
+        Parameters
+        ----------
+        loss : float or ndarray
+            Damper loss, J, broadcastable to the shape of ``t`` (for example
+            :attr:`damper_loss_exact`).
+
+        Returns
+        -------
+        ndarray
+            ``motor_work - load_work - (stored_energy - initial_energy) -
+            loss``, J, shape of ``t``.
+        """
         return (self.motor_work - self.load_work
                 - (self.stored_energy - self._x.initial_energy) - loss)
 

@@ -317,7 +317,18 @@ def motor_torque(u, N):
 
 # -- equations of motion ---------------------------------------------------------
 class CouplingTorque(NamedTuple):
-    """Coupling torque on the load split into its parts, N m each."""
+    """Coupling torque on the load split into its parts, N m each.
+
+    Attributes
+    ----------
+    spring : float or ndarray
+        ``k * twist``, N m.
+    damper : float or ndarray
+        ``c * twist_rate``, N m.
+    total : float or ndarray
+        ``spring + damper``, the torque on the load, N m (``-total`` acts on
+        the motor).
+    """
 
     spring: float
     damper: float
@@ -343,8 +354,9 @@ def coupling_torque(joint: Joint, twist, twist_rate=0.0) -> CouplingTorque:
 
     Examples
     --------
-    >>> coupling_torque(Joint(k=8, c=0.2), 0.05, -1.0)  # doctest: +NORMALIZE_WHITESPACE
-    CouplingTorque(spring=0.4, damper=-0.2, total=0.2)
+    >>> tau = coupling_torque(Joint(k=8, c=0.2), 0.05, -1.0)
+    >>> print(tau.spring, tau.damper, tau.total)
+    0.4 -0.2 0.2
     """
     spring = joint.spring_torque(twist)
     damper = joint.damper_torque(twist_rate)
