@@ -765,8 +765,8 @@ def stiffness_figure(stiffnesses=(8.0, 32.0), twist=0.1, t=LESSON_TIMES) -> Char
     energy_plot = Plot([Curve("soft_energy", names[0], t, soft.spring_energy, "motor"),
                         Curve("stiff_energy", names[1], t, stiff.spring_energy, "load")],
                        "Time (s)", "Spring energy (J)")
-    desc = (f"Both springs start at {_num(twist)} rad and swing to the same "
-            f"{fmt(max(abs(soft.twist).max(), abs(stiff.twist).max()), 3)} rad, but the stiffer "
+    desc = (f"Both springs start at {_num(twist)} rad and swing back to the same "
+            f"{fmt(max(soft.twist.min(), stiff.twist.min()), 3)} rad, but the stiffer "
             f"one at {fmt(stiff.joint.natural_frequency_hz, 3)} Hz instead of "
             f"{fmt(soft.joint.natural_frequency_hz, 3)} Hz, starting with "
             f"{fmt(stiff.initial_energy, 3)} J of spring energy instead of "
@@ -1016,6 +1016,28 @@ def rk4_convergence_figure(joint, duration=0.1, counts=RK4_STEP_COUNTS, **initia
                              xscale="log", yscale="log")], desc, height=3.4))
 
 
+def order_bound(value) -> str:
+    """``"< 1e-13"``: the smallest power of ten above ``|value|`` (``"= 0"`` for zero).
+
+    Differences at rounding level change in their last digits from one
+    machine to another; the power of ten above them is what a lesson can
+    print and compare.
+
+    Parameters
+    ----------
+    value : float
+        A finite difference (any unit).
+
+    Returns
+    -------
+    str
+    """
+    magnitude = abs(float(value))
+    if magnitude == 0.0:
+        return "= 0"
+    return f"< 1e{int(np.floor(np.log10(magnitude))) + 1}"
+
+
 def solve_ivp_state(joint, t, *, theta0=0.0, q0=0.0, theta_dot0=0.0, q_dot0=0.0, u=0.0,
                     load=0.0, rtol=1e-12, atol=1e-14):
     """The state by :func:`scipy.integrate.solve_ivp` (DOP853) of the original equations.
@@ -1097,5 +1119,5 @@ def agreement_figure(preset_name="damped", duration=1.0, h=1e-4) -> Chart:
                   "Time (s)", "Largest |difference| (rad)", yscale="log")
     desc = (f"{p.title} over {_num(duration)} s: RK4 with h = {_num(h)} s and scipy's "
             f"solve_ivp lie on the exact twist (top); the largest differences so far (bottom) "
-            f"reach only about {worst_rk4[-1]:.0e} rad and {worst_ivp[-1]:.0e} rad.")
+            f"stay {order_bound(worst_rk4[-1])} rad and {order_bound(worst_ivp[-1])} rad.")
     return _tidy(chart([top, bottom], desc))

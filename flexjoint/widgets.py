@@ -512,15 +512,15 @@ def damping_view(k=8.0, c=0.2, twist=0.1) -> View:
         "Time (s)", "Twist (rad)", cursor=0.1, ylim=(-reach, reach))]
     at = r(0.1)
     description = (f"Twist released from {twist:g} rad with k = {k:g} N m/rad and "
-                   f"c = {c:g} N m s/rad: {joint.regime} (zeta = "
+                   f"c = {c:g} N m s/rad: {joint.regime} (ζ = "
                    f"{fmt(joint.damping_ratio, 3)}), with the undamped swing dashed.")
     readouts = [
-        ("Damping ratio zeta", fmt(joint.damping_ratio)),
-        ("Critical damping (N m s/rad)", fmt(joint.critical_damping)),
+        ("Damping ratio ζ", fmt(joint.damping_ratio)),
+        ("Critical damping c_crit (N m s/rad)", fmt(joint.critical_damping)),
         ("Regime", joint.regime),
-        ("Natural frequency (Hz)", fmt(joint.natural_frequency_hz)),
-        ("Twist at 0.1 s (rad)", fmt(at.twist)),
-        ("Mean angle at 0.1 s (rad)", fmt(at.mean_angle)),
+        ("Natural frequency fn (Hz)", fmt(joint.natural_frequency_hz)),
+        ("Twist δ at 0.1 s (rad)", fmt(at.twist)),
+        ("Mean angle α at 0.1 s (rad)", fmt(at.mean_angle)),
     ]
     return View(chart_plots, description, readouts, status(r))
 
@@ -661,8 +661,8 @@ def rk4_step_view(h=0.005, duration=0.5) -> View:
     description = (f"Twist error of RK4 with h = {h:g} s ({run.t.size - 1} steps) on the free "
                    f"release: the largest over {duration:g} s is {worst:.2e} rad.")
     readouts = [
-        ("RK4 twist at 0.1 s (rad)", fmt(run.twist[i])),
-        ("Exact twist at 0.1 s (rad)", fmt(exact.twist[i])),
+        ("RK4 twist δ at 0.1 s (rad)", fmt(run.twist[i])),
+        ("Exact twist δ at 0.1 s (rad)", fmt(exact.twist[i])),
         ("Error at 0.1 s (rad)", f"{error[i]:.2e}"),
         (f"Largest error over {duration:g} s (rad)", f"{worst:.2e}"),
         ("Error shrinks when h is halved by", f"{worst / worst_half:.1f}x"),
