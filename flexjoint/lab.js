@@ -1,7 +1,7 @@
 // The flexible-joint lab's charts: canvas line charts fed by float32 bytes.
 // Model traits: spec (titles, labels, series), data (float32 curves), cursor (s).
-// Draws at most once per animation frame, always from the latest model state,
-// so a burst of slider changes ends on the final value.
+// Draws once per model message, always from the latest model state, so a
+// burst of slider changes ends on the final value.
 
 function floats(value) {
   if (!value) return new Float32Array(0);
@@ -51,10 +51,11 @@ function fmtTick(v, step) {
   return /^-0\.?0*$/.test(s) ? s.slice(1) : s;
 }
 
-function drawPanel(canvas, panel, curves, spec, cursor) {
+function drawPanel(canvas, size, panel, curves, spec, cursor) {
+  // `size` comes from a ResizeObserver, so drawing never forces a page layout.
   const dpr = window.devicePixelRatio || 1;
-  const width = Math.max(canvas.clientWidth || 0, 240);
-  const height = canvas.clientHeight || 200;
+  const width = Math.max(size.width || canvas.clientWidth || 0, 240);
+  const height = size.height || canvas.clientHeight || 200;
   if (canvas.width !== Math.round(width * dpr) || canvas.height !== Math.round(height * dpr)) {
     canvas.width = Math.round(width * dpr);
     canvas.height = Math.round(height * dpr);
@@ -171,7 +172,9 @@ function render({ model, el }) {
       desc.className = "fj-description";
       fig.append(title, canvas, legend, desc);
       root.appendChild(fig);
-      return { panel, canvas, desc };
+      const p = { panel, canvas, desc, size: { width: 0, height: 0 } };
+      if (resize) resize.observe(canvas);
+      return p;
     });
   }
 
@@ -190,7 +193,7 @@ function render({ model, el }) {
         offset += 1;
         return a;
       });
-      drawPanel(p.canvas, p.panel, curves, spec, cursor);
+      drawPanel(p.canvas, p.size, p.panel, curves, spec, cursor);
       const text = p.panel.description.replaceAll("{t}", tText);
       p.desc.textContent = text;
       p.canvas.setAttribute("aria-label", p.panel.title + ". " + text);
@@ -200,24 +203,33 @@ function render({ model, el }) {
     root.dataset.cursor = tText;
   }
 
+  // One draw per model message (hold_sync delivers data and cursor together):
+  // a microtask runs after all of the message's change events, before paint.
   function schedule() {
-    if (!pending) pending = requestAnimationFrame(draw);
+    if (pending) return;
+    pending = 1;
+    queueMicrotask(() => { if (pending) draw(); });
   }
 
+  const resize = typeof ResizeObserver !== "undefined" ? new ResizeObserver((entries) => {
+    for (const entry of entries) {
+      const p = panels.find((q) => q.canvas === entry.target);
+      if (p) p.size = { width: entry.contentRect.width, height: entry.contentRect.height };
+    }
+    schedule();
+  }) : null;
   build();
   draw();
-  const onSpec = () => { build(); schedule(); };
+  const onSpec = () => { if (resize) resize.disconnect(); build(); schedule(); };
   model.on("change:spec", onSpec);
   model.on("change:data", schedule);
   model.on("change:cursor", schedule);
-  const resize = typeof ResizeObserver !== "undefined" ? new ResizeObserver(schedule) : null;
-  if (resize) resize.observe(root);
   return () => {
     model.off("change:spec", onSpec);
     model.off("change:data", schedule);
     model.off("change:cursor", schedule);
     if (resize) resize.disconnect();
-    if (pending) cancelAnimationFrame(pending);
+    pending = 0;
   };
 }
 

@@ -597,10 +597,11 @@ class Lab(w.VBox):
             "direction; the load starts at angle 0 and the motor coordinate at the initial "
             "twist. Parameter changes start a new experiment; the replay time only moves "
             "the cursor and the readouts.</p>")
-        names = [c.name for c in CONTROLS]
+        # Row by row: experiment settings on the left, torques and speeds on the right.
+        names = ["k", "u", "c", "load", "twist", "theta_dot0", "time", "q_dot0"]
         controls = w.GridBox(
             [self.sliders[n] for n in names],
-            layout=w.Layout(grid_template_columns="repeat(auto-fit, minmax(30em, 1fr))",
+            layout=w.Layout(grid_template_columns="repeat(2, minmax(28em, 1fr))",
                             grid_gap="2px 16px", width="100%"))
         presets = w.HBox(list(self.buttons.values()), layout=w.Layout(flex_flow="row wrap"))
         self.chart.layout = w.Layout(flex="0 1 600px", min_width="300px")
@@ -624,13 +625,14 @@ class Lab(w.VBox):
         self._push()
 
     def _push(self):
-        """Send the state to the browser: chart data and cursor in one message."""
+        """Send the state to the browser: readouts first (small), then the chart
+        data and cursor together in one message."""
+        self._refresh_text()
         with self.chart.hold_sync():
             self.chart.cursor = self.state.settings.time
             data = self.state.chart_bytes()
             if data != self.chart.data:
                 self.chart.data = data
-        self._refresh_text()
 
     def _refresh_text(self):
         self.readout.value = readout_html(self.state)

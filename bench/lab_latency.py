@@ -1,0 +1,156 @@
+"""How fast the lab answers a slider, measured in a real browser.
+
+Starts JupyterLab on 127.0.0.1 (random port and token, temporary config),
+opens a notebook holding the lab and a peer -- a bare ipywidgets slider whose
+kernel callback writes its value into an HTML label, the round-trip floor --
+runs it in headless Chromium (Playwright) and, for each of N key presses on
+a focused slider handle, times from the ``keydown`` event to
+
+* the chart: the lab's canvases redrawn (their ``data-frame`` counter moves);
+* the readout: the readout HTML replaced by the kernel's answer.
+
+The stiffness slider starts a new experiment on every step (solve, float32
+curves, readouts); the replay-time slider only moves the cursor and the
+readouts. Then 20 fast presses check that the final view matches the final
+value. The last line is::
+
+    slider-to-chart median N ms, slider-to-readout median M ms
+
+(for the stiffness slider). Run: ``python bench/lab_latency.py [--samples 20]``.
+Needs /usr/bin/chromium.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "browser"))
+import servers  # noqa: E402
+
+import nbformat  # noqa: E402
+
+import flexjoint as fj  # noqa: E402
+
+BENCH_NOTEBOOK = "lab_latency.ipynb"
+
+PEER = '''import ipywidgets as w
+peer = w.FloatSlider(value=0.5, min=0, max=1, step=0.01, description="peer")
+peer.add_class("peer-slider")
+peer_out = w.HTML("0.50")
+peer_out.add_class("peer-out")
+peer.observe(lambda ch: setattr(peer_out, "value", f"{ch['new']:.2f}"), names="value")
+w.VBox([peer, peer_out])'''
+
+ARM = """([handle, chartSel, textSel]) => {
+    const charts = document.querySelector(chartSel);
+    const text = document.querySelector(textSel);
+    const r = window.__fj = {key: null, chart: null, text: null};
+    const frame0 = charts ? charts.dataset.frame : null;
+    const stop = [];
+    if (charts) {
+        const oc = new MutationObserver(() => {
+            if (r.chart === null && charts.dataset.frame !== frame0) r.chart = performance.now();
+        });
+        oc.observe(charts, {attributes: true, attributeFilter: ['data-frame']});
+        stop.push(oc);
+    }
+    const ot = new MutationObserver(() => { if (r.text === null) r.text = performance.now(); });
+    ot.observe(text, {subtree: true, childList: true, characterData: true});
+    stop.push(ot);
+    r.stop = () => stop.forEach(o => o.disconnect());
+    document.addEventListener('keydown', () => { r.key = performance.now(); },
+                              {capture: true, once: true});
+    document.querySelector(handle).focus();
+}"""
+
+
+def _notebook() -> str:
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell("from flexjoint.lab import Lab\nlab = Lab()\nlab"),
+                nbformat.v4.new_code_cell(PEER)]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                 "language": "python"}
+    return nbformat.writes(nb)
+
+
+def _measure(page, handle, chart_sel, text_sel, samples, keys=("ArrowRight", "ArrowLeft")):
+    charts, texts = [], []
+    for i in range(samples):
+        page.evaluate(ARM, [handle, chart_sel, text_sel])
+        page.keyboard.press(keys[i % len(keys)])
+        done = ("() => window.__fj.key !== null && window.__fj.text !== null && "
+                + ("window.__fj.chart !== null" if chart_sel else "true"))
+        page.wait_for_function(done, timeout=10_000)
+        r = page.evaluate("() => { window.__fj.stop(); return window.__fj; }")
+        texts.append(r["text"] - r["key"])
+        if chart_sel:
+            charts.append(r["chart"] - r["key"])
+        page.wait_for_timeout(150)
+    return charts, texts
+
+
+def _burst(page):
+    """20 fast presses on the stiffness slider; does the view end on the final value?"""
+    k0 = float(page.locator(".fj-lab .fj-slider-k .widget-readout").first.inner_text())
+    page.locator(".fj-lab .fj-slider-k .noUi-handle").first.focus()
+    for _ in range(20):
+        page.keyboard.press("ArrowRight")
+    servers.settle(page, quiet_ms=600)
+    shown = float(page.locator(".fj-lab .fj-slider-k .widget-readout").first.inner_text())
+    freq = servers.readout(page, "natural_frequency_hz")
+    image = page.evaluate("() => document.querySelector('.fj-lab .fj-charts canvas').toDataURL()")
+    page.keyboard.press("ArrowLeft")
+    page.keyboard.press("ArrowRight")
+    servers.settle(page, quiet_ms=600)
+    again = page.evaluate("() => document.querySelector('.fj-lab .fj-charts canvas').toDataURL()")
+    ok = (shown == min(k0 + 20 * 0.5, 32.0)
+          and freq == fj.fmt(fj.Joint(k=shown).natural_frequency_hz) and image == again)
+    return ok, shown, freq
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--samples", type=int, default=20, help="key presses per slider")
+    args = parser.parse_args(argv)
+    if not servers.CHROMIUM.exists():
+        print(f"{servers.CHROMIUM} is missing: apt-get install -y chromium", file=sys.stderr)
+        return 2
+    with tempfile.TemporaryDirectory(prefix="fj-bench-") as tmp:
+        home = Path(tmp)
+        with servers.jupyter_lab(home, {BENCH_NOTEBOOK: _notebook()}) as server, \
+                servers.chromium(home) as (context, blocked):
+            page = context.new_page()
+            servers.open_lab_in_jupyterlab(page, server, name=BENCH_NOTEBOOK)
+            page.locator(".peer-out").first.wait_for()
+            servers.settle(page)
+            k_chart, k_text = _measure(page, ".fj-lab .fj-slider-k .noUi-handle",
+                                       ".fj-lab .fj-charts", ".fj-lab .fj-readout-box",
+                                       args.samples)
+            t_chart, t_text = _measure(page, ".fj-lab .fj-slider-time .noUi-handle",
+                                       ".fj-lab .fj-charts", ".fj-lab .fj-readout-box",
+                                       args.samples)
+            _, floor = _measure(page, ".peer-slider .noUi-handle", None, ".peer-out",
+                                args.samples)
+            ok, k_final, freq = _burst(page)
+    med = statistics.median
+    print(f"samples per slider: {args.samples} (key press -> changed page content, ms)")
+    print(f"peer (bare slider -> kernel -> HTML label) median {med(floor):.1f} ms")
+    print(f"replay-time slider: chart median {med(t_chart):.1f} ms, readout median "
+          f"{med(t_text):.1f} ms")
+    print(f"stiffness slider: chart {med(k_chart):.1f} ms = {med(k_chart) / med(floor):.2f}x "
+          f"peer, readout {med(k_text):.1f} ms = {med(k_text) / med(floor):.2f}x peer "
+          f"(max chart {max(k_chart):.1f} ms)")
+    print(f"burst of 20 presses: final k = {k_final:g} N m/rad, natural frequency {freq} Hz, "
+          f"final chart identical to a fresh render: {'yes' if ok else 'NO'}")
+    print(f"requests leaving 127.0.0.1: {len(blocked)}")
+    print(f"slider-to-chart median {med(k_chart):.0f} ms, "
+          f"slider-to-readout median {med(k_text):.0f} ms")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,105 @@
+"""What a student sees: the lab in JupyterLab and as a Voila page, in headless Chromium.
+
+Expected figures are the seed lesson's printed values; the stiffness step
+is checked against :class:`flexjoint.Joint` computed here.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import flexjoint as fj
+from servers import open_lab_in_jupyterlab, readout, settle, wait_for_lab
+
+pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(240)]
+
+SEED_DEFAULT = {"theta": "-0.029382", "q": "0.032345", "twist": "-0.061727",
+                "transmitted_torque": "-0.493818", "natural_frequency_hz": "3.558813",
+                "stored_energy": "0.040000"}
+SEED_DAMPED = {"twist": "-0.016094", "transmitted_torque": "-0.337821"}
+
+
+def _charts_drawn(page) -> dict:
+    """Count the lab's canvases and how many of them hold non-white pixels."""
+    return page.evaluate("""() => {
+        const canvases = [...document.querySelectorAll('.fj-lab .fj-charts canvas')];
+        const inked = canvases.filter(c => {
+            const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+            for (let i = 0; i < d.length; i += 4) if (d[i] < 200 || d[i+1] < 200 || d[i+2] < 200) return true;
+            return false;
+        }).length;
+        const titles = [...document.querySelectorAll('.fj-lab .fj-chart-title')].map(e => e.textContent);
+        const described = [...document.querySelectorAll('.fj-lab .fj-description')]
+            .filter(e => e.textContent.length > 40).length;
+        return {canvases: canvases.length, inked, titles, described};
+    }""")
+
+
+def _student_checks(page):
+    settle(page)
+    for key, value in SEED_DEFAULT.items():
+        assert readout(page, key) == value, key
+    charts = _charts_drawn(page)
+    assert charts["canvases"] == 3 and charts["inked"] == 3 and charts["described"] == 3, charts
+    assert charts["titles"][:2] == ["Twist between the two inertias",
+                                    "Motor coordinate and load angle"]
+
+    page.locator(".fj-lab .fj-preset-damped").first.click()
+    page.wait_for_function(
+        "() => document.querySelector('.fj-lab .fj-readouts [data-key=twist]')"
+        ".textContent.trim() === '-0.016094'", timeout=10_000)
+    settle(page)
+    for key, value in SEED_DAMPED.items():
+        assert readout(page, key) == value, key
+    assert page.locator(".fj-lab .fj-charts").first.get_attribute("data-cursor") == "0.10"
+
+    before = readout(page, "natural_frequency_hz")
+    page.locator(".fj-lab .fj-slider-k .noUi-handle").first.focus()
+    page.keyboard.press("ArrowRight")
+    expected = fj.fmt(fj.Joint(k=8.5).natural_frequency_hz)
+    page.wait_for_function(
+        "(v) => document.querySelector('.fj-lab .fj-readouts [data-key=natural_frequency_hz]')"
+        ".textContent.trim() === v", arg=expected, timeout=10_000)
+    assert before == "3.558813" and readout(page, "natural_frequency_hz") == expected
+    assert not page.page_errors, page.page_errors
+
+
+def test_lab_in_jupyterlab(jupyterlab, browser, page):
+    _, blocked = browser
+    open_lab_in_jupyterlab(page, jupyterlab)
+    _student_checks(page)
+    assert blocked == [], f"JupyterLab page tried to leave 127.0.0.1: {blocked}"
+
+
+def test_burst_of_key_presses_ends_on_the_final_value(jupyterlab, page):
+    open_lab_in_jupyterlab(page, jupyterlab)
+    settle(page)
+    handle = page.locator(".fj-lab .fj-slider-k .noUi-handle").first
+    handle.focus()
+    for _ in range(20):
+        page.keyboard.press("ArrowRight")
+    settle(page, quiet_ms=600)
+    shown_k = page.locator(".fj-lab .fj-slider-k .widget-readout").first.inner_text().strip()
+    assert shown_k == "18.0"
+    assert readout(page, "natural_frequency_hz") == fj.fmt(fj.Joint(k=18).natural_frequency_hz)
+    image = page.evaluate("() => document.querySelector('.fj-lab .fj-charts canvas').toDataURL()")
+    # Step away and back: a fresh render of k = 18 must be pixel-identical.
+    page.keyboard.press("ArrowLeft")
+    page.keyboard.press("ArrowRight")
+    settle(page, quiet_ms=600)
+    again = page.evaluate("() => document.querySelector('.fj-lab .fj-charts canvas').toDataURL()")
+    assert image == again
+
+
+def test_lab_as_voila_page_offline(voila_server, browser, page):
+    _, blocked = browser
+    page.goto(f"{voila_server.url}?token={voila_server.token}")
+    wait_for_lab(page)
+    assert page.locator(".jp-CodeMirrorEditor, .cm-editor").count() == 0, "code is visible"
+    assert "import Lab" not in page.inner_text("body"), "code is visible"
+    _student_checks(page)
+    # Every request that would leave the machine was aborted, and the lab still
+    # worked. Voila's template links Font Awesome CSS from a CDN; its bundle
+    # already carries the fonts and the lab uses no icons, so that is all it may try.
+    print("blocked requests:", blocked)
+    assert all("fontawesome" in url or "font-awesome" in url for url in blocked), blocked
