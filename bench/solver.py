@@ -1,0 +1,144 @@
+"""Benchmark of the exact solver against its numerical peers (a script, not a test).
+
+Run: ``.venv/bin/python bench/solver.py [--quick]``
+
+On one case -- the damped preset (k = 8 N m/rad, c = 0.2 N m s/rad) released
+from a 0.1 rad twist with nonzero initial speeds, 1001 points over 1 s -- it
+times the full state response ``[theta, q, theta_dot, q_dot]`` from
+
+* ``flexjoint.solve`` (closed form),
+* ``scipy.integrate.solve_ivp`` (DOP853, rtol 1e-10, atol 1e-12, dense ``t_eval``),
+* ``scipy.signal.lsim`` (zero-order-hold state transition),
+
+and the twist at 10**6 points against a bare ``np.exp(a*t)*np.cos(b*t)`` of
+the same length (the least any damped-oscillation formula can cost). Every
+timing is the best of several repeats measured in this run; errors are the
+largest absolute difference from ``scipy.linalg.expm`` of the augmented
+system, evaluated independently at every point. Prints PASS/FAIL per target.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import timeit
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+from scipy.signal import lsim
+
+import flexjoint as fj
+
+JOINT = fj.Joint(k=8.0, c=0.2)
+START = {"theta0": 0.1, "q0": 0.0, "theta_dot0": 1.0, "q_dot0": -0.5}
+TORQUES = {"u": 0.0, "load": 0.0}
+TARGETS = {"dop853": 80.0, "lsim": 40.0, "error": 1e-12, "twist": 3.0}
+
+
+def system(joint, u, load):
+    """State matrix ``A`` (4x4) and constant-torque term ``b`` of ``x' = A x + b``."""
+    k, c, Jm, Jl = joint.k, joint.c, joint.Jm, joint.Jl
+    A = np.array([[0.0, 0.0, 1.0, 0.0],
+                  [0.0, 0.0, 0.0, 1.0],
+                  [-k / Jm, k / Jm, -c / Jm, c / Jm],
+                  [k / Jl, -k / Jl, c / Jl, -c / Jl]])
+    b = np.array([0.0, 0.0, u / Jm, -load / Jl])
+    return A, b
+
+
+def expm_reference(A, b, x0, t):
+    """State at each time from ``expm`` of the 5x5 augmented matrix, shape (4, n)."""
+    M = np.zeros((5, 5))
+    M[:4, :4], M[:4, 4] = A, b
+    z0 = np.append(x0, 1.0)
+    return np.array([expm(M * ti) @ z0 for ti in t]).T[:4]
+
+
+def best(func, number, repeat):
+    """Best time per call, s, over `repeat` runs of `number` calls."""
+    return min(timeit.repeat(func, number=number, repeat=repeat)) / number
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repeats (noisier)")
+    quick = parser.parse_args(argv).quick
+    rep = 3 if quick else 7
+
+    t = np.linspace(0.0, 1.0, 1001)
+    x0 = np.array([START["theta0"], START["q0"], START["theta_dot0"], START["q_dot0"]])
+    A, b = system(JOINT, **TORQUES)
+    ref = expm_reference(A, b, x0, t)
+
+    def run_flexjoint():
+        return fj.solve(JOINT, t, **START, **TORQUES).state
+
+    def run_dop853():
+        sol = solve_ivp(lambda _, x: A @ x + b, (0.0, 1.0), x0, method="DOP853",
+                        t_eval=t, rtol=1e-10, atol=1e-12)
+        return sol.y
+
+    B = np.array([[0.0, 0.0], [0.0, 0.0], [1.0 / JOINT.Jm, 0.0], [0.0, -1.0 / JOINT.Jl]])
+    lti = (A, B, np.eye(4), np.zeros((4, 2)))
+    inputs = np.tile([TORQUES["u"], TORQUES["load"]], (t.size, 1))
+
+    def run_lsim():
+        return lsim(lti, inputs, t, X0=x0)[2].T
+
+    results = {}
+    for name, func, number in (("flexjoint.solve", run_flexjoint, 2000 if not quick else 200),
+                               ("solve_ivp DOP853", run_dop853, 5 if not quick else 2),
+                               ("scipy.signal.lsim", run_lsim, 50 if not quick else 10)):
+        state = func()
+        results[name] = (best(func, number, rep), np.abs(state - ref).max())
+
+    print(f"Full state [theta, q, theta_dot, q_dot] at {t.size} points over 1 s, damped preset "
+          f"with speeds ({START['theta_dot0']}, {START['q_dot0']}) rad/s")
+    print(f"  {'method':<20} {'time per call':>15} {'max |error| vs expm':>22}")
+    for name, (sec, err) in results.items():
+        print(f"  {name:<20} {sec * 1e6:>12.1f} us {err:>22.2e}")
+    t_fj, err_fj = results["flexjoint.solve"]
+    ratio_dop = results["solve_ivp DOP853"][0] / t_fj
+    ratio_lsim = results["scipy.signal.lsim"][0] / t_fj
+
+    # Twist at 10**6 points against the bare damped cosine.
+    tt = np.linspace(0.0, 1.0, 10 ** 6)
+    sigma = JOINT.c / (2.0 * JOINT.reduced_inertia)
+    wd = np.sqrt(JOINT.natural_frequency ** 2 - sigma ** 2)
+    a, w = -sigma, wd
+
+    def run_twist():
+        return fj.solve(JOINT, tt, **START, **TORQUES).twist
+
+    def run_bare():
+        return np.exp(a * tt) * np.cos(w * tt)
+
+    n_big = 5 if quick else 20
+    t_twist = best(run_twist, n_big, rep)
+    t_bare = best(run_bare, n_big, rep)
+    ratio_twist = t_twist / t_bare
+    twist_err = np.abs(run_twist()[::1000] - (lambda r: r[0] - r[1])(
+        expm_reference(A, b, x0, tt[::1000]))).max()
+    print(f"\nTwist at {tt.size:,} points: flexjoint {t_twist * 1e3:.2f} ms, bare "
+          f"np.exp(a*t)*np.cos(b*t) {t_bare * 1e3:.2f} ms (max |error| vs expm on every "
+          f"1000th point {twist_err:.2e} rad)")
+
+    checks = [
+        (f"flexjoint.solve >= {TARGETS['dop853']:.0f}x faster than DOP853", ratio_dop,
+         ratio_dop >= TARGETS["dop853"], f"{ratio_dop:.1f}x"),
+        (f"flexjoint.solve >= {TARGETS['lsim']:.0f}x faster than lsim", ratio_lsim,
+         ratio_lsim >= TARGETS["lsim"], f"{ratio_lsim:.1f}x"),
+        (f"flexjoint.solve max |error| <= {TARGETS['error']:.0e}", err_fj,
+         err_fj <= TARGETS["error"], f"{err_fj:.2e}"),
+        (f"twist at 1e6 points <= {TARGETS['twist']:.0f}x bare exp*cos", ratio_twist,
+         ratio_twist <= TARGETS["twist"], f"{ratio_twist:.2f}x"),
+    ]
+    print("\nTargets")
+    for label, _, ok, shown in checks:
+        print(f"  {'PASS' if ok else 'FAIL'}  {label}: {shown}")
+    return 0 if all(ok for _, _, ok, _ in checks) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
