@@ -142,10 +142,10 @@ class Settings:
 def cumulative_damper_loss(response, substeps: int = 2):
     """Damper loss from 0 to every instant of an evenly spaced response, J.
 
-    Composite Simpson over each grid interval, split into `substeps` equal
-    halves-pairs evaluated from the exact twist rate: one vectorised pass
-    over ``2*substeps`` points per interval, cheap enough to redo on every
-    parameter change.
+    Each grid interval is split into `substeps` Simpson panels of two
+    sub-intervals each, evaluated from the exact twist rate, and the panel
+    sums are accumulated: one vectorised pass, cheap enough (~0.1 ms for
+    1001 instants) to redo on every parameter change.
 
     Parameters
     ----------

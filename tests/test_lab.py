@@ -1,0 +1,240 @@
+"""The lab's kernel-side logic, without a browser.
+
+Reference figures come from the seed lesson's printed values, from the RK4
+integration of the original equations (``fj.simulate``), or from the
+Gauss-Legendre damper loss (``damper_loss_exact``), never from the lab itself.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+import flexjoint as fj
+from flexjoint.lab import (CONTROLS, GRID, PANELS, Lab, LabState, Settings,
+                           cumulative_damper_loss, lab_figure, readout_html)
+
+# The seed lesson's readouts for the default experiment (free release, 0.10 s).
+SEED_DEFAULT = {"theta": "-0.029382", "q": "0.032345", "twist": "-0.061727",
+                "transmitted_torque": "-0.493818", "spring_torque": "-0.493818",
+                "damper_torque": "0.000000", "natural_frequency_hz": "3.558813",
+                "damping_ratio": "0.000000", "stored_energy": "0.040000",
+                "damper_loss": "0.000000", "energy_residual": "0.000000",
+                "kinetic_energy": "0.024759", "spring_energy": "0.015241",
+                "initial_energy": "0.040000", "motor_work": "0.000000",
+                "load_work": "0.000000"}
+
+
+def shown(state, *keys):
+    values = state.readouts()
+    return [fj.fmt(values[k]) for k in keys]
+
+
+def test_default_readouts_are_the_seeds():
+    state = LabState()
+    values = state.readouts()
+    assert {k: fj.fmt(values[k]) for k in SEED_DEFAULT} == SEED_DEFAULT
+    assert state.settings.time == 0.1 and state.preset_name == "free"
+
+
+@pytest.mark.parametrize("name, time, expected", [
+    # (preset, replay time, {readout: seed's printed figure})
+    ("damped", 0.1, {"twist": "-0.016094", "transmitted_torque": "-0.337821",
+                     "stored_energy": "0.009778", "damper_loss": "0.030222"}),
+    ("balanced", 0.1, {"twist": "0.072559", "transmitted_torque": "0.711138",
+                       "stored_energy": "0.024474", "relative_equilibrium_twist": "0.062500"}),
+    ("held", 0.1, {"twist": "0.062500", "transmitted_torque": "0.500000",
+                   "stored_energy": "0.015625"}),
+    ("accelerate", 1.0, {"theta": "2.540056", "q": "2.489986", "twist": "0.050070",
+                         "transmitted_torque": "0.400781", "stored_energy": "1.260028"}),
+])
+def test_presets_give_the_seeds_figures(name, time, expected):
+    state = LabState(Settings(time=time))
+    state.apply_preset(name)
+    assert dict(zip(expected, shown(state, *expected))) == expected
+    assert state.preset_name == name
+
+
+def test_presets_keep_the_replay_time_and_reset_restores_the_free_release():
+    state = LabState()
+    state.update(time=0.37, k=20.0, theta_dot0=1.0)
+    state.apply_preset("damped")
+    assert state.settings.time == 0.37 and state.settings.theta_dot0 == 0.0
+    assert state.settings.c == fj.PRESETS["damped"].c
+    state.reset()
+    assert state.settings == Settings() and state.settings.time == 0.1
+    assert shown(state, "twist") == ["-0.061727"]
+
+
+def test_moving_the_replay_time_does_not_start_a_new_experiment():
+    state = LabState()
+    response = state.response
+    assert state.update(time=0.5) is False and state.response is response
+    assert state.update(k=9.0) is True and state.response is not response
+
+
+@pytest.mark.parametrize("changes", [
+    {},
+    {"c": 0.2},
+    {"c": 1.5, "theta_dot0": 2.0, "q_dot0": -1.0, "u": 0.3, "load": -0.4},
+    {"k": 1.0, "c": 0.3, "twist": -0.2, "u": -1.0, "load": 1.0},
+    {"k": 32.0, "c": 0.05, "theta_dot0": -5.0, "time": 0.73},
+])
+def test_lab_state_agrees_with_rk4(changes):
+    state = LabState()
+    state.update(**changes)
+    s = state.settings
+    duration = round(s.time, 2)
+    rk4 = fj.simulate(fj.Joint(k=s.k, c=s.c), duration, theta0=s.twist,
+                      theta_dot0=s.theta_dot0, q_dot0=s.q_dot0, u=s.u, load=s.load).final
+    at = state.at_cursor()
+    np.testing.assert_allclose([at.theta, at.q, at.theta_dot, at.q_dot], rk4,
+                               rtol=1e-8, atol=1e-9)
+    # The chart's curves are the same experiment.
+    i = int(round(duration * 1000))
+    series = state.series()
+    np.testing.assert_allclose([series["theta"][i], series["q"][i]], rk4[:2],
+                               rtol=1e-8, atol=1e-9)
+
+
+@pytest.mark.parametrize("c, speeds", [(0.2, (0.0, 0.0)), (0.7155, (0.0, 0.0)),
+                                       (1.5, (3.0, -2.0)), (0.01, (0.0, 1.0))])
+def test_cumulative_damper_loss_matches_gauss_legendre(c, speeds):
+    state = LabState(Settings(c=c, theta_dot0=speeds[0], q_dot0=speeds[1]))
+    loss = state.series()["loss"]
+    exact = state.response.damper_loss_exact
+    assert loss[0] == 0.0
+    # Simpson on 0.25 ms panels: error ~h**4, a few 1e-9 J for the fastest decay here.
+    np.testing.assert_allclose(loss, exact, rtol=1e-6, atol=1e-10)
+    # ...and with the energy balance it closes the ledger on the whole grid.
+    r = state.response
+    residual = r.motor_work - r.load_work - (r.stored_energy - r.initial_energy) - loss
+    np.testing.assert_allclose(residual, 0.0, atol=1e-7)
+
+
+def test_cumulative_damper_loss_needs_an_even_grid():
+    r = fj.solve(fj.Joint(k=8, c=0.2), np.array([0.0, 0.1, 0.3]), theta0=0.1)
+    with pytest.raises(ValueError, match="evenly spaced"):
+        cumulative_damper_loss(r)
+
+
+def test_chart_bytes_hold_every_series_in_panel_order():
+    state = LabState(Settings(c=0.2, u=0.5))
+    data = np.frombuffer(state.chart_bytes(), dtype="<f4")
+    order = [key for _, _, _, series in PANELS for key, *_ in series]
+    assert data.size == len(order) * GRID.size
+    series = state.series()
+    for n, key in enumerate(order):
+        chunk = data[n * GRID.size:(n + 1) * GRID.size]
+        np.testing.assert_allclose(chunk, series[key], rtol=2e-7, atol=1e-9)
+    eq = (0.08 * 0.5) / (0.1 * 8.0)  # (Jl*u + Jm*load) / ((Jm + Jl) k)
+    np.testing.assert_allclose(series["twist_eq"], eq, rtol=1e-15)
+
+
+@pytest.mark.parametrize("changes, fragment", [
+    ({"k": 0.5}, r"k \(N m/rad\) must lie in the lab's range \[1.0, 32.0\]"),
+    ({"c": -0.1}, r"c \(N m s/rad\)"),
+    ({"time": 1.5}, r"time \(s\)"),
+    ({"twist": float("nan")}, r"twist \(rad\)"),
+])
+def test_out_of_range_controls_name_the_control_and_unit(changes, fragment):
+    with pytest.raises(ValueError, match=fragment):
+        LabState().update(**changes)
+
+
+def test_bad_control_names_and_types_are_reported():
+    with pytest.raises(ValueError, match="unknown lab control"):
+        LabState().update(stiffness=8)
+    with pytest.raises(TypeError, match=r"k \(N m/rad\) must be a real number"):
+        Settings(k="8")
+    with pytest.raises(ValueError, match="preset must be one of"):
+        LabState().apply_preset("wobble")
+
+
+def test_readout_html_shows_what_readouts_computes():
+    state = LabState()
+    page = readout_html(state)
+    values = state.readouts()
+    found = dict(re.findall(r'data-key="(\w+)">([^<]*)<', page))
+    for key, text in found.items():
+        assert text == fj.fmt(values[key]), key
+    assert {"twist", "natural_frequency_hz", "kinetic_energy", "load_work"} <= set(found)
+    assert "Readouts at 0.10 s" in page and "Energy and work at 0.10 s (J)" in page
+    assert "Undamped twist" in page
+
+
+def test_controls_cover_the_seed_defaults():
+    defaults = Settings()
+    for ctl in CONTROLS:
+        value = getattr(defaults, ctl.name)
+        assert ctl.low <= value <= ctl.high
+        steps = (value - ctl.low) / ctl.step
+        assert abs(steps - round(steps)) < 1e-9, ctl.name  # the default is on the grid
+    c_ctl = next(ctl for ctl in CONTROLS if ctl.name == "c")
+    assert c_ctl.high > fj.Joint(k=8).critical_damping
+
+
+# -- the widget, driven from Python as the browser would ---------------------------
+
+def test_lab_widget_buttons_and_sliders():
+    lab = Lab()
+    assert repr(lab) == ("Lab(k=8, c=0, twist=0.1, u=0, load=0, theta_dot0=0, "
+                         "q_dot0=0, time=0.1)")
+    assert "0x" not in repr(lab.chart)
+    assert 'data-key="twist">-0.061727<' in lab.readout.value
+
+    data = lab.chart.data
+    lab.buttons["damped"].click()
+    assert lab.sliders["c"].value == fj.PRESETS["damped"].c
+    assert 'data-key="twist">-0.016094<' in lab.readout.value
+    assert 'data-key="transmitted_torque">-0.337821<' in lab.readout.value
+    assert lab.chart.data != data
+
+    lab.sliders["k"].value = 16.0
+    hz = fj.fmt(fj.Joint(k=16).natural_frequency_hz)
+    assert f'data-key="natural_frequency_hz">{hz}<' in lab.readout.value
+
+    data = lab.chart.data
+    lab.sliders["time"].value = 0.42
+    assert lab.chart.cursor == 0.42 and lab.chart.data == data
+    assert "Readouts at 0.42 s" in lab.readout.value
+
+    lab.buttons["reset"].click()
+    assert lab.state.settings == Settings()
+    assert [sl.value for sl in lab.sliders.values()] == [
+        getattr(Settings(), ctl.name) for ctl in CONTROLS]
+    assert 'data-key="twist">-0.061727<' in lab.readout.value
+
+
+def test_regime_line_follows_damping_across_critical():
+    lab = Lab()
+    critical = fj.Joint(k=8).critical_damping  # 0.715542 N m s/rad
+    seen = []
+    for c in (0.0, 0.5, 0.71, 0.72, 1.5):
+        lab.sliders["c"].value = c
+        seen.append(re.search(r'data-regime="(\w+)"', lab.regime.value).group(1))
+    assert 0.71 < critical < 0.72
+    assert seen == ["undamped", "underdamped", "underdamped", "overdamped", "overdamped"]
+    assert "0.7155 N m s/rad" in lab.regime.value
+
+
+def test_initial_speed_without_torque_keeps_the_mean_turning():
+    state = LabState(Settings(c=0.5, theta_dot0=1.0, twist=0.0))
+    values = state.readouts()
+    # Momentum Jm*theta_dot0 = 0.02 shared by J = 0.1: mean speed 0.2 rad/s forever.
+    np.testing.assert_allclose(state.response.mean_speed, 0.2, rtol=1e-12)
+    assert "keeps turning" in values["status"]
+
+
+def test_static_figure_has_three_labelled_charts():
+    state = LabState()
+    fig = lab_figure(state)
+    axes = fig.get_axes()
+    assert len(axes) == 3
+    assert [ax.get_ylabel() for ax in axes] == ["Twist (rad)", "Angle (rad)", "Energy (J)"]
+    assert axes[-1].get_xlabel() == "Time (s)"
+    for ax in axes:
+        assert ax.get_legend() is not None
+        assert any("Replay time 0.10 s" == t.get_text() for t in ax.get_legend().get_texts())
