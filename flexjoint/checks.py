@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import re
 from dataclasses import dataclass
 from numbers import Real
 
@@ -174,11 +175,10 @@ def _close(x, ref, q: Question) -> bool:
 def _norm_choice(value, choices):
     """The option a choice answer names, or None."""
     if isinstance(value, str):
-        text = " ".join(value.strip().lower().replace("_", " ").replace("-", " ").split())
-        for c in choices:
-            if text == " ".join(c.lower().replace("-", " ").split()):
-                return c
-        return None
+        def key(text):  # case, spaces, "-" and "_" do not matter
+            return re.sub(r"[^a-z0-9.]", "", text.lower())
+
+        return next((c for c in choices if key(c) == key(value)), None)
     x, _ = _as_number(value)
     if x is not None:
         for c in choices:

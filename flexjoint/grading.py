@@ -120,6 +120,12 @@ print({token!r} + __fj_grader_calls({name!r}, {inputs!r}))
 
 
 # -- the worker (one process per submission) ------------------------------------------
+def _light_imports():
+    """Skip jsonschema's IRI format checker (1.5-2.5 s to import here, never used
+    for notebooks): nbformat's schema has no "iri" formats."""
+    sys.modules.setdefault("rfc3987_syntax", None)
+
+
 def _token_payload(cell, token):
     for out in cell.get("outputs", []):
         if out.get("output_type") == "stream" and out.get("name") == "stdout":
@@ -135,6 +141,7 @@ def _worker_main(argv) -> int:
 
 def _run_job(job_path: str, result_path: str) -> int:
     """Execute one notebook, then the grader's cells, in one fresh kernel."""
+    _light_imports()
     import nbformat
     from nbclient import NotebookClient
     from nbclient.exceptions import CellTimeoutError, DeadKernelError
@@ -471,6 +478,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     dict
         submission -> CSV row (all rows, old and new).
     """
+    _light_imports()
     rows = _read_rows(out)
     todo = [p for p in paths if regrade or str(p) not in rows]
     rundir = Path(tempfile.mkdtemp(prefix="flexjoint-grade-"))

@@ -296,6 +296,9 @@ def add_arguments(parser):
 
 def run(args) -> int:
     from .cli import UsageError
+    from .grading import _light_imports
+
+    _light_imports()
 
     sols = _solutions(Path(args.solutions))
     if args.roster:

@@ -1,0 +1,215 @@
+"""The question bank and the in-notebook check, without a kernel.
+
+Reference numbers are the seed lesson's printed figures (its exercises and
+worked examples), with the tolerance of their printed decimals.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from flexjoint.checks import MISSING, Checker, Raised, evaluate
+from flexjoint.questions import SHEETS, seed_for, sheet
+
+# (sheet, question) -> the seed lesson's figure and its printed precision.
+SEED_FIGURES = {
+    ("01_coupling", "tau_spring"): (0.4, 1e-12),
+    ("01_coupling", "tau_total"): (0.2, 1e-12),
+    ("02_twist_under_load", "hold_u"): (0.5, 1e-12),
+    ("02_twist_under_load", "hold_twist"): (0.0625, 1e-12),
+    ("02_twist_under_load", "hold_energy"): (0.015625, 1e-12),
+    ("02_twist_under_load", "stiff_twist"): (0.03125, 1e-12),
+    ("02_twist_under_load", "stiff_energy"): (0.0078125, 1e-12),
+    ("03_modal", "release_theta_ddot"): (-40.0, 1e-9),
+    ("03_modal", "release_q_ddot"): (10.0, 1e-9),
+    ("03_modal", "release_energy"): (0.04, 1e-12),
+    ("03_modal", "omega_n"): (22.360680, 5e-7),
+    ("03_modal", "period"): (0.281, 5e-4),
+    ("03_modal", "half_theta"): (-0.06, 1e-9),
+    ("03_modal", "half_q"): (0.04, 1e-9),
+    ("03_modal", "twist_eq"): (0.05, 1e-12),
+    ("03_modal", "common_acc"): (5.0, 1e-12),
+    ("04_damping", "zeta"): (0.279508, 5e-7),
+    ("04_damping", "c_critical"): (0.715542, 5e-7),
+    ("05_energy", "initial_energy"): (0.04, 1e-12),
+    ("05_energy", "stored_at_t"): (0.009778, 5e-7),
+    ("05_energy", "loss_at_t"): (0.030222, 5e-7),
+    ("05_energy", "accel_motor_work"): (0.5 * 2.540056, 5e-7),
+}
+
+
+@pytest.mark.parametrize("key", sorted(SEED_FIGURES))
+def test_default_variant_reproduces_the_seed_figures(key):
+    sid, qid = key
+    want, atol = SEED_FIGURES[key]
+    s = sheet(sid)
+    assert s.question(qid).expected(s.params(0)) == pytest.approx(want, abs=atol)
+
+
+def test_seed_choices_and_functions_default_variant():
+    assert sheet("04_damping").question("regime").expected(sheet("04_damping").params()) == "underdamped"
+    s = sheet("01_coupling")
+    f = s.question("coupling_torque").expected(s.params())
+    assert f(8, 0.2, 0.05, -1.0) == pytest.approx(0.2)  # the seed's worked example
+
+
+def test_every_sheet_has_three_questions_and_the_mix():
+    kinds = set()
+    assert len(SHEETS) >= 6
+    for s in SHEETS.values():
+        assert len(s.questions) >= 3
+        kinds |= {q.kind for q in s.questions}
+        assert all(q.points > 0 for q in s.questions)
+    assert kinds == {"number", "choice", "function"}
+
+
+@pytest.mark.parametrize("sid", list(SHEETS))
+def test_variants_are_reproducible_in_range_and_change_expected(sid):
+    s = sheet(sid)
+    a, b = seed_for("ada@example.org"), seed_for("grace")
+    assert s.params(a) == s.params(a)
+    pa, pb = s.params(a), s.params(b)
+    for name, (lo, hi, step) in s.ranges.items():
+        for p in (pa, pb):
+            assert lo - 1e-12 <= p[name] <= hi + 1e-12
+            assert abs((p[name] - lo) / step - round((p[name] - lo) / step)) < 1e-6
+    changed = [q.id for q in s.questions if q.kind == "number"
+               and not math.isclose(q.expected(pa), q.expected(s.params(0)), rel_tol=1e-9)]
+    assert changed, f"variant {a} of {sid} changes no expected number"
+
+
+def test_seed_for_is_stable_and_ignores_case_and_spaces():
+    assert seed_for(" Ada ") == seed_for("ada") != seed_for("bob")
+    assert seed_for("ada") > 0
+
+
+def test_bad_seed_is_a_clear_error():
+    with pytest.raises(ValueError, match="seed must be an integer"):
+        sheet("01_coupling").params(-3)
+    with pytest.raises(ValueError, match="unknown sheet 'zz'"):
+        sheet("zz")
+
+
+# -- evaluate: every answer gets a sentence, never a traceback ------------------------
+TWIST = sheet("02_twist_under_load")
+P2 = TWIST.params()
+
+
+def verdict(qid, value, s=TWIST, seed=0):
+    return evaluate(s.question(qid), s.params(seed), value)
+
+
+@pytest.mark.parametrize("value", [None, ..., MISSING])
+def test_unanswered(value):
+    v = verdict("hold_twist", value)
+    assert (v.state, v.points) == ("unanswered", 0)
+
+
+@pytest.mark.parametrize("value, words", [
+    ("0.0625", "text"), (True, "boolean"), (np.array([0.0625, 1.0]), "one number"),
+    (float("nan"), "finite"), (lambda: 1, "expected a number"), (object(), "expected a number"),
+    (1 + 2j, "expected a number"), ([], "one number"),
+])
+def test_wrong_types_get_a_sentence(value, words):
+    v = verdict("hold_twist", value)
+    assert v.state == "wrong" and v.points == 0 and words in v.message
+
+
+@pytest.mark.parametrize("value", [0.0625, np.float32(0.0625), np.array(0.0625), [0.0625], 0.06251])
+def test_correct_numbers_in_several_types(value):
+    assert verdict("hold_twist", value).state == "correct"
+
+
+@pytest.mark.parametrize("sid, qid, wrong, words", [
+    ("02_twist_under_load", "hold_u", -0.5, "sign of τl is flipped"),
+    ("02_twist_under_load", "hold_twist", -0.0625, "sign of τl is flipped"),
+    ("02_twist_under_load", "hold_energy", 0.03125, "factor 1/2"),
+    ("02_twist_under_load", "hold_twist", math.degrees(0.0625), "degrees"),
+    ("03_modal", "half_theta", 0.0, "weights are swapped"),
+    ("03_modal", "half_q", 0.1, "weights are swapped"),
+    ("03_modal", "omega_n", 3.558813, "Hz"),
+    ("03_modal", "release_theta_ddot", -10.0, "divided by Jl"),
+    ("03_modal", "release_energy", 0.08, "factor 1/2"),
+    ("04_damping", "spin_speed", 0.0, "nothing brakes it"),
+    ("04_damping", "zeta", 2 * 0.2795084971874737, "factor 2"),
+    ("01_coupling", "tau_total", 0.6, "damper's sign is flipped"),
+    ("06_numerical_check", "order", 16.9, "base-2 logarithm"),
+])
+def test_classic_mistakes_get_their_hint(sid, qid, wrong, words):
+    s = sheet(sid)
+    v = evaluate(s.question(qid), s.params(), wrong)
+    assert v.state == "wrong" and words in v.message, v.message
+
+
+def test_plain_wrong_number_does_not_reveal_the_answer():
+    v = verdict("hold_twist", 0.3)
+    assert v.state == "wrong" and "0.0625" not in v.message and "0.3" in v.message
+
+
+def test_choice_answers():
+    d = sheet("04_damping")
+    assert evaluate(d.question("regime"), d.params(), " Under-damped ").state == "correct"
+    v = evaluate(d.question("regime"), d.params(), "overdamped")
+    assert v.state == "wrong" and "Compare ζ" in v.message
+    v = evaluate(d.question("regime"), d.params(), "wobbly")
+    assert "not one of the options" in v.message
+    n = sheet("06_numerical_check")
+    assert evaluate(n.question("fine_enough"), n.params(), 0.0025).state == "correct"
+
+
+C1 = sheet("01_coupling")
+FQ = C1.question("coupling_torque")
+
+
+@pytest.mark.parametrize("func, state, words", [
+    (lambda k, c, d, r: k * d + c * r, "correct", ""),
+    (lambda k, c, d, r: k * d - c * r, "wrong", "damper's sign is flipped"),
+    (lambda k, c, d, r: k * d, "wrong", "damper term"),
+    (lambda k, c, d, r: 1 / 0, "wrong", "raised ZeroDivisionError"),
+    (lambda k, c, d, r: "0.2", "wrong", "text"),
+    (lambda k, c, d, r: None, "unanswered", "returns nothing"),
+    (lambda k, c: 0.0, "wrong", "raised TypeError"),
+    (lambda k, c, d, r: np.array([k * d + c * r]), "correct", ""),
+    (lambda k, c, d, r: k * d + c * r if k != 12.0 else 0.0, "wrong", "coupling_torque(12, 0, -0.03, 2)"),
+])
+def test_function_questions_are_checked_on_several_inputs(func, state, words):
+    v = evaluate(FQ, C1.params(), func)
+    assert v.state == state and words in v.message, v.message
+    assert len(FQ.call_inputs(C1.params())) >= 4
+
+
+def test_function_question_given_a_number():
+    v = evaluate(FQ, C1.params(), 0.2)
+    assert v.state == "wrong" and "should be a function" in v.message
+
+
+def test_grader_outputs_are_scored_like_a_live_function():
+    outputs = [k * d + c * r for k, c, d, r in FQ.call_inputs(C1.params())]
+    assert evaluate(FQ, C1.params(), object(), outputs).state == "correct"
+    outputs[2] = Raised("ValueError: no")
+    assert "raised ValueError" in evaluate(FQ, C1.params(), object(), outputs).message
+
+
+def test_checker_prints_one_line_and_reads_the_variable_by_name(capsys):
+    check = Checker("02_twist_under_load")
+    global hold_u
+    hold_u = 0.5
+    check("hold_u")
+    check("hold_twist", ...)
+    check("nope")
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == "✓ hold_u: correct (0.5 N m)"
+    assert lines[1].startswith("… hold_twist: not answered yet")
+    assert lines[2].startswith("? nope: sheet 02_twist_under_load has no question 'nope'")
+
+
+def test_checker_uses_the_variant_numbers():
+    seed = seed_for("ada")
+    p = TWIST.params(seed)
+    check = Checker("02_twist_under_load", seed=seed)
+    assert check.verdict("hold_twist", p["load"] / p["k"]).state == "correct"
+    if p["load"] / p["k"] != 0.0625:
+        assert check.verdict("hold_twist", 0.0625).state == "wrong"

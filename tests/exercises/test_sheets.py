@@ -1,0 +1,119 @@
+"""build-exercises: student copies, staleness check, roster variants, and running the sheets."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+
+import nbformat
+import pytest
+
+from flexjoint.questions import SHEETS, seed_for
+from flexjoint.sheets import BEGIN, END, build_exercise, strip_solution
+
+
+def test_exercises_are_up_to_date(fjx):
+    r = fjx.flexjoint("build-exercises", "--check")
+    assert r.returncode == 0, r.stderr
+
+
+def test_check_fails_on_a_stale_or_missing_sheet(fjx, tmp_path):
+    out = tmp_path / "ex"
+    shutil.copytree(fjx.EXERCISES, out)
+    nb = fjx.read(out / "02_twist_under_load.ipynb")
+    nb.cells[0].source += "\nedited by hand"
+    fjx.write(nb, out / "02_twist_under_load.ipynb")
+    (out / "04_damping.ipynb").unlink()
+    r = fjx.flexjoint("build-exercises", "--check", "--out", out)
+    assert r.returncode == 1
+    assert "02_twist_under_load.ipynb: stale" in r.stderr and "04_damping.ipynb: missing" in r.stderr
+
+
+def test_one_sheet_per_lesson_with_matching_names(fjx):
+    sols = sorted(p.name for p in fjx.SOLUTIONS.glob("*.ipynb"))
+    assert sols == sorted(f"{sid}.ipynb" for sid in SHEETS)
+    assert sorted(p.name for p in fjx.EXERCISES.glob("*.ipynb")) == sols
+
+
+@pytest.mark.parametrize("sid", list(SHEETS))
+def test_student_copy_has_no_solution_and_no_outputs(fjx, sid):
+    sol = fjx.read(fjx.SOLUTIONS / f"{sid}.ipynb")
+    ex = fjx.read(fjx.EXERCISES / f"{sid}.ipynb")
+    assert ex.metadata["flexjoint"]["sheet"] == sid and ex.metadata["flexjoint"]["seed"] == 0
+    text = "\n".join(c.source for c in ex.cells)
+    assert BEGIN not in text and END not in text
+    assert all(not c.outputs and c.execution_count is None for c in ex.cells if c.cell_type == "code")
+    for q in SHEETS[sid].questions:  # every answer has its placeholder
+        assert (f"{q.id} = ..." in text) or (f"def {q.signature}:" in text), q.id
+    # the solution computes what the copy leaves out
+    assert sum(BEGIN in c.source for c in sol.cells) >= len(SHEETS[sid].questions) - 1
+
+
+def test_strip_solution_placeholders_and_marker_errors():
+    s = SHEETS["02_twist_under_load"]
+    src = f"x = 1\n{BEGIN}\nhold = 2\nhold_u, hold_twist = 0.5, 0.0625\n{END}\nprint(x)"
+    out, found = strip_solution(src, s)
+    assert found and out.splitlines() == [
+        "x = 1", "hold_u = ...  # your answer, in N m",
+        "hold_twist = ...  # your answer, in rad", "print(x)"]
+    assert strip_solution(f"{BEGIN}\nfoo()\n{END}", s)[0] == "# your code here"
+    for bad in (f"{BEGIN}\nx=1", f"{END}\n", f"{BEGIN}\n{BEGIN}\n{END}"):
+        with pytest.raises(ValueError, match="SOLUTION"):
+            strip_solution(bad, s)
+
+
+def test_roster_writes_one_variant_per_student(fjx, tmp_path):
+    roster = tmp_path / "roster.csv"
+    roster.write_text("student,name\nada,Ada L\ngrace,Grace H\n")
+    r = fjx.flexjoint("build-exercises", "--roster", roster, "--out", tmp_path / "out")
+    assert r.returncode == 0, r.stderr
+    nb = fjx.read(tmp_path / "out" / "ada" / "02_twist_under_load.ipynb")
+    meta = nb.metadata["flexjoint"]
+    p = SHEETS["02_twist_under_load"].params(seed_for("ada"))
+    assert meta["student"] == "ada" and meta["seed"] == seed_for("ada") and meta["params"] == p
+    text = "\n".join(c.source for c in nb.cells)
+    assert f"load = {p['load']!r}" in text and f"seed={seed_for('ada')}" in text
+    assert f"τl = {p['load']:g} N m" in text  # the question text has the student's numbers
+    assert len(list((tmp_path / "out" / "grace").glob("*.ipynb"))) == len(SHEETS)
+
+
+@pytest.mark.parametrize("content, words", [
+    ("name\nada\n", "needs a 'student' column"),
+    ("student\nada\nada\n", "appears twice"),
+    ("student\n../evil\n", "student id"),
+    ("student,seed\nada,x\n", "seed must be an integer"),
+])
+def test_bad_roster_is_one_line_exit_2(fjx, tmp_path, content, words):
+    roster = tmp_path / "r.csv"
+    roster.write_text(content)
+    r = fjx.flexjoint("build-exercises", "--roster", roster, "--out", tmp_path / "o")
+    assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_roster_needs_out(fjx, tmp_path):
+    r = fjx.flexjoint("build-exercises", "--roster", tmp_path / "r.csv")
+    assert r.returncode == 2 and "--roster needs --out" in r.stderr
+
+
+@pytest.mark.slow
+def test_exercises_run_clean_under_nbval_lax(fjx):
+    paths = sorted(str(p) for p in fjx.EXERCISES.glob("*.ipynb"))
+    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                        "-o", "addopts=", "--nbval-lax", "--nbval-current-env", *paths],
+                       cwd=fjx.ROOT, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stdout[-3000:]
+    assert f"{len(paths)} passed" in r.stdout or "passed" in r.stdout
+
+
+@pytest.mark.slow
+def test_blank_sheet_checks_say_not_answered_yet(fjx):
+    from nbclient import NotebookClient
+
+    nb = fjx.read(fjx.EXERCISES / "01_coupling.ipynb")
+    NotebookClient(nb, timeout=60, kernel_name="python3").execute(cwd=str(fjx.ROOT))
+    checks = [c for c in nb.cells if c.cell_type == "code" and c.source.startswith("check(")]
+    assert checks and all("not answered yet" in "".join(o.get("text", "") for o in c.outputs)
+                          for c in checks)
+    assert not any(o.output_type == "error" for c in nb.cells if c.cell_type == "code"
+                   for o in c.outputs)
