@@ -281,7 +281,7 @@ def test_rk4_step_panel_shows_the_error_live():
     assert float(got["Error shrinks when h is halved by"].rstrip("x")) == pytest.approx(16, abs=1)
     line = p.chart.lines["error"]
     before = float(got["Largest error over 0.5 s (rad)"])
-    p.set(h=0.0025)
+    p.controls["h"].value = 0.0025            # what dragging the slider in a browser does
     after = float(p.readout_values()["Largest error over 0.5 s (rad)"])
     assert p.chart.lines["error"] is line
     assert before / after == pytest.approx(16, abs=1)
