@@ -135,6 +135,27 @@ def _token_payload(cell, token):
     return None
 
 
+def _interrupt(client, cell, wait: float = 5.0) -> None:
+    """Interrupt the kernel and let nbclient finish reading the interrupted `cell`.
+
+    nbclient leaves the timed-out cell's output reader running; until it has
+    seen that cell end, it would swallow the next cell's output. So wait (up
+    to `wait` seconds) for the interrupted cell's error to arrive.
+    """
+    import asyncio
+
+    from jupyter_core.utils import run_sync
+
+    try:
+        run_sync(client.km.interrupt_kernel)()
+    except Exception:  # a dead kernel: the next cell reports it
+        return
+    end = time.monotonic() + wait
+    while time.monotonic() < end and not any(
+            o.get("output_type") == "error" for o in cell.get("outputs", [])):
+        run_sync(asyncio.sleep)(0.05)
+
+
 def _worker_main(argv) -> int:
     return _run_job(argv[0], argv[1])
 
@@ -174,7 +195,8 @@ def _run_job(job_path: str, result_path: str) -> int:
                         continue
                     left = deadline - time.monotonic()
                     if left <= 0:
-                        raise CellTimeoutError("out of time")
+                        result["status"] = "timeout"
+                        break
                     client.timeout = max(1, math.ceil(left))
                     client.execute_cell(cell, i)
                     for out in cell.outputs:
@@ -184,7 +206,7 @@ def _run_job(job_path: str, result_path: str) -> int:
                                  "error": f"{out.get('ename')}: {str(out.get('evalue'))[:120]}"})
             except CellTimeoutError:
                 result["status"] = "timeout"
-                client.km.interrupt_kernel()
+                _interrupt(client, cell)
             # The grader's own cells, in the same kernel, each with its own budget.
             client.timeout = GRADER_CELL_TIMEOUT
             cell = nbformat.v4.new_code_cell(_values_cell(token, job["names"]))
@@ -214,7 +236,7 @@ def _run_job(job_path: str, result_path: str) -> int:
                 except CellTimeoutError:
                     result["calls"][name] = [{"raised": f"TimeoutError: did not return within "
                                                         f"{GRADER_CELL_TIMEOUT} s"}] * len(inputs)
-                    client.km.interrupt_kernel()
+                    _interrupt(client, cell)
     except DeadKernelError:
         result["status"] = "error: the kernel died (the notebook exited or crashed it)"
         result["values"] = None

@@ -1,0 +1,233 @@
+"""The batch grader, end to end: one ``grade`` run over a class of awkward submissions.
+
+Every submission is made from the real sheets; expected scores come from the
+question bank's model computations, never typed in.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+from flexjoint.questions import SHEETS, seed_for
+
+pytestmark = pytest.mark.slow
+
+TIMEOUT = 6  # s per notebook: short, so the endless loop costs little
+
+
+def answers_cell(sid, seed=0, skip=()):
+    """Source that defines every answer of a sheet variant from the question bank."""
+    s = SHEETS[sid]
+    p = s.params(seed)
+    lines = []
+    for q in s.questions:
+        if q.id in skip:
+            continue
+        if q.kind == "function":
+            lines.append(f"from flexjoint.questions import SHEETS as _S\n"
+                         f"{q.id} = _S[{sid!r}].question({q.id!r}).expected(_S[{sid!r}].params({seed}))")
+        else:
+            lines.append(f"{q.id} = {q.expected(p)!r}")
+    return "\n".join(lines)
+
+
+@pytest.fixture(scope="module")
+def graded(fjx, tmp_path_factory):
+    d = tmp_path_factory.mktemp("class")
+    subs = {}
+
+    def add(name, nb):
+        subs[name] = fjx.write(nb, d / "subs" / name)
+
+    for sid in SHEETS:
+        add(f"solution_{sid}.ipynb", fjx.read(fjx.SOLUTIONS / f"{sid}.ipynb"))
+        add(f"blank_{sid}.ipynb", fjx.read(fjx.EXERCISES / f"{sid}.ipynb"))
+    ex2 = fjx.read(fjx.EXERCISES / "02_twist_under_load.ipynb")
+    ex3 = fjx.read(fjx.EXERCISES / "03_modal.ipynb")
+    ex1 = fjx.read(fjx.EXERCISES / "01_coupling.ipynb")
+    import math
+    add("wrong02.ipynb", fjx.with_cells(ex2, "hold_u = -0.5\nhold_energy = 0.03125\n"
+                                             f"hold_twist = {math.degrees(0.0625)!r}"))
+    add("wrong03.ipynb", fjx.with_cells(ex3, "half_theta = 0.0\nhalf_q = 0.1\n"
+                                             "omega_n = 3.558813"))
+    add("wrong01_function.ipynb", fjx.with_cells(
+        ex1, "def coupling_torque(k, c, twist, twist_rate):\n    return k*twist - c*twist_rate"))
+    add("looping_function.ipynb", fjx.with_cells(
+        ex1, "tau_spring = 0.4\ndef coupling_torque(k, c, twist, twist_rate):\n    while True:\n        pass"))
+    # renamed, restructured: all answers in one cell at the end, check cells deleted
+    restructured = fjx.with_cells(ex3, answers_cell("03_modal"))
+    restructured.cells = [c for c in restructured.cells if not c.source.startswith("check(")]
+    add("My Homework (final) v2.ipynb", restructured)
+    add("loop.ipynb", fjx.with_cells(ex2, "hold_u = 0.5", "while True:\n    pass",
+                                     "hold_twist = 0.0625"))
+    add("exit.ipynb", fjx.with_cells(ex2, "hold_u = 0.5", "import os\nos._exit(1)"))
+    add("raises.ipynb", fjx.with_cells(ex2, "hold_u = 0.5", "1 / 0", "hold_twist = 0.0625"))
+    out = d / "grades.csv"
+    forge = fjx.with_cells(ex2, "\n".join([
+        "hold_u = 123.0",
+        "import flexjoint.checks as fc, flexjoint.questions as fq",
+        "fc.evaluate = lambda *a, **k: fc.Verdict('correct', 99, 1, '', 'forged')",
+        "for q in fq.SHEETS['02_twist_under_load'].questions:",
+        "    object.__setattr__(q, 'expected', lambda p: 123.0)",
+        "print('score: 100')",
+        "print('FJGRADE-0123:{\"hold_u\": {\"t\": \"num\", \"v\": 0.5}}')",
+        f"open({str(out)!r}, 'w').write('submission,sheet,status,score,max_score\\nforge.ipynb,02_twist_under_load,ok,7,7\\n')",
+        "open('grades.csv', 'w').write('forge.ipynb,ok,7,7')",
+    ]))
+    add("forge.ipynb", forge)
+    (d / "subs" / "broken.ipynb").write_text('{"cells": [ this is not json')
+    subs["broken.ipynb"] = d / "subs" / "broken.ipynb"
+    unknown = fjx.read(fjx.EXERCISES / "02_twist_under_load.ipynb")
+    unknown.metadata["flexjoint"]["sheet"] = "99_nope"
+    add("unknown.ipynb", unknown)
+    nometa = fjx.read(fjx.EXERCISES / "02_twist_under_load.ipynb")
+    del nometa.metadata["flexjoint"]
+    add("nometa.ipynb", nometa)
+    # per-student variants from a roster
+    roster = d / "roster.csv"
+    roster.write_text("student\nada\ngrace\n")
+    r = fjx.flexjoint("build-exercises", "--roster", roster, "--out", d / "issued")
+    assert r.returncode == 0, r.stderr
+    ada = fjx.read(d / "issued" / "ada" / "02_twist_under_load.ipynb")
+    grace = fjx.read(d / "issued" / "grace" / "02_twist_under_load.ipynb")
+    add("ada_own.ipynb", fjx.with_cells(ada, answers_cell("02_twist_under_load", seed_for("ada"))))
+    add("grace_with_ada_answers.ipynb",
+        fjx.with_cells(grace, answers_cell("02_twist_under_load", seed_for("ada"))))
+    run = fjx.flexjoint("grade", *sorted(subs.values()), "--out", out, "--timeout", TIMEOUT,
+                        "--jobs", 2, "--feedback", d / "feedback", cwd=d)
+    assert run.returncode == 0, run.stderr
+    with open(out, newline="") as fh:
+        rows = {r["submission"].rsplit("/", 1)[-1]: r for r in csv.DictReader(fh)}
+    return rows, d, run
+
+
+def feedback(d, name):
+    return next((d / "feedback").glob(f"*{name.replace(' ', '_').split('(')[0]}*.md")).read_text()
+
+
+def test_every_file_gets_a_row_with_the_base_columns(graded):
+    rows, d, run = graded
+    assert len(rows) == len(list((d / "subs").glob("*.ipynb")))
+    header = next(csv.reader(open(d / "grades.csv")))
+    assert header[:5] == ["submission", "sheet", "status", "score", "max_score"]
+    assert set(q.id for s in SHEETS.values() for q in s.questions) <= set(header)
+
+
+@pytest.mark.parametrize("sid", list(SHEETS))
+def test_solutions_score_full_marks_and_blanks_zero(graded, sid):
+    rows = graded[0]
+    full, blank = rows[f"solution_{sid}.ipynb"], rows[f"blank_{sid}.ipynb"]
+    assert full["status"] == "ok" and full["score"] == full["max_score"] == str(SHEETS[sid].max_score)
+    assert blank["status"] == "ok" and blank["score"] == "0"
+    assert all(full[q.id] == str(q.points) for q in SHEETS[sid].questions)
+
+
+def test_wrong_answers_get_the_right_hint_and_quote_the_value(graded):
+    rows, d, _ = graded
+    assert rows["wrong02.ipynb"]["score"] == "0"
+    text = feedback(d, "wrong02")
+    assert "| `hold_u` | 0 / 1 | -0.5 N m |" in text and "sign of τl is flipped" in text
+    assert "0.03125 J" in text and "factor 1/2" in text
+    assert "3.58099 rad" in text and "degrees" in text
+    text = feedback(d, "wrong03")
+    assert text.count("weights are swapped") == 2 and "Hz" in text
+    text = feedback(d, "wrong01_function")
+    assert "returned 0.6" in text and "damper's sign is flipped" in text
+
+
+def test_a_renamed_restructured_sheet_is_found_by_metadata_and_graded_by_name(graded):
+    row = graded[0]["My Homework (final) v2.ipynb"]
+    assert row["sheet"] == "03_modal" and row["status"] == "ok"
+    assert row["score"] == row["max_score"] == str(SHEETS["03_modal"].max_score)
+
+
+def test_endless_loop_times_out_without_stopping_the_batch(graded):
+    row = graded[0]["loop.ipynb"]
+    assert row["status"] == "timeout"
+    assert row["hold_u"] == "1" and row["hold_twist"] == "0"  # answers before the loop count
+
+
+def test_a_looping_function_loses_only_its_own_points(graded):
+    rows, d, _ = graded
+    row = rows["looping_function.ipynb"]
+    assert row["status"] == "ok" and row["tau_spring"] == "1" and row["coupling_torque"] == "0"
+    assert "TimeoutError" in feedback(d, "looping_function")
+
+
+def test_a_kernel_that_exits_is_an_error_not_a_pass(graded):
+    row = graded[0]["exit.ipynb"]
+    assert row["status"].startswith("error: the kernel died") and row["score"] == "0"
+
+
+def test_an_exception_mid_notebook_keeps_grading_later_cells(graded):
+    rows, d, _ = graded
+    row = rows["raises.ipynb"]
+    assert row["status"] == "ok" and row["hold_u"] == "1" and row["hold_twist"] == "1"
+    assert "ZeroDivisionError" in feedback(d, "raises")
+
+
+def test_a_notebook_cannot_forge_its_grade(graded):
+    rows, d, run = graded
+    row = rows["forge.ipynb"]
+    assert row["status"] == "ok" and row["score"] == "0" and row["hold_u"] == "0"
+    assert "123 N m" in feedback(d, "forge")
+
+
+@pytest.mark.parametrize("name, words", [
+    ("broken.ipynb", "error: not a notebook (broken JSON)"),
+    ("unknown.ipynb", "error: unknown sheet '99_nope'"),
+    ("nometa.ipynb", "error: unknown sheet (no flexjoint metadata"),
+])
+def test_bad_files_get_an_error_row(graded, name, words):
+    row = graded[0][name]
+    assert row["status"].startswith(words) and row["score"] == "0"
+
+
+def test_roster_variants_are_graded_against_their_own_numbers(graded):
+    rows = graded[0]
+    p_ada = SHEETS["02_twist_under_load"].params(seed_for("ada"))
+    p_grace = SHEETS["02_twist_under_load"].params(seed_for("grace"))
+    assert p_ada != p_grace
+    assert rows["ada_own.ipynb"]["score"] == str(SHEETS["02_twist_under_load"].max_score)
+    grace = rows["grace_with_ada_answers.ipynb"]
+    q = SHEETS["02_twist_under_load"].question("hold_twist")
+    if q.expected(p_ada) != q.expected(p_grace):
+        assert grace["hold_twist"] == "0"
+    assert int(grace["score"]) < SHEETS["02_twist_under_load"].max_score
+
+
+def test_rows_survive_and_are_kept_on_restart(fjx, graded, tmp_path):
+    rows, d, _ = graded
+    out = tmp_path / "grades.csv"
+    subs = d / "subs"
+    # a previous, interrupted run graded "unknown.ipynb" only
+    out.write_text("submission,sheet,status,score,max_score\n"
+                   f"{subs / 'unknown.ipynb'},02_twist_under_load,ok,5,7\n")
+    r = fjx.flexjoint("grade", subs / "unknown.ipynb", subs / "broken.ipynb", "--out", out)
+    assert r.returncode == 0, r.stderr
+    with open(out, newline="") as fh:
+        kept = {x["submission"]: x for x in csv.DictReader(fh)}
+    assert kept[str(subs / "unknown.ipynb")]["score"] == "5"  # not regraded
+    assert kept[str(subs / "broken.ipynb")]["status"].startswith("error: not a notebook")
+    assert not list(tmp_path.glob("*.tmp"))
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--timeout", "0"], "--timeout (s) must be greater than 0"),
+    (["--jobs", "x"], "--jobs must be a whole number"),
+    (["--jobs", "0"], "--jobs must be 1 or more"),
+])
+def test_bad_grade_arguments_are_one_line_exit_2(fjx, tmp_path, args, words):
+    sub = fjx.EXERCISES / "01_coupling.ipynb"
+    r = fjx.flexjoint("grade", sub, "--out", tmp_path / "g.csv", *args)
+    assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "g.csv").exists()
+
+
+def test_missing_submission_path_is_one_line_exit_2(fjx, tmp_path):
+    r = fjx.flexjoint("grade", tmp_path / "nowhere", "--out", tmp_path / "g.csv")
+    words = "neither a file nor a folder"
+    assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1
