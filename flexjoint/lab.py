@@ -626,16 +626,20 @@ class Lab(w.VBox):
 
     def _push(self):
         """Send the state to the browser: readouts first (small), then the chart
-        data and cursor together in one message."""
-        self._refresh_text()
+        data and cursor together in one message, then the regime line."""
+        self.readout.value = readout_html(self.state)
         with self.chart.hold_sync():
             self.chart.cursor = self.state.settings.time
             data = self.state.chart_bytes()
             if data != self.chart.data:
                 self.chart.data = data
+        self._refresh_regime()
 
     def _refresh_text(self):
         self.readout.value = readout_html(self.state)
+        self._refresh_regime()
+
+    def _refresh_regime(self):
         regime = self.state.joint.regime
         self.regime.value = (f'<p class="fj-regime-line" data-regime="{regime}" '
                              f'style="border-left:6px solid {COLORS[regime]};padding-left:6px">'

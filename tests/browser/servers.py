@@ -205,6 +205,15 @@ def open_lab_in_jupyterlab(page, server, timeout=60_000, name=NOTEBOOK.name):
     page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
     page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
     wait_for_lab(page, timeout)
+    # The cells after the lab (the static figure) keep the kernel busy for a
+    # moment; slider messages would queue behind them. Wait for the last cell.
+    page.wait_for_function(
+        """() => {
+            const prompts = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')];
+            const bar = document.querySelector('#jp-main-statusbar');
+            return prompts.length > 0 && prompts.every(p => /\[\d+\]/.test(p.textContent))
+                && bar && bar.textContent.includes('| Idle');
+        }""", timeout=timeout)
 
 
 def wait_for_lab(page, timeout=60_000):

@@ -95,6 +95,10 @@ def test_lab_as_voila_page_offline(voila_server, browser, page):
     _, blocked = browser
     page.goto(f"{voila_server.url}?token={voila_server.token}")
     wait_for_lab(page)
+    # The static report is the notebook's last output: every cell has run.
+    page.wait_for_function("() => [...document.querySelectorAll('pre')]"
+                           ".some(p => p.textContent.includes('Energy balance residual'))",
+                           timeout=60_000)
     assert page.locator(".jp-CodeMirrorEditor, .cm-editor").count() == 0, "code is visible"
     assert "import Lab" not in page.inner_text("body"), "code is visible"
     _student_checks(page)
