@@ -374,9 +374,27 @@ class LabState:
         lines.append(values["status"])
         return "\n".join(lines)
 
+    def description(self) -> str:
+        """One sentence saying what the static charts of this state show."""
+        s = self.settings
+        return (f"Twist (with its dashed relative equilibrium), motor and load angles, and "
+                f"stored energy, damper loss and work over one second for k = {s.k:g} N m/rad, "
+                f"c = {s.c:g} N m s/rad, initial twist {s.twist:g} rad, u = {s.u:g} N m and "
+                f"load torque {s.load:g} N m; the black line marks the replay time "
+                f"{fmt(s.time, 2)} s.")
+
     def figure(self):
-        """The three charts as a static matplotlib figure (see :func:`lab_figure`)."""
-        return lab_figure(self)
+        """The three charts as a static figure with its description.
+
+        Returns
+        -------
+        flexjoint.plots.Chart
+            :func:`lab_figure` plus :meth:`description`; in a notebook it
+            shows the PNG followed by the sentence.
+        """
+        from .plots import Chart
+
+        return Chart(lab_figure(self), self.description())
 
 
 _READOUT_ROWS = (
@@ -670,5 +688,5 @@ class Lab(w.VBox):
         return self.state.report()
 
     def figure(self):
-        """Static matplotlib figure of the current charts."""
+        """Static figure of the current charts (see :meth:`LabState.figure`)."""
         return self.state.figure()
