@@ -182,6 +182,7 @@ def _run_job(job_path: str, result_path: str) -> int:
     env.setdefault("MPLBACKEND", "Agg")
     client = NotebookClient(nb, timeout=job["timeout"], allow_errors=True, kernel_name="python3",
                             record_timing=False, interrupt_on_timeout=False,
+                            shutdown_kernel="immediate",
                             resources={"metadata": {"path": job["scratch"]}})
     deadline = time.monotonic() + job["timeout"]
     try:
