@@ -208,7 +208,7 @@ def open_lab_in_jupyterlab(page, server, timeout=60_000, name=NOTEBOOK.name):
     # The cells after the lab (the static figure) keep the kernel busy for a
     # moment; slider messages would queue behind them. Wait for the last cell.
     page.wait_for_function(
-        """() => {
+        r"""() => {
             const prompts = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')];
             const bar = document.querySelector('#jp-main-statusbar');
             return prompts.length > 0 && prompts.every(p => /\[\d+\]/.test(p.textContent))
