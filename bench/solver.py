@@ -14,21 +14,29 @@ and the twist at 10**6 points against a bare ``np.exp(a*t)*np.cos(b*t)`` of
 the same length (the least any damped-oscillation formula can cost). Every
 timing is the best of several repeats measured in this run; errors are the
 largest absolute difference from ``scipy.linalg.expm`` of the augmented
-system, evaluated independently at every point. Prints PASS/FAIL per target.
+system, evaluated independently at every point. Prints PASS/FAIL per target
+and exits 1 if any fails. BLAS runs on one thread (see below).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import timeit
 
-import numpy as np
-from scipy.integrate import solve_ivp
-from scipy.linalg import expm
-from scipy.signal import lsim
+# One BLAS thread for every method: all of them then run single-threaded, and
+# on the shared 2-core machine a busy neighbour does not stall a BLAS thread
+# pool (which made lsim 4-8x slower and noisy in trials). Set before numpy loads.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-import flexjoint as fj
+import numpy as np  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+from scipy.linalg import expm  # noqa: E402
+from scipy.signal import lsim  # noqa: E402
+
+import flexjoint as fj  # noqa: E402
 
 JOINT = fj.Joint(k=8.0, c=0.2)
 START = {"theta0": 0.1, "q0": 0.0, "theta_dot0": 1.0, "q_dot0": -0.5}
@@ -55,16 +63,24 @@ def expm_reference(A, b, x0, t):
     return np.array([expm(M * ti) @ z0 for ti in t]).T[:4]
 
 
-def best(func, number, repeat):
-    """Best time per call, s, over `repeat` runs of `number` calls."""
-    return min(timeit.repeat(func, number=number, repeat=repeat)) / number
+def best_interleaved(funcs, rounds):
+    """Best time per call, s, of each ``name -> (func, number)``.
+
+    The methods take turns within every round, so a burst of load on a shared
+    machine slows all of them alike instead of one; the best round counts.
+    """
+    times = {name: [] for name in funcs}
+    for _ in range(rounds):
+        for name, (func, number) in funcs.items():
+            times[name].append(timeit.timeit(func, number=number) / number)
+    return {name: min(v) for name, v in times.items()}
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer repeats (noisier)")
     quick = parser.parse_args(argv).quick
-    rep = 3 if quick else 7
+    rep = 5 if quick else 15
 
     t = np.linspace(0.0, 1.0, 1001)
     x0 = np.array([START["theta0"], START["q0"], START["theta_dot0"], START["q_dot0"]])
@@ -86,13 +102,14 @@ def main(argv=None) -> int:
     def run_lsim():
         return lsim(lti, inputs, t, X0=x0)[2].T
 
-    results = {}
-    for name, func, number in (("flexjoint.solve", run_flexjoint, 2000 if not quick else 200),
-                               ("solve_ivp DOP853", run_dop853, 5 if not quick else 2),
-                               ("scipy.signal.lsim", run_lsim, 50 if not quick else 10)):
-        state = func()
-        results[name] = (best(func, number, rep), np.abs(state - ref).max())
+    peers = {"flexjoint.solve": (run_flexjoint, 200 if quick else 1000),
+             "solve_ivp DOP853": (run_dop853, 2 if quick else 3),
+             "scipy.signal.lsim": (run_lsim, 10 if quick else 30)}
+    timings = best_interleaved(peers, rep)
+    results = {name: (timings[name], np.abs(func() - ref).max())
+               for name, (func, _) in peers.items()}
 
+    print(f"BLAS threads: {os.environ['OPENBLAS_NUM_THREADS']}; best of {rep} interleaved rounds")
     print(f"Full state [theta, q, theta_dot, q_dot] at {t.size} points over 1 s, damped preset "
           f"with speeds ({START['theta_dot0']}, {START['q_dot0']}) rad/s")
     print(f"  {'method':<20} {'time per call':>15} {'max |error| vs expm':>22}")
@@ -114,9 +131,9 @@ def main(argv=None) -> int:
     def run_bare():
         return np.exp(a * tt) * np.cos(w * tt)
 
-    n_big = 5 if quick else 20
-    t_twist = best(run_twist, n_big, rep)
-    t_bare = best(run_bare, n_big, rep)
+    n_big = 3 if quick else 10
+    big = best_interleaved({"twist": (run_twist, n_big), "bare": (run_bare, n_big)}, rep)
+    t_twist, t_bare = big["twist"], big["bare"]
     ratio_twist = t_twist / t_bare
     twist_err = np.abs(run_twist()[::1000] - (lambda r: r[0] - r[1])(
         expm_reference(A, b, x0, tt[::1000]))).max()

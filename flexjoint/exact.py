@@ -15,7 +15,7 @@ parts:
 
 With ``x = twist - twist_eq``, ``sigma = c/(2 mu)`` and ``omega_n**2 = k/mu``,
 every regime is written as ``x(t) = E(t) * (x0*C(t) + (v0 + sigma*x0)*S(t))``
-and ``x'(t) = E(t) * (v0*D(t) - omega_n**2*x0*S(t))`` with bounded factors:
+with bounded factors:
 
 =============  ==========================  ===============================
 regime         ``E(t)``                    ``C``, ``S``
@@ -26,10 +26,19 @@ overdamped     ``s1 = omega_n**2/(sigma    with ``m = expm1(-2 gamma t)``
                + gamma)``                  (``S = t`` when ``gamma = 0``)
 =============  ==========================  ===============================
 
-and ``D = C - sigma*S`` (``1 + m*(sigma+gamma)/(2 gamma)`` when overdamped).
-No factor grows with time, so heavy damping and long times neither overflow
-nor lose accuracy, and both branches tend to ``exp(-sigma t)(x0 + ...t)`` as
-``zeta -> 1``: the response is continuous across critical damping.
+Everything is computed as a change since ``t = 0`` from two functions,
+``P = E*C - 1`` (formed from ``expm1`` and ``C - 1``, so it keeps its
+relative accuracy at small ``t``) and ``Q = E*S``::
+
+    x(t)  - x0 = x0*P + (v0 + sigma*x0)*Q
+    x'(t) - v0 = v0*P - (sigma*v0 + omega_n**2*x0)*Q
+
+Both vanish exactly at ``t = 0``, so the response is exact there. The four
+states are then one small matrix product of the coefficients with the rows
+``[1, t, t**2, P, Q]``. No factor grows with time, so heavy damping and long
+times neither overflow nor lose accuracy, and both branches tend to
+``exp(-sigma t)(x0 + ...t)`` as ``zeta -> 1``: the response is continuous
+across critical damping.
 """
 
 from __future__ import annotations
@@ -48,18 +57,11 @@ __all__ = ["solve", "Response", "DEFAULT_QUADRATURE_STEP"]
 DEFAULT_QUADRATURE_STEP = 0.002
 
 
-def _cos_sin(x):
-    """``(cos x, sin x)`` from one half-angle tangent.
-
-    numpy vectorises ``tan`` with SIMD but evaluates float64 ``cos`` and
-    ``sin`` one element at a time; the rational half-angle forms are exact
-    identities and stay within about one ulp of ``cos``/``sin`` (including at
-    the poles of the tangent, where ``T**2`` is large but finite).
-    """
-    T = np.tan(0.5 * x)
-    T2 = T * T
-    d = 1.0 / (1.0 + T2)
-    return (1.0 - T2) * d, (2.0 * T) * d
+def _real(value, name, unit):
+    """:func:`_checks.real` with a fast path for the usual finite float."""
+    if type(value) is float and -math.inf < value < math.inf:
+        return value
+    return _checks.real(value, name, unit)
 
 
 class _TwistMode:
@@ -84,26 +86,52 @@ class _TwistMode:
             self.s2 = self.sigma + self.gamma  # fast rate
             self.rates = (self.s1, self.s2)
 
-    def basis(self, t):
-        """Return ``(E, C, S)`` at times `t` (arrays of t's shape)."""
-        if self.oscillatory:
-            E = np.exp(-self.sigma * t) if self.sigma else None
-            C, S = _cos_sin(self.wd * t)
-            S *= 1.0 / self.wd
-            return E, C, S
-        E = np.exp(-self.s1 * t)
-        if self.gamma == 0.0:
-            return E, np.ones_like(t), t
-        m = np.expm1((-2.0 * self.gamma) * t)
-        return E, 1.0 + 0.5 * m, m * (-0.5 / self.gamma)
+    def changes(self, t, out=None):
+        """Return ``(P, Q) = (E*C - 1, E*S)`` at times `t` (arrays of t's shape).
 
-    def dbasis(self, t, C, S):
-        """Return ``D = C - sigma*S``, the factor multiplying ``v0`` in ``x'``."""
-        if self.oscillatory or self.gamma == 0.0 or 2.0 * self.gamma < self.sigma:
-            return C - self.sigma * S
-        # Strongly overdamped: C - sigma*S cancels; use 1 + m*s2/(2 gamma).
-        m = -2.0 * self.gamma * S
-        return 1.0 + m * (self.s2 / (2.0 * self.gamma))
+        ``C - 1`` and ``E - 1`` are formed without cancellation (half-angle
+        tangent, ``expm1``), so ``P`` is accurate to a few ulps even where it
+        is tiny. numpy vectorises ``tan`` with SIMD but evaluates float64
+        ``cos`` and ``sin`` one element at a time, hence the half-angle form
+        ``C = (1 - T**2)/(1 + T**2)``, ``sin = 2T/(1 + T**2)``, ``T = tan(wd t/2)``.
+        `out`, if given, is a pair of arrays of t's shape that receive P and Q.
+        """
+        if out is None:  # work on 1-d buffers (ufuncs return scalars for 0-d input)
+            flat = t.reshape(-1)
+            P, Q = self.changes(flat, out=(np.empty_like(flat), np.empty_like(flat)))
+            return P.reshape(t.shape), Q.reshape(t.shape)
+        P, Q = out
+        if self.oscillatory:
+            T = np.multiply(t, 0.5 * self.wd, out=Q)
+            np.tan(T, out=T)
+            T2 = np.multiply(T, T, out=P)
+            dE = T2 + 1.0  # becomes E/(1 + T**2)
+            if self.sigma:
+                Em1 = np.multiply(t, -self.sigma)
+                np.expm1(Em1, out=Em1)
+                np.divide(Em1 + 1.0, dE, out=dE)
+            else:
+                Em1 = None
+                np.divide(1.0, dE, out=dE)
+            np.multiply(T2, dE, out=P)
+            P *= -2.0
+            if Em1 is not None:
+                P += Em1
+            np.multiply(T, dE, out=Q)
+            Q *= 2.0 / self.wd
+            return P, Q
+        np.multiply(t, -self.s1, out=P)
+        np.expm1(P, out=P)
+        if self.gamma == 0.0:
+            np.add(P, 1.0, out=Q)
+            Q *= t
+            return P, Q
+        m = np.multiply(t, -2.0 * self.gamma, out=Q)
+        np.expm1(m, out=m)
+        m *= P + 1.0  # E*m
+        P += 0.5 * m  # E*(1 + m/2) - 1
+        m *= -0.5 / self.gamma
+        return P, Q
 
 
 class _Experiment:
@@ -113,13 +141,15 @@ class _Experiment:
         if not isinstance(joint, Joint):
             raise TypeError(f"joint must be a flexjoint.Joint, got {type(joint).__name__}")
         self.joint = joint
-        self.theta0 = _checks.real(theta0, "theta0", "rad")
-        self.q0 = _checks.real(q0, "q0", "rad")
-        self.theta_dot0 = _checks.real(theta_dot0, "theta_dot0", "rad/s")
-        self.q_dot0 = _checks.real(q_dot0, "q_dot0", "rad/s")
-        self.u = _checks.real(u, "u", "N m")
-        self.load = _checks.real(load, "load", "N m")
-        self.quadrature_step = _checks.positive(quadrature_step, "quadrature_step", "s")
+        self.theta0 = _real(theta0, "theta0", "rad")
+        self.q0 = _real(q0, "q0", "rad")
+        self.theta_dot0 = _real(theta_dot0, "theta_dot0", "rad/s")
+        self.q_dot0 = _real(q_dot0, "q_dot0", "rad/s")
+        self.u = _real(u, "u", "N m")
+        self.load = _real(load, "load", "N m")
+        self.quadrature_step = (quadrature_step if type(quadrature_step) is float
+                                and 0.0 < quadrature_step < math.inf else
+                                _checks.positive(quadrature_step, "quadrature_step", "s"))
 
         J = joint.total_inertia
         self.mode = _TwistMode(joint)
@@ -135,20 +165,42 @@ class _Experiment:
                                      + joint.Jl * self.q_dot0 ** 2
                                      + joint.k * self.twist0 ** 2)
 
-    # Both functions return the change since t = 0, which is exactly 0 at t = 0.
-    def twist_change(self, E, C, S):
-        x0, v0 = self.x0, self.v0
-        core = x0 * C + (v0 + self.mode.sigma * x0) * S
-        return (core if E is None else E * core) - x0
+        sigma, wn2 = self.mode.sigma, self.mode.wn2
+        #: ``x - x0 = x0*P + twist_q*Q`` and ``x' - v0 = v0*P - rate_q*Q``.
+        self.twist_q = self.v0 + sigma * self.x0
+        self.rate_q = sigma * self.v0 + wn2 * self.x0
 
-    def twist_rate_change(self, E, D, S):
-        core = self.v0 * D - (self.mode.wn2 * self.x0) * S
-        return (core if E is None else E * core) - self.v0
+    # Both functions return the change since t = 0, which is exactly 0 at t = 0.
+    def twist_change(self, P, Q):
+        return self.x0 * P + self.twist_q * Q
+
+    def twist_rate_change(self, P, Q):
+        return self.v0 * P - self.rate_q * Q
 
     def twist_rate_at(self, t):
         """Twist rate at arbitrary times (used by the quadratures)."""
-        E, C, S = self.mode.basis(t)
-        return self.twist_rate0 + self.twist_rate_change(E, self.mode.dbasis(t, C, S), S)
+        return self.twist_rate0 + self.twist_rate_change(*self.mode.changes(t))
+
+    @cached_property
+    def coefficients(self):
+        """``state = coefficients @ [1, t, t**2, P, Q]``, shape (4, 5)."""
+        j, a, ad = self.joint, self.common_acceleration, self.alpha_dot0
+        ms, ls, x0, v0, tq, rq = (j.motor_share, j.load_share, self.x0, self.v0,
+                                  self.twist_q, self.rate_q)
+        return np.array([self.theta0, ad, 0.5 * a, ms * x0, ms * tq,
+                         self.q0, ad, 0.5 * a, -ls * x0, -ls * tq,
+                         self.theta_dot0, a, 0.0, ms * v0, -ms * rq,
+                         self.q_dot0, a, 0.0, -ls * v0, ls * rq]).reshape(4, 5)
+
+    def state_at(self, t):
+        """``[theta, q, theta_dot, q_dot]`` at times `t`, shape ``(4,) + t.shape``."""
+        flat = t.reshape(-1)
+        rows = np.empty((5, flat.size))
+        rows[0] = 1.0
+        rows[1] = flat
+        np.multiply(flat, flat, out=rows[2])
+        self.mode.changes(flat, out=(rows[3], rows[4]))
+        return (self.coefficients @ rows).reshape((4,) + t.shape)
 
 
 class Response:
@@ -259,17 +311,20 @@ class Response:
 
     # -- kinematics --------------------------------------------------------------
     @cached_property
-    def _basis(self):
-        return self._x.mode.basis(self.t)
+    def _changes(self):
+        return self._x.mode.changes(self.t)
 
     @cached_property
     def _twist_change(self):
-        return self._x.twist_change(*self._basis)
+        return self._x.twist_change(*self._changes)
 
     @cached_property
     def _twist_rate_change(self):
-        E, C, S = self._basis
-        return self._x.twist_rate_change(E, self._x.mode.dbasis(self.t, C, S), S)
+        return self._x.twist_rate_change(*self._changes)
+
+    @cached_property
+    def _state(self):
+        return self._x.state_at(self.t)
 
     @cached_property
     def _mean_change(self):
@@ -296,31 +351,26 @@ class Response:
     def mean_speed(self):
         return (self._x.alpha_dot0 + self._mean_speed_change)[()]
 
+    # The four states come from one matrix product (rows of one array).
     @cached_property
     def theta(self):
-        j = self._x.joint
-        return (self._x.theta0 + self._mean_change + j.motor_share * self._twist_change)[()]
+        return self._state[0][()]
 
     @cached_property
     def q(self):
-        j = self._x.joint
-        return (self._x.q0 + self._mean_change - j.load_share * self._twist_change)[()]
+        return self._state[1][()]
 
     @cached_property
     def theta_dot(self):
-        j = self._x.joint
-        return (self._x.theta_dot0 + self._mean_speed_change
-                + j.motor_share * self._twist_rate_change)[()]
+        return self._state[2][()]
 
     @cached_property
     def q_dot(self):
-        j = self._x.joint
-        return (self._x.q_dot0 + self._mean_speed_change
-                - j.load_share * self._twist_rate_change)[()]
+        return self._state[3][()]
 
     @property
     def state(self):
-        return np.stack([np.asarray(v) for v in (self.theta, self.q, self.theta_dot, self.q_dot)])
+        return self._state.copy()
 
     @cached_property
     def theta_ddot(self):

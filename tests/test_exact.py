@@ -345,34 +345,40 @@ def run(ex, t):
 
 # Rounding tolerances: the solver adds changes to the initial values, so its
 # absolute error is a few ulps of the largest magnitude involved (initial or
-# current). Each scale below sums those magnitudes; the bound is 16 ulps of it
-# for the kinematic identities and 1e-10 of it for the energy balance.
-@settings(max_examples=150, deadline=None, derandomize=True)
+# current values, and the twist-mode terms ``x0 = twist0 - twist_eq`` and
+# ``twist_rate0 * t`` that are combined inside the change). Each scale below
+# sums those magnitudes; the bound is 16 ulps of it for the kinematic
+# identities and 1e-10 of it for the energy balance.
+@settings(max_examples=150, deadline=None, derandomize=True, database=None)
 @given(experiments, times)
 def test_momentum_grows_by_net_torque_times_t(ex, t):
     j, r = run(ex, t)
     p = j.Jm * r.theta_dot + j.Jl * r.q_dot
     p0 = j.Jm * ex["theta_dot0"] + j.Jl * ex["q_dot0"]
     expected = p0 + (ex["u"] - ex["load"]) * r.t
+    rate_scale = np.abs(r.twist_rate) + abs(ex["theta_dot0"] - ex["q_dot0"])
     scale = (j.Jm * (np.abs(r.theta_dot) + abs(ex["theta_dot0"]))
-             + j.Jl * (np.abs(r.q_dot) + abs(ex["q_dot0"])) + np.abs(expected))
+             + j.Jl * (np.abs(r.q_dot) + abs(ex["q_dot0"])) + np.abs(expected)
+             + j.reduced_inertia * rate_scale)
     assert np.all(np.abs(p - expected) <= 16 * EPS * scale + 1e-300)
 
 
-@settings(max_examples=150, deadline=None, derandomize=True)
+@settings(max_examples=150, deadline=None, derandomize=True, database=None)
 @given(experiments, times)
 def test_angles_split_into_mean_and_twist(ex, t):
     j, r = run(ex, t)
     J = j.Jm + j.Jl
+    x0 = abs(ex["theta0"] - ex["q0"] - r.relative_equilibrium_twist)
     scale = (np.abs(r.theta) + np.abs(r.q) + np.abs(r.mean_angle) + np.abs(r.twist)
-             + abs(ex["theta0"]) + abs(ex["q0"]))
+             + abs(ex["theta0"]) + abs(ex["q0"]) + x0
+             + abs(ex["theta_dot0"] - ex["q_dot0"]) * r.t)
     bound = 16 * EPS * scale + 1e-300
     assert np.all(np.abs(r.theta - (r.mean_angle + j.Jl / J * r.twist)) <= bound)
     assert np.all(np.abs(r.q - (r.mean_angle - j.Jm / J * r.twist)) <= bound)
     assert np.all(np.abs(r.mean_angle - (j.Jm * r.theta + j.Jl * r.q) / J) <= bound)
 
 
-@settings(max_examples=150, deadline=None, derandomize=True)
+@settings(max_examples=150, deadline=None, derandomize=True, database=None)
 @given(experiments, times)
 def test_energy_balance_with_exact_loss(ex, t):
     j, r = run(ex, t)
