@@ -133,7 +133,7 @@ def test_negative_numbers_in_any_notation_are_values(capsys, value):
     v = as_json(capsys, "--u", value, "--load", value)
     assert v == as_json(capsys, f"--u={value}", f"--load={value}")
     assert v["common_acceleration"] == 0.0
-    assert v["relative_equilibrium_twist"] == pytest.approx(float(value) / 8.0, rel=1e-14)
+    assert v["relative_equilibrium_twist"] == pytest.approx(float(value) / 8.0, rel=1e-14, abs=0)
 
 
 # -- errors ----------------------------------------------------------------------------------------

@@ -107,11 +107,11 @@ def test_derived_fields_follow_from_the_reference_state(expm_reference, augmente
     for name, value in expected.items():
         np.testing.assert_allclose(getattr(r, name), value, rtol=0,
                                    atol=1e-11 * np.abs(value).max(), err_msg=name)
-    assert r.initial_energy == pytest.approx(expected["stored_energy"][0], rel=1e-15)
+    assert r.initial_energy == pytest.approx(expected["stored_energy"][0], rel=1e-15, abs=0)
     J = j.Jm + j.Jl
-    assert r.common_acceleration == pytest.approx((0.3 + 0.2) / J, rel=1e-15)
+    assert r.common_acceleration == pytest.approx((0.3 + 0.2) / J, rel=1e-15, abs=0)
     assert r.relative_equilibrium_twist == pytest.approx(
-        (j.Jl * 0.3 - j.Jm * 0.2) / (J * j.k), rel=1e-15)
+        (j.Jl * 0.3 - j.Jm * 0.2) / (J * j.k), rel=1e-15, abs=0)
 
 
 def test_matches_solve_ivp_dop853():
@@ -224,6 +224,22 @@ def test_fields_are_lazy():
     computed = set(vars(r))
     for name in ("kinetic_energy", "damper_loss", "damper_loss_exact", "theta", "q_dot"):
         assert name not in computed
+
+
+@pytest.mark.parametrize("t", [1e-8, 1e-6, 1e-4, 1e-2])
+def test_displacements_keep_relative_accuracy_at_small_times(t):
+    # From rest under a load, undamped: alpha = -(load/J) t**2/2 and
+    # twist = twist_eq (1 - cos(omega_n t)) = 2 twist_eq sin(omega_n t/2)**2.
+    j = fj.Joint(k=1.0, Jm=1.0, Jl=1.0)
+    r = fj.solve(j, t, load=1.0)
+    J, wn = j.Jm + j.Jl, j.natural_frequency
+    twist = 2 * r.relative_equilibrium_twist * np.sin(0.5 * wn * t) ** 2
+    alpha = -0.5 * t * t / J
+    assert r.q == pytest.approx(alpha - j.Jm / J * twist, rel=1e-12, abs=0)
+    # theta = -t**4/24 + ... is a cancellation of two t**2 terms: absolute rounding only
+    assert abs(r.theta - (-t ** 4 / 24 + t ** 6 / 360)) <= 8 * EPS * t * t
+    assert r.twist == pytest.approx(twist, rel=1e-12, abs=0)
+    assert r.load_work == pytest.approx(1.0 * (alpha - j.Jm / J * twist), rel=1e-12, abs=0)
 
 
 # -- the seed's free release ---------------------------------------------------------------------

@@ -22,7 +22,7 @@ def test_seed_frequencies_and_period():
     assert fj.fmt(SEED.natural_frequency_hz) == "3.558813"  # Hz
     assert fj.fmt(SEED.period, 3) == "0.281"  # "a period of about 0.281 s"
     # the three figures are one quantity in three units
-    assert SEED.period == pytest.approx(1.0 / SEED.natural_frequency_hz, rel=1e-15)
+    assert SEED.period == pytest.approx(1.0 / SEED.natural_frequency_hz, rel=1e-15, abs=0)
 
 
 def test_seed_inertias():
@@ -125,12 +125,12 @@ def test_gear_reflection_round_trip_preserves_energy_and_power():
     Jm = fj.reflect_rotor_inertia(J_rotor, N)
     u = fj.reflect_motor_torque(tau_motor, N)
     theta = fj.reflected_angle(phi, N)
-    assert Jm == pytest.approx(N * N * J_rotor, rel=1e-15)
-    assert fj.rotor_angle(theta, N) == pytest.approx(phi, rel=1e-15)
-    assert fj.motor_torque(u, N) == pytest.approx(tau_motor, rel=1e-15)
+    assert Jm == pytest.approx(N * N * J_rotor, rel=1e-15, abs=0)
+    assert fj.rotor_angle(theta, N) == pytest.approx(phi, rel=1e-15, abs=0)
+    assert fj.motor_torque(u, N) == pytest.approx(tau_motor, rel=1e-15, abs=0)
     theta_dot = phi_dot / N
-    assert 0.5 * Jm * theta_dot ** 2 == pytest.approx(0.5 * J_rotor * phi_dot ** 2, rel=1e-14)
-    assert u * theta_dot == pytest.approx(tau_motor * phi_dot, rel=1e-14)
+    assert 0.5 * Jm * theta_dot ** 2 == pytest.approx(0.5 * J_rotor * phi_dot ** 2, rel=1e-14, abs=0)
+    assert u * theta_dot == pytest.approx(tau_motor * phi_dot, rel=1e-14, abs=0)
 
 
 @pytest.mark.parametrize("func, args", [
