@@ -203,12 +203,13 @@ function render({ model, el }) {
     root.dataset.cursor = tText;
   }
 
-  // One draw per model message (hold_sync delivers data and cursor together):
-  // a microtask runs after all of the message's change events, before paint.
+  // One draw per model message (hold_sync delivers data and cursor together).
+  // A zero-delay task runs after the message's change events and after the
+  // readout update that the kernel sent just before, so drawing never holds
+  // the readouts back.
   function schedule() {
     if (pending) return;
-    pending = 1;
-    queueMicrotask(() => { if (pending) draw(); });
+    pending = setTimeout(draw, 0);
   }
 
   const resize = typeof ResizeObserver !== "undefined" ? new ResizeObserver((entries) => {
@@ -229,6 +230,7 @@ function render({ model, el }) {
     model.off("change:data", schedule);
     model.off("change:cursor", schedule);
     if (resize) resize.disconnect();
+    if (pending) clearTimeout(pending);
     pending = 0;
   };
 }

@@ -34,13 +34,16 @@ from .presets import DEFAULT_PRESET, PRESETS, RESET_TIME
 from .readouts import fmt, readouts, status
 from .style import COLORS
 
-__all__ = ["Control", "CONTROLS", "DURATION", "GRID", "Settings", "LabState",
+__all__ = ["Control", "CONTROLS", "DURATION", "GRID", "CHART_STRIDE", "Settings", "LabState",
            "cumulative_damper_loss", "readout_html", "lab_figure", "LabChart", "Lab"]
 
 #: Length of every lab experiment, s.
 DURATION = 1.0
-#: The instants at which the charts are drawn, s: shape (1001,).
+#: The instants at which the experiment is solved, s: shape (1001,).
 GRID = np.linspace(0.0, DURATION, 1001)
+#: Every CHART_STRIDE-th instant of GRID is sent to the browser (2 ms apart:
+#: still ~70 points per period at k = 32, and fewer bytes per message).
+CHART_STRIDE = 2
 
 
 @dataclass(frozen=True)
@@ -338,10 +341,11 @@ class LabState:
         return self._series
 
     def chart_bytes(self) -> bytes:
-        """The curves of :meth:`series` in :data:`PANELS` order as float32 bytes."""
+        """The curves of :meth:`series` at ``GRID[::CHART_STRIDE]``, in :data:`PANELS`
+        order, as little-endian float32 bytes."""
         s = self.series()
         order = [key for _, _, _, ser in PANELS for key, *_ in ser]
-        return np.concatenate([s[key] for key in order]).astype("<f4").tobytes()
+        return np.concatenate([s[key][::CHART_STRIDE] for key in order]).astype("<f4").tobytes()
 
     def at_cursor(self):
         """The experiment evaluated at the replay time (a scalar-time Response)."""
@@ -507,7 +511,7 @@ _HERE = Path(__file__).parent
 
 def _chart_spec() -> dict:
     return {
-        "n": int(GRID.size), "t_end": DURATION, "xlabel": "Time (s)",
+        "n": int(GRID[::CHART_STRIDE].size), "t_end": DURATION, "xlabel": "Time (s)",
         "cursor_color": COLORS["cursor"],
         "panels": [
             {"key": key, "title": title, "ylabel": ylabel, "description": DESCRIPTIONS[key],

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import flexjoint as fj
-from flexjoint.lab import (CONTROLS, GRID, PANELS, Lab, LabState, Settings,
+from flexjoint.lab import (CHART_STRIDE, CONTROLS, GRID, PANELS, Lab, LabState, Settings,
                            cumulative_damper_loss, lab_figure, readout_html)
 
 # The seed lesson's readouts for the default experiment (free release, 0.10 s).
@@ -124,11 +124,13 @@ def test_chart_bytes_hold_every_series_in_panel_order():
     state = LabState(Settings(c=0.2, u=0.5))
     data = np.frombuffer(state.chart_bytes(), dtype="<f4")
     order = [key for _, _, _, series in PANELS for key, *_ in series]
-    assert data.size == len(order) * GRID.size
+    n_sent = GRID[::CHART_STRIDE].size
+    assert n_sent == 501 and data.size == len(order) * n_sent
+    assert Lab().chart.spec["n"] == n_sent
     series = state.series()
     for n, key in enumerate(order):
-        chunk = data[n * GRID.size:(n + 1) * GRID.size]
-        np.testing.assert_allclose(chunk, series[key], rtol=2e-7, atol=1e-9)
+        chunk = data[n * n_sent:(n + 1) * n_sent]
+        np.testing.assert_allclose(chunk, series[key][::CHART_STRIDE], rtol=2e-7, atol=1e-9)
     eq = (0.08 * 0.5) / (0.1 * 8.0)  # (Jl*u + Jm*load) / ((Jm + Jl) k)
     np.testing.assert_allclose(series["twist_eq"], eq, rtol=1e-15)
 
