@@ -16,6 +16,8 @@ so the balance is a genuine check:
   near ``t = 0`` to the slow rate), accurate to about 1e-13 relative.
 
 Both take the twist rate as a callable so they can be used with any motion.
+:func:`damper_loss_study` (lesson 5) compares them as Simpson's interval
+shrinks.
 """
 
 from __future__ import annotations
@@ -25,9 +27,10 @@ import math
 import numpy as np
 
 from . import _checks
+from .numeric import _ratios
 
 __all__ = ["simpson_damper_loss", "exact_damper_loss", "simpson_intervals",
-           "energy_ledger"]
+           "energy_ledger", "QUADRATURE_INTERVALS", "damper_loss_study"]
 
 _GL_ORDER = 10
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(_GL_ORDER)
@@ -199,3 +202,39 @@ def energy_ledger(response):
              "motor_work", "load_work", "damper_loss", "damper_loss_exact",
              "energy_residual")
     return {n: getattr(response, n) for n in names}
+
+
+#: Simpson interval counts of the lesson-5 study (each even, each doubling the last).
+QUADRATURE_INTERVALS = (4, 8, 16, 32, 64, 128)
+
+
+def damper_loss_study(response, intervals=QUADRATURE_INTERVALS) -> dict:
+    """Simpson's damper loss against the exact one as the interval shrinks.
+
+    Parameters
+    ----------
+    response : flexjoint.Response
+        The experiment, evaluated at one time ``t`` (s, > 0).
+    intervals : sequence of int, default :data:`QUADRATURE_INTERVALS`
+        Even numbers of Simpson intervals on ``[0, t]``; the interval is
+        ``t / n`` (passed as ``quadrature_step``).
+
+    Returns
+    -------
+    dict of ndarray, each shape (len(intervals),)
+        ``step``, the Simpson interval (s); ``simpson`` and ``exact`` damper
+        loss (J); ``residual``, the energy-balance residual with Simpson's
+        loss (J); ``ratio``, previous |residual| / this one (``nan`` first).
+    """
+    if np.ndim(response.t) != 0 or float(response.t) <= 0.0:
+        raise ValueError(f"response must be at one time t (s) > 0, got t = {response.t!r}")
+    counts = np.asarray(intervals)
+    if counts.ndim != 1 or counts.size < 2 or np.any(counts < 2) or np.any(counts % 2):
+        raise ValueError(f"intervals must be at least two even counts >= 2, got {intervals!r}")
+    t = float(response.t)
+    runs = [response.replace(quadrature_step=t / n) for n in counts]
+    residual = np.array([float(r.energy_residual) for r in runs])
+    return {"step": t / counts.astype(float),
+            "simpson": np.array([float(r.damper_loss) for r in runs]),
+            "exact": np.array([float(r.damper_loss_exact) for r in runs]),
+            "residual": residual, "ratio": _ratios(residual)}

@@ -55,6 +55,8 @@ __all__ = ["solve", "Response", "DEFAULT_QUADRATURE_STEP"]
 
 #: Longest Simpson interval used for the lab-style damper-loss ledger, s.
 DEFAULT_QUADRATURE_STEP = 0.002
+#: Keyword inputs of :func:`solve` besides the joint and the times.
+_INPUTS = ("theta0", "q0", "theta_dot0", "q_dot0", "u", "load", "quadrature_step")
 
 
 def _real(value, name, unit):
@@ -289,6 +291,44 @@ class Response:
             Same joint, initial state and torques; fields of the shape of `t`.
         """
         return Response(self._x, t)
+
+    def replace(self, **changes) -> "Response":
+        """Return the same experiment with some of its inputs changed.
+
+        Every input not named keeps its value; the result is validated and
+        solved afresh, exactly as :func:`solve` would.
+
+        Parameters
+        ----------
+        **changes
+            Any of ``t`` (s; float or array_like), ``joint``
+            (:class:`flexjoint.Joint`), ``theta0``, ``q0`` (rad),
+            ``theta_dot0``, ``q_dot0`` (rad/s), ``u``, ``load`` (N m) and
+            ``quadrature_step`` (s), as for :func:`solve`.
+
+        Returns
+        -------
+        Response
+            Fields of the shape of the new (or the same) `t`.
+
+        Raises
+        ------
+        TypeError
+            A name that is not one of the inputs above.
+
+        Examples
+        --------
+        >>> r = solve(Joint(k=8), 0.1, theta0=0.1)
+        >>> print(f"{r.replace(u=0.5).theta0:.1f} {r.replace(u=0.5).u:.1f}")
+        0.1 0.5
+        """
+        unknown = sorted(set(changes) - {"t", "joint", *_INPUTS})
+        if unknown:
+            raise TypeError(f"replace() got unknown input(s) {', '.join(unknown)}; "
+                            f"it takes t, joint, {', '.join(_INPUTS)}")
+        x = self._x
+        inputs = {name: changes.get(name, getattr(x, name)) for name in _INPUTS}
+        return solve(changes.get("joint", x.joint), changes.get("t", self.t), **inputs)
 
     def __repr__(self):
         x = self._x

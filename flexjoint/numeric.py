@@ -3,6 +3,11 @@
 An independent numerical check of :func:`flexjoint.solve`: it integrates
 ``Jm*theta'' = u - tau_s`` and ``Jl*q'' = tau_s - load`` directly, with a
 fixed step, and knows nothing of the modal decomposition.
+
+Also here, for lesson 6: :func:`rk4_study` (RK4's error as the step
+shrinks), :func:`fitted_order` (the observed order of convergence) and
+:func:`solve_ivp_state`, a second independent reference by scipy's DOP853
+(scipy is imported only when it is called).
 """
 
 from __future__ import annotations
@@ -13,9 +18,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _checks
-from .model import Joint, _rates
+from .exact import solve
+from .model import Joint, _rates, rates
 
-__all__ = ["simulate", "Trajectory", "DEFAULT_STEP"]
+__all__ = ["simulate", "Trajectory", "DEFAULT_STEP", "RK4_STEP_COUNTS", "rk4_study",
+           "fitted_order", "solve_ivp_state"]
 
 #: Default RK4 step, s (the seed lesson's).
 DEFAULT_STEP = 1e-4
@@ -125,3 +132,114 @@ def simulate(joint: Joint, duration, *, theta0=0.0, q0=0.0, theta_dot0=0.0,
         y = y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         out[:, i + 1] = y
     return Trajectory(joint, h * np.arange(steps + 1), out, u, load, h)
+
+
+def _ratios(error):
+    """Previous |error| over this one, per entry (``nan`` for the first)."""
+    error = np.abs(np.asarray(error, dtype=float))
+    out = np.full(error.shape, np.nan)
+    out[1:] = error[:-1] / error[1:]
+    return out
+
+
+def fitted_order(step, error, points=4) -> float:
+    """Observed order of convergence: slope of log|error| against log step.
+
+    Parameters
+    ----------
+    step, error : array_like, shape (n,)
+        Steps (s) and errors (any unit), n >= 2.
+    points : int, default 4
+        Fit only the `points` smallest steps, where the error is in its
+        asymptotic range (the coarsest steps are not yet).
+
+    Returns
+    -------
+    float
+        The slope; 4 for RK4 and for Simpson's rule.
+
+    Examples
+    --------
+    >>> h = np.array([0.1, 0.05, 0.025])
+    >>> print(f"{fitted_order(h, 3 * h ** 4):.6f}")
+    4.000000
+    """
+    step, error = np.asarray(step, dtype=float), np.asarray(error, dtype=float)
+    if step.size < 2 or step.shape != error.shape:
+        raise ValueError(f"step (s) and error need the same length >= 2, got shapes "
+                         f"{step.shape} and {error.shape}")
+    keep = np.argsort(step)[:max(2, points)]
+    return float(np.polyfit(np.log(step[keep]), np.log(np.abs(error[keep])), 1)[0])
+
+
+#: RK4 step counts of the lesson-6 study (each doubling the last).
+RK4_STEP_COUNTS = (10, 20, 40, 80, 160, 320)
+
+
+def rk4_study(joint, duration=0.1, counts=RK4_STEP_COUNTS, **initial) -> dict:
+    """RK4's error at `duration` against the exact solution, for several steps.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+    duration : float, default 0.1
+        End time, s; a whole number of every step.
+    counts : sequence of int, default :data:`RK4_STEP_COUNTS`
+        Numbers of RK4 steps over `duration`; the step is ``duration / n``.
+    **initial
+        ``theta0, q0`` (rad), ``theta_dot0, q_dot0`` (rad/s), ``u, load`` (N m),
+        as for :func:`simulate`.
+
+    Returns
+    -------
+    dict of ndarray, each shape (len(counts),)
+        ``step`` (s); ``twist``, the RK4 twist at `duration` (rad);
+        ``twist_error`` and ``q_error``, |RK4 - exact| of the twist and of
+        the load angle (rad); ``ratio``, previous twist error / this one
+        (``nan`` for the first).
+    """
+    steps = float(duration) / np.asarray(counts, dtype=float)
+    exact = solve(joint, duration, **initial)
+    finals = np.array([simulate(joint, duration, h=h, **initial).final for h in steps])
+    twist = finals[:, 0] - finals[:, 1]
+    twist_error = np.abs(twist - float(exact.twist))
+    return {"step": steps, "twist": twist,
+            "twist_error": twist_error, "q_error": np.abs(finals[:, 1] - float(exact.q)),
+            "ratio": _ratios(twist_error)}
+
+
+def solve_ivp_state(joint, t, *, theta0=0.0, q0=0.0, theta_dot0=0.0, q_dot0=0.0, u=0.0,
+                    load=0.0, rtol=1e-12, atol=1e-14):
+    """The state by :func:`scipy.integrate.solve_ivp` (DOP853) of the original equations.
+
+    An independent reference: scipy's adaptive eighth-order Runge-Kutta
+    applied to :func:`flexjoint.rates`. Imports scipy when called.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+    t : array_like, shape (n,)
+        Increasing times, s (>= 0).
+    theta0, q0 : float, default 0.0
+        Initial angles, rad.
+    theta_dot0, q_dot0 : float, default 0.0
+        Initial speeds, rad/s.
+    u, load : float, default 0.0
+        Constant torques, N m.
+    rtol, atol : float, default 1e-12, 1e-14
+        Tolerances passed to ``solve_ivp``.
+
+    Returns
+    -------
+    ndarray, shape (4, n)
+        ``[theta, q, theta_dot, q_dot]`` at `t`.
+    """
+    from scipy.integrate import solve_ivp
+
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    start = [theta0, q0, theta_dot0, q_dot0]
+    sol = solve_ivp(lambda _, y: rates(joint, y, u, load), (0.0, float(t[-1])), start,
+                    method="DOP853", t_eval=t, rtol=rtol, atol=atol)
+    if not sol.success:
+        raise RuntimeError(f"solve_ivp failed: {sol.message}")
+    return sol.y

@@ -29,6 +29,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from .energy import QUADRATURE_INTERVALS, damper_loss_study
+from .numeric import RK4_STEP_COUNTS, fitted_order, rk4_study, simulate, solve_ivp_state
+from .readouts import order_bound
 from .style import COLORS, DASHED, OKABE_ITO
 
 __all__ = [
@@ -649,18 +652,6 @@ def _num(value) -> str:
     return f"{float(value):g}"
 
 
-def _again(response, t, **changes):
-    """The experiment of `response` (same joint, initial state and torques) at times `t`."""
-    from .exact import solve
-
-    args = dict(theta0=response.theta0, q0=response.q0, theta_dot0=response.theta_dot0,
-                q_dot0=response.q_dot0, u=response.u, load=response.load,
-                quadrature_step=response.quadrature_step)
-    joint = changes.pop("joint", response.joint)
-    args.update(changes)
-    return solve(joint, t, **args)
-
-
 def damping_regimes_figure(k=8.0, twist=0.1, t=LESSON_TIMES) -> Chart:
     """Lesson 4: one released twist in the four damping regimes, on one axes.
 
@@ -837,79 +828,11 @@ def energy_ledger_figure(response, cursor=None) -> Chart:
     return _tidy(chart([plot], desc, height=3.8), ncols=3)
 
 
-def _ratios(error):
-    """Previous |error| over this one, per entry (``nan`` for the first)."""
-    error = np.abs(np.asarray(error, dtype=float))
-    out = np.full(error.shape, np.nan)
-    out[1:] = error[:-1] / error[1:]
-    return out
-
-
-def fitted_order(step, error, points=4) -> float:
-    """Observed order of convergence: slope of log|error| against log step.
-
-    Parameters
-    ----------
-    step, error : array_like, shape (n,)
-        Steps (s) and errors (any unit), n >= 2.
-    points : int, default 4
-        Fit only the `points` smallest steps, where the error is in its
-        asymptotic range (the coarsest steps are not yet).
-
-    Returns
-    -------
-    float
-        The slope; 4 for RK4 and for Simpson's rule.
-    """
-    step, error = np.asarray(step, dtype=float), np.asarray(error, dtype=float)
-    if step.size < 2 or step.shape != error.shape:
-        raise ValueError(f"step (s) and error need the same length >= 2, got shapes "
-                         f"{step.shape} and {error.shape}")
-    keep = np.argsort(step)[:max(2, points)]
-    return float(np.polyfit(np.log(step[keep]), np.log(np.abs(error[keep])), 1)[0])
-
-
 def _order_reference(x, y, order=4):
     """``y`` of a line of slope `order` on log-log axes through the smallest-x point."""
     x = np.asarray(x, dtype=float)
     i = int(np.argmin(x))
     return abs(y[i]) * (x / x[i]) ** order
-
-
-#: Simpson interval counts of the lesson-5 study (each even, each doubling the last).
-QUADRATURE_INTERVALS = (4, 8, 16, 32, 64, 128)
-
-
-def damper_loss_study(response, intervals=QUADRATURE_INTERVALS) -> dict:
-    """Simpson's damper loss against the exact one as the interval shrinks.
-
-    Parameters
-    ----------
-    response : flexjoint.Response
-        The experiment, evaluated at one time ``t`` (s, > 0).
-    intervals : sequence of int, default :data:`QUADRATURE_INTERVALS`
-        Even numbers of Simpson intervals on ``[0, t]``; the interval is
-        ``t / n`` (passed as ``quadrature_step``).
-
-    Returns
-    -------
-    dict of ndarray, each shape (len(intervals),)
-        ``step``, the Simpson interval (s); ``simpson`` and ``exact`` damper
-        loss (J); ``residual``, the energy-balance residual with Simpson's
-        loss (J); ``ratio``, previous |residual| / this one (``nan`` first).
-    """
-    if np.ndim(response.t) != 0 or float(response.t) <= 0.0:
-        raise ValueError(f"response must be at one time t (s) > 0, got t = {response.t!r}")
-    counts = np.asarray(intervals)
-    if counts.ndim != 1 or counts.size < 2 or np.any(counts < 2) or np.any(counts % 2):
-        raise ValueError(f"intervals must be at least two even counts >= 2, got {intervals!r}")
-    t = float(response.t)
-    runs = [_again(response, t, quadrature_step=t / n) for n in counts]
-    residual = np.array([float(r.energy_residual) for r in runs])
-    return {"step": t / counts.astype(float),
-            "simpson": np.array([float(r.damper_loss) for r in runs]),
-            "exact": np.array([float(r.damper_loss_exact) for r in runs]),
-            "residual": residual, "ratio": _ratios(residual)}
 
 
 def damper_loss_convergence_figure(response, intervals=QUADRATURE_INTERVALS) -> Chart:
@@ -942,45 +865,6 @@ def damper_loss_convergence_figure(response, intervals=QUADRATURE_INTERVALS) -> 
             f"Simpson-minus-exact loss error point for point.")
     return _tidy(chart([Plot(curves, "Simpson interval h (s)", "Error (J)", xscale="log",
                              yscale="log")], desc, height=3.4))
-
-
-#: RK4 step counts of the lesson-6 study (each doubling the last).
-RK4_STEP_COUNTS = (10, 20, 40, 80, 160, 320)
-
-
-def rk4_study(joint, duration=0.1, counts=RK4_STEP_COUNTS, **initial) -> dict:
-    """RK4's error at `duration` against the exact solution, for several steps.
-
-    Parameters
-    ----------
-    joint : flexjoint.Joint
-    duration : float, default 0.1
-        End time, s; a whole number of every step.
-    counts : sequence of int, default :data:`RK4_STEP_COUNTS`
-        Numbers of RK4 steps over `duration`; the step is ``duration / n``.
-    **initial
-        ``theta0, q0`` (rad), ``theta_dot0, q_dot0`` (rad/s), ``u, load`` (N m),
-        as for :func:`flexjoint.simulate`.
-
-    Returns
-    -------
-    dict of ndarray, each shape (len(counts),)
-        ``step`` (s); ``twist``, the RK4 twist at `duration` (rad);
-        ``twist_error`` and ``q_error``, |RK4 - exact| of the twist and of
-        the load angle (rad); ``ratio``, previous twist error / this one
-        (``nan`` for the first).
-    """
-    from .exact import solve
-    from .numeric import simulate
-
-    steps = float(duration) / np.asarray(counts, dtype=float)
-    exact = solve(joint, duration, **initial)
-    finals = np.array([simulate(joint, duration, h=h, **initial).final for h in steps])
-    twist = finals[:, 0] - finals[:, 1]
-    twist_error = np.abs(twist - float(exact.twist))
-    return {"step": steps, "twist": twist,
-            "twist_error": twist_error, "q_error": np.abs(finals[:, 1] - float(exact.q)),
-            "ratio": _ratios(twist_error)}
 
 
 def rk4_convergence_figure(joint, duration=0.1, counts=RK4_STEP_COUNTS, **initial) -> Chart:
@@ -1016,67 +900,6 @@ def rk4_convergence_figure(joint, duration=0.1, counts=RK4_STEP_COUNTS, **initia
                              xscale="log", yscale="log")], desc, height=3.4))
 
 
-def order_bound(value) -> str:
-    """``"< 1e-13"``: the smallest power of ten above ``|value|`` (``"= 0"`` for zero).
-
-    Differences at rounding level change in their last digits from one
-    machine to another; the power of ten above them is what a lesson can
-    print and compare.
-
-    Parameters
-    ----------
-    value : float
-        A finite difference (any unit).
-
-    Returns
-    -------
-    str
-    """
-    magnitude = abs(float(value))
-    if magnitude == 0.0:
-        return "= 0"
-    return f"< 1e{int(np.floor(np.log10(magnitude))) + 1}"
-
-
-def solve_ivp_state(joint, t, *, theta0=0.0, q0=0.0, theta_dot0=0.0, q_dot0=0.0, u=0.0,
-                    load=0.0, rtol=1e-12, atol=1e-14):
-    """The state by :func:`scipy.integrate.solve_ivp` (DOP853) of the original equations.
-
-    An independent reference: scipy's adaptive eighth-order Runge-Kutta
-    applied to :func:`flexjoint.rates`. Imports scipy when called.
-
-    Parameters
-    ----------
-    joint : flexjoint.Joint
-    t : array_like, shape (n,)
-        Increasing times, s (>= 0).
-    theta0, q0 : float, default 0.0
-        Initial angles, rad.
-    theta_dot0, q_dot0 : float, default 0.0
-        Initial speeds, rad/s.
-    u, load : float, default 0.0
-        Constant torques, N m.
-    rtol, atol : float, default 1e-12, 1e-14
-        Tolerances passed to ``solve_ivp``.
-
-    Returns
-    -------
-    ndarray, shape (4, n)
-        ``[theta, q, theta_dot, q_dot]`` at `t`.
-    """
-    from scipy.integrate import solve_ivp
-
-    from .model import rates
-
-    t = np.atleast_1d(np.asarray(t, dtype=float))
-    start = [theta0, q0, theta_dot0, q_dot0]
-    sol = solve_ivp(lambda _, y: rates(joint, y, u, load), (0.0, float(t[-1])), start,
-                    method="DOP853", t_eval=t, rtol=rtol, atol=atol)
-    if not sol.success:
-        raise RuntimeError(f"solve_ivp failed: {sol.message}")
-    return sol.y
-
-
 def agreement_figure(preset_name="damped", duration=1.0, h=1e-4) -> Chart:
     """Lesson 6: RK4, scipy's solve_ivp and the exact twist of one preset.
 
@@ -1095,7 +918,6 @@ def agreement_figure(preset_name="damped", duration=1.0, h=1e-4) -> Chart:
         Top: the exact twist (rad) with RK4 and solve_ivp points; bottom: the
         largest |RK4 - exact| and |solve_ivp - exact| twist so far (rad), log scale.
     """
-    from .numeric import simulate
     from .presets import preset
 
     p = preset(preset_name)

@@ -11,7 +11,7 @@ import numpy as np
 
 from .exact import Response
 
-__all__ = ["READOUT_KEYS", "readouts", "status", "format_readouts", "fmt"]
+__all__ = ["READOUT_KEYS", "readouts", "status", "format_readouts", "fmt", "order_bound"]
 
 #: Keys of :func:`readouts`, in display order, with (label, unit).
 READOUT_KEYS: dict[str, tuple[str, str]] = {
@@ -72,6 +72,33 @@ def fmt(value, digits: int = 6) -> str:
     """
     text = f"{float(value):.{digits}f}"
     return text[1:] if text.startswith("-") and not text.strip("-0.") else text
+
+
+def order_bound(value) -> str:
+    """``"< 1e-13"``: the smallest power of ten above ``|value|`` (``"= 0"`` for zero).
+
+    Differences at rounding level change in their last digits from one
+    machine to another; the power of ten above them is what a lesson can
+    print and compare.
+
+    Parameters
+    ----------
+    value : float
+        A finite difference (any unit).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> order_bound(2.8e-14), order_bound(0.0)
+    ('< 1e-13', '= 0')
+    """
+    magnitude = abs(float(value))
+    if magnitude == 0.0:
+        return "= 0"
+    return f"< 1e{int(np.floor(np.log10(magnitude))) + 1}"
 
 
 def status(response: Response) -> str:

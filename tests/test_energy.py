@@ -155,3 +155,37 @@ def test_energy_ledger_is_the_lab_table():
     assert fj.fmt(ledger["stored_energy"]) == "0.009778"  # seed
     assert fj.fmt(ledger["damper_loss"]) == "0.030222"  # seed
     assert ledger["stored_energy"] + ledger["damper_loss_exact"] == pytest.approx(0.04, abs=1e-13)
+
+
+# -- lesson 5's study: Simpson against the exact loss as the interval shrinks ---------
+def test_damper_loss_study_converges_at_fourth_order(expm_reference):
+    from scipy.integrate import quad
+
+    from flexjoint.energy import QUADRATURE_INTERVALS, damper_loss_study
+    from flexjoint.numeric import fitted_order
+
+    damped = fj.preset("damped").solve()
+    study = damper_loss_study(damped)
+    np.testing.assert_allclose(study["step"], 0.1 / np.array(QUADRATURE_INTERVALS))
+    # independent exact loss: scipy quad of c * twist_rate^2 from the expm reference
+    joint = damped.joint
+
+    def power(s):
+        x = expm_reference(joint, np.array([s]), [0.1, 0, 0, 0])
+        return joint.c * float(x[2, 0] - x[3, 0]) ** 2
+
+    exact, _ = quad(power, 0.0, 0.1, epsabs=1e-15, epsrel=1e-12, limit=200)
+    np.testing.assert_allclose(study["exact"], exact, rtol=1e-10)
+    assert exact == pytest.approx(0.030222, abs=5e-7)                     # seed
+    np.testing.assert_allclose(study["residual"], exact - study["simpson"], rtol=1e-6, atol=1e-15)
+    assert study["ratio"][-1] == pytest.approx(16.0, abs=0.2)
+    assert fitted_order(study["step"], study["residual"]) == pytest.approx(4.0, abs=0.05)
+
+
+def test_damper_loss_study_rejects_bad_input():
+    from flexjoint.energy import damper_loss_study
+
+    with pytest.raises(ValueError, match="one time"):
+        damper_loss_study(fj.preset("damped").solve([0.1, 0.2]))
+    with pytest.raises(ValueError, match="even"):
+        damper_loss_study(fj.preset("damped").solve(), intervals=(3, 6))

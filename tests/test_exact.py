@@ -411,3 +411,37 @@ def test_energy_balance_with_exact_loss(ex, t):
              + j.k * (np.abs(r.twist) + twist_ref) * twist_ref)
     assert np.all(loss >= 0)
     assert np.all(np.abs(residual) <= 1e-10 * scale + 1e-300)
+
+
+# -- Response.replace ----------------------------------------------------------------------
+def test_replace_changes_only_what_it_names(expm_reference):
+    j = joint_at(0.28)
+    r = fj.solve(j, np.linspace(0.0, 1.0, 11), **X0, **TORQUES, quadrature_step=0.001)
+    same = r.replace()
+    np.testing.assert_array_equal(same.state, r.state)
+    assert same.quadrature_step == 0.001
+    # new times, load and joint; everything else is kept
+    stiff = j.replace(k=20.0)
+    t = np.array([0.05, 0.3])
+    other = r.replace(t=t, load=0.4, joint=stiff)
+    assert other.t.shape == (2,) and other.joint == stiff
+    assert (other.theta0, other.q0, other.theta_dot0, other.q_dot0, other.u) == (
+        X0["theta0"], X0["q0"], X0["theta_dot0"], X0["q_dot0"], TORQUES["u"])
+    assert other.load == 0.4 and other.quadrature_step == 0.001
+    ref = expm_reference(stiff, t, x0_list(X0), u=TORQUES["u"], load=0.4)
+    assert relative_errors(other.state, ref).max() < 1e-10
+    # a finer Simpson interval moves the Simpson loss towards the exact one
+    at = r(1.0)
+    finer = at.replace(quadrature_step=at.quadrature_step / 4)
+    assert abs(finer.damper_loss - finer.damper_loss_exact) < abs(at.damper_loss
+                                                                   - at.damper_loss_exact)
+
+
+def test_replace_validates_like_solve():
+    r = fj.solve(fj.Joint(k=8), 0.1, theta0=0.1)
+    with pytest.raises(TypeError, match="unknown input.*theta_0"):
+        r.replace(theta_0=0.2)
+    with pytest.raises(ValueError, match=r"q0 \(rad\) must be finite"):
+        r.replace(q0=float("nan"))
+    with pytest.raises(ValueError, match=r"quadrature_step \(s\) must be greater than 0"):
+        r.replace(quadrature_step=0.0)

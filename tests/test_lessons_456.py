@@ -180,37 +180,17 @@ def test_positive_load_driving_the_load_backward_supplies_energy(expm_reference)
     assert "signed load work is -" in c.description
 
 
-def test_simpson_residual_converges_at_fourth_order(expm_reference):
-    from scipy.integrate import quad
-
-
+def test_damper_loss_convergence_figure_shows_the_fourth_order():
     damped = fj.preset("damped").solve()
-    study = plots.damper_loss_study(damped)
-    np.testing.assert_allclose(study["step"], 0.1 / np.array(plots.QUADRATURE_INTERVALS))
-    # independent exact loss: scipy quad of c * twist_rate^2 from the expm reference
-    joint = damped.joint
-
-    def power(s):
-        x = expm_reference(joint, np.array([s]), [0.1, 0, 0, 0])
-        return joint.c * float(x[2, 0] - x[3, 0]) ** 2
-
-    exact, _ = quad(power, 0.0, 0.1, epsabs=1e-15, epsrel=1e-12, limit=200)
-    np.testing.assert_allclose(study["exact"], exact, rtol=1e-10)
-    assert exact == pytest.approx(0.030222, abs=5e-7)                     # seed
-    np.testing.assert_allclose(study["residual"], exact - study["simpson"], rtol=1e-6, atol=1e-15)
-    assert study["ratio"][-1] == pytest.approx(16.0, abs=0.2)
-    assert plots.fitted_order(study["step"], study["residual"]) == pytest.approx(4.0, abs=0.05)
     c = plots.damper_loss_convergence_figure(damped)
     ax = c.axes[0]
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
+    x, y = c.lines["residual"].get_data()
+    np.testing.assert_allclose(x, 0.1 / np.array(fj.energy.QUADRATURE_INTERVALS))
+    # the slope-4 reference passes through the smallest-interval point
+    _, ref = c.lines["slope4"].get_data()
+    np.testing.assert_allclose(ref * (x[-1] / x) ** 4, y[-1], rtol=1e-12)
     assert "slope of 4.00" in c.description
-
-
-def test_damper_loss_study_rejects_bad_input():
-    with pytest.raises(ValueError, match="one time"):
-        plots.damper_loss_study(fj.preset("damped").solve([0.1, 0.2]))
-    with pytest.raises(ValueError, match="even"):
-        plots.damper_loss_study(fj.preset("damped").solve(), intervals=(3, 6))
 
 
 def test_energy_panel_updates_the_ledger():
@@ -232,37 +212,13 @@ def test_energy_panel_updates_the_ledger():
 
 
 # -- lesson 06 ------------------------------------------------------------------------
-def test_rk4_study_converges_at_fourth_order():
-    study = plots.rk4_study(fj.Joint(k=8), 0.1, theta0=0.1)
-    np.testing.assert_allclose(study["step"], 0.1 / np.array(plots.RK4_STEP_COUNTS))
-    wn = math.sqrt(8 / MU)
-    exact_twist = 0.1 * math.cos(wn * 0.1)
-    np.testing.assert_allclose(study["twist_error"], np.abs(study["twist"] - exact_twist),
-                               rtol=1e-6, atol=1e-15)
-    assert round(study["twist"][-1], 6) == -0.061727                     # seed
-    assert study["ratio"][-1] == pytest.approx(16.0, abs=0.5)
-    assert plots.fitted_order(study["step"], study["twist_error"]) == pytest.approx(4.0, abs=0.1)
+def test_rk4_convergence_figure_shows_the_fourth_order():
     c = plots.rk4_convergence_figure(fj.Joint(k=8), 0.1, theta0=0.1)
+    x, _ = c.lines["twist_error"].get_data()
+    np.testing.assert_allclose(x, 0.1 / np.array(fj.numeric.RK4_STEP_COUNTS))
     assert c.axes[0].get_xscale() == "log" and "slope 4" in [t.get_text() for t in
                                                              c.axes[0].get_legend().get_texts()]
-
-
-def test_fitted_order_and_order_bound():
-    h = np.array([0.1, 0.05, 0.025, 0.0125])
-    assert plots.fitted_order(h, 3 * h ** 4) == pytest.approx(4.0, abs=1e-12)
-    assert plots.fitted_order(h, 3 * h ** 2, points=2) == pytest.approx(2.0, abs=1e-12)
-    with pytest.raises(ValueError, match="step"):
-        plots.fitted_order([0.1], [1.0])
-    assert plots.order_bound(2.8e-14) == "< 1e-13"
-    assert plots.order_bound(-5e-13) == "< 1e-12"
-    assert plots.order_bound(0.0) == "= 0"
-
-
-def test_solve_ivp_state_matches_expm(expm_reference):
-    joint = fj.Joint(k=8, c=0.2)
-    t = np.linspace(0, 1, 11)
-    got = plots.solve_ivp_state(joint, t, theta0=0.0, u=0.5)
-    np.testing.assert_allclose(got, expm_reference(joint, t, [0, 0, 0, 0], u=0.5), atol=1e-10)
+    assert "slope of 4.0" in c.description
 
 
 def test_agreement_figure_is_at_rounding_level():

@@ -94,3 +94,42 @@ def test_simulate_validates(kwargs, message):
 def test_simulate_rejects_non_numbers():
     with pytest.raises(TypeError, match=r"^u \(N m\)"):
         fj.simulate(fj.Joint(k=8.0), 0.1, u="0.5")
+
+
+# -- lesson 6's study helpers -----------------------------------------------------------
+MU = 0.02 * 0.08 / 0.10          # reduced inertia of the course joint, kg m^2
+
+
+def test_rk4_study_converges_at_fourth_order():
+    import math
+
+    from flexjoint.numeric import RK4_STEP_COUNTS, fitted_order, rk4_study
+
+    study = rk4_study(fj.Joint(k=8), 0.1, theta0=0.1)
+    np.testing.assert_allclose(study["step"], 0.1 / np.array(RK4_STEP_COUNTS))
+    wn = math.sqrt(8 / MU)
+    exact_twist = 0.1 * math.cos(wn * 0.1)
+    np.testing.assert_allclose(study["twist_error"], np.abs(study["twist"] - exact_twist),
+                               rtol=1e-6, atol=1e-15)
+    assert round(study["twist"][-1], 6) == -0.061727                     # seed
+    assert study["ratio"][-1] == pytest.approx(16.0, abs=0.5)
+    assert fitted_order(study["step"], study["twist_error"]) == pytest.approx(4.0, abs=0.1)
+
+
+def test_fitted_order():
+    from flexjoint.numeric import fitted_order
+
+    h = np.array([0.1, 0.05, 0.025, 0.0125])
+    assert fitted_order(h, 3 * h ** 4) == pytest.approx(4.0, abs=1e-12)
+    assert fitted_order(h, 3 * h ** 2, points=2) == pytest.approx(2.0, abs=1e-12)
+    with pytest.raises(ValueError, match="step"):
+        fitted_order([0.1], [1.0])
+
+
+def test_solve_ivp_state_matches_expm(expm_reference):
+    from flexjoint.numeric import solve_ivp_state
+
+    joint = fj.Joint(k=8, c=0.2)
+    t = np.linspace(0, 1, 11)
+    got = solve_ivp_state(joint, t, theta0=0.0, u=0.5)
+    np.testing.assert_allclose(got, expm_reference(joint, t, [0, 0, 0, 0], u=0.5), atol=1e-10)

@@ -155,3 +155,12 @@ def test_format_readouts_table(values):
 ])
 def test_fmt(value, digits, text):
     assert fj.fmt(value, digits) == text
+
+
+def test_order_bound():
+    from flexjoint.readouts import order_bound
+
+    assert order_bound(2.8e-14) == "< 1e-13"
+    assert order_bound(-5e-13) == "< 1e-12"
+    assert order_bound(1e-13) == "< 1e-12"
+    assert order_bound(0.0) == "= 0"
