@@ -31,7 +31,7 @@ from matplotlib.figure import Figure
 
 from .energy import QUADRATURE_INTERVALS, damper_loss_study
 from .numeric import RK4_STEP_COUNTS, fitted_order, rk4_study, simulate, solve_ivp_state
-from .readouts import order_bound
+from .readouts import fmt, order_bound
 from .style import COLORS, DASHED, OKABE_ITO
 
 __all__ = [
@@ -390,12 +390,6 @@ def time_grid(duration: float = 1.0, points: int = 501) -> np.ndarray:
     return np.linspace(0.0, float(duration), int(points))
 
 
-def _fmt(x, digits=6):
-    from .readouts import fmt
-
-    return fmt(x, digits)
-
-
 def angle_plot(r, *, cursor: float | None = None, mean: bool = True) -> Plot:
     """Motor coordinate and load angle (and optionally the mean angle) against time.
 
@@ -512,9 +506,9 @@ def release_chart(twist: float = 0.1, k: float = 8.0, *, time: float = 0.1,
     r = solve(Joint(k=k), time_grid(duration), theta0=twist)
     alpha = float(r.mean_angle[0])
     return chart([twist_plot(r, cursor=time), angle_plot(r, cursor=time)],
-                 f"Free release from a {_fmt(twist, 3)} rad twist at k = {_fmt(k, 1)} N m/rad: "
-                 f"the twist swings between ±{_fmt(abs(twist), 3)} rad while θ and q move in "
-                 f"opposite directions around the fixed mean angle {_fmt(alpha, 3)} rad.")
+                 f"Free release from a {fmt(twist, 3)} rad twist at k = {fmt(k, 1)} N m/rad: "
+                 f"the twist swings between ±{fmt(abs(twist), 3)} rad while θ and q move in "
+                 f"opposite directions around the fixed mean angle {fmt(alpha, 3)} rad.")
 
 
 def torque_split_chart(k: float = 8.0, c: float = 0.2, twist: float = 0.1, *,
@@ -544,10 +538,10 @@ def torque_split_chart(k: float = 8.0, c: float = 0.2, twist: float = 0.1, *,
     r = solve(Joint(k=k, c=c), time_grid(duration), theta0=twist)
     at = r(time)
     return chart([torque_plot(r, cursor=time)],
-                 f"Damped release (k = {_fmt(k, 1)} N m/rad, c = {_fmt(c, 2)} N m s/rad): the "
+                 f"Damped release (k = {fmt(k, 1)} N m/rad, c = {fmt(c, 2)} N m s/rad): the "
                  f"transmitted torque is the spring part plus the damper part; at t = "
-                 f"{_fmt(time, 2)} s they are {_fmt(at.spring_torque)} and "
-                 f"{_fmt(at.damper_torque)} N m.")
+                 f"{fmt(time, 2)} s they are {fmt(at.spring_torque)} and "
+                 f"{fmt(at.damper_torque)} N m.")
 
 
 def restart_chart(load: float = 0.5, k_old: float = 8.0, k_new: float = 16.0, *,
@@ -580,22 +574,20 @@ def restart_chart(load: float = 0.5, k_old: float = 8.0, k_new: float = 16.0, *,
     held = solve(Joint(k=k_old, c=c), t, theta0=old_twist, u=load, load=load)
     moved = solve(Joint(k=k_new, c=c), t, theta0=old_twist, u=load, load=load)
     return chart([Plot([
-        Curve("held", f"k = {_fmt(k_old, 0)}: held", t, held.twist, "twist"),
-        Curve("moved", f"k = {_fmt(k_new, 0)}, same twist", t, moved.twist, "underdamped"),
-        Curve("new_equilibrium", f"Equilibrium at k = {_fmt(k_new, 0)}", t,
+        Curve("held", f"k = {fmt(k_old, 0)}: held", t, held.twist, "twist"),
+        Curve("moved", f"k = {fmt(k_new, 0)}, same twist", t, moved.twist, "underdamped"),
+        Curve("new_equilibrium", f"Equilibrium at k = {fmt(k_new, 0)}", t,
               moved.relative_equilibrium_twist, "reference", dashed=True)],
         "Time (s)", "Twist (rad)")],
-        f"Starting from the {_fmt(old_twist, 4)} rad twist that holds {_fmt(load, 2)} N m at "
-        f"k = {_fmt(k_old, 0)}, the joint stays put; at k = {_fmt(k_new, 0)} the same twist "
-        f"rings down towards the new equilibrium {_fmt(moved.relative_equilibrium_twist, 5)} rad.")
+        f"Starting from the {fmt(old_twist, 4)} rad twist that holds {fmt(load, 2)} N m at "
+        f"k = {fmt(k_old, 0)}, the joint stays put; at k = {fmt(k_new, 0)} the same twist "
+        f"rings down towards the new equilibrium {fmt(moved.relative_equilibrium_twist, 5)} rad.")
 
 
 # --- lessons 4-6 (L2) ---
 # Lessons 4 (damping regimes), 5 (energy and work) and 6 (numerical check).
 # Every builder computes what it draws with flexjoint and writes its one-line
 # description from the same numbers.
-
-from .readouts import fmt  # noqa: E402  (numpy only; flexjoint is imported already)
 
 
 #: Times the figures of lessons 4 and 5 draw: 0 to 1 s every 1 ms, s.

@@ -34,6 +34,7 @@ import numpy as np
 
 from . import plots
 from .plots import Chart, Plot
+from .readouts import fmt
 
 __all__ = ["View", "LivePanel", "Snapshot", "slider", "readout_text", "readout_html",
            "release_view", "release_panel", "GEAR_ROTOR_INERTIA", "gear_view", "gear_panel",
@@ -258,12 +259,6 @@ class LivePanel:
 # --- lessons 0-3 ------------------------------------------------------------------
 # One view function (values -> View) and one panel builder per lesson.
 
-def _fmt(x, digits=6):
-    from .readouts import fmt
-
-    return fmt(x, digits)
-
-
 def release_view(twist: float = 0.1, time: float = 0.1, k: float = 8.0) -> View:
     """Lesson 0: the free release, read at a chosen instant.
 
@@ -288,12 +283,12 @@ def release_view(twist: float = 0.1, time: float = 0.1, k: float = 8.0) -> View:
     at = r(time)
     return View(
         [plots.twist_plot(r, cursor=time), plots.angle_plot(r, cursor=time)],
-        f"Free release from a {_fmt(twist, 3)} rad twist; the dotted line marks the readout "
-        f"time {_fmt(time, 2)} s, where the twist is {_fmt(at.twist)} rad.",
-        [("Motor coordinate θ (rad)", _fmt(at.theta)), ("Load angle q (rad)", _fmt(at.q)),
-         ("Twist δ (rad)", _fmt(at.twist)),
-         ("Transmitted torque (N m)", _fmt(at.transmitted_torque)),
-         ("Stored energy (J)", _fmt(at.stored_energy))])
+        f"Free release from a {fmt(twist, 3)} rad twist; the dotted line marks the readout "
+        f"time {fmt(time, 2)} s, where the twist is {fmt(at.twist)} rad.",
+        [("Motor coordinate θ (rad)", fmt(at.theta)), ("Load angle q (rad)", fmt(at.q)),
+         ("Twist δ (rad)", fmt(at.twist)),
+         ("Transmitted torque (N m)", fmt(at.transmitted_torque)),
+         ("Stored energy (J)", fmt(at.stored_energy))])
 
 
 def release_panel() -> LivePanel:
@@ -350,16 +345,16 @@ def gear_view(N: float = 10.0, *, J_rotor: float = GEAR_ROTOR_INERTIA, u: float 
     tau = float(motor_torque(u, N))
     return View(
         [top, bottom],
-        f"At N = {_fmt(N, 1)} the reflected motor inertia is {_fmt(Jm)} kg m² (top); the "
+        f"At N = {fmt(N, 1)} the reflected motor inertia is {fmt(Jm)} kg m² (top); the "
         f"heavier the motor side, the less it moves in the release below.",
-        [("Reflected motor inertia Jm (kg m²)", _fmt(Jm)),
-         (f"Rotor torque for u = {_fmt(u, 2)} N m (N m)", _fmt(tau)),
-         (f"Rotor speed at a motor speed of {_fmt(theta_dot, 2)} rad/s (rad/s)", _fmt(phi_dot)),
-         ("Rotor kinetic energy (J)", _fmt(0.5 * J_rotor * phi_dot ** 2)),
-         ("Joint-side kinetic energy (J)", _fmt(0.5 * Jm * theta_dot ** 2)),
-         ("Rotor power (W)", _fmt(tau * phi_dot)),
-         ("Joint-side power (W)", _fmt(u * theta_dot)),
-         ("Twist natural frequency (Hz)", _fmt(joint.natural_frequency_hz))])
+        [("Reflected motor inertia Jm (kg m²)", fmt(Jm)),
+         (f"Rotor torque for u = {fmt(u, 2)} N m (N m)", fmt(tau)),
+         (f"Rotor speed at a motor speed of {fmt(theta_dot, 2)} rad/s (rad/s)", fmt(phi_dot)),
+         ("Rotor kinetic energy (J)", fmt(0.5 * J_rotor * phi_dot ** 2)),
+         ("Joint-side kinetic energy (J)", fmt(0.5 * Jm * theta_dot ** 2)),
+         ("Rotor power (W)", fmt(tau * phi_dot)),
+         ("Joint-side power (W)", fmt(u * theta_dot)),
+         ("Twist natural frequency (Hz)", fmt(joint.natural_frequency_hz))])
 
 
 def gear_panel() -> LivePanel:
@@ -393,19 +388,19 @@ def hold_view(load: float = 0.5, k: float = 8.0, *, c: float = 0.2) -> View:
     hold = static_hold(joint, load)
     r = solve(joint, plots.time_grid(), u=load, load=load)
     peak = float(r.twist[np.argmax(np.abs(r.twist))])
-    ratio = _fmt(peak / hold.twist, 3) if hold.twist != 0 else "n/a"
+    ratio = fmt(peak / hold.twist, 3) if hold.twist != 0 else "n/a"
     return View(
         [plots.twist_plot(r), plots.angle_plot(r)],
-        f"Balanced torques of {_fmt(load, 2)} N m applied to an untwisted joint at k = "
-        f"{_fmt(k, 1)} N m/rad: the twist overshoots to {_fmt(peak, 4)} rad before settling "
-        f"at the static twist {_fmt(hold.twist, 5)} rad.",
-        [("Holding motor torque u (N m)", _fmt(hold.u)),
-         ("Static twist δ = τl/k (rad)", _fmt(hold.twist)),
-         ("Static twist (degrees)", _fmt(np.degrees(hold.twist), 3)),
-         ("Spring energy at the hold (J)", _fmt(hold.spring_energy)),
-         ("Peak twist from zero twist (rad)", _fmt(peak)),
+        f"Balanced torques of {fmt(load, 2)} N m applied to an untwisted joint at k = "
+        f"{fmt(k, 1)} N m/rad: the twist overshoots to {fmt(peak, 4)} rad before settling "
+        f"at the static twist {fmt(hold.twist, 5)} rad.",
+        [("Holding motor torque u (N m)", fmt(hold.u)),
+         ("Static twist δ = τl/k (rad)", fmt(hold.twist)),
+         ("Static twist (degrees)", fmt(np.degrees(hold.twist), 3)),
+         ("Spring energy at the hold (J)", fmt(hold.spring_energy)),
+         ("Peak twist from zero twist (rad)", fmt(peak)),
          ("Peak / static twist", ratio),
-         ("Twist at 0.1 s from zero twist (rad)", _fmt(r(0.1).twist))])
+         ("Twist at 0.1 s from zero twist (rad)", fmt(r(0.1).twist))])
 
 
 def hold_panel() -> LivePanel:
@@ -446,17 +441,17 @@ def modal_view(k: float = 8.0, u: float = 0.0, load: float = 0.0, *,
     return View(
         plots.modal_plots(r),
         f"θ and q (top) mix two simple motions (bottom): the mean angle α moves with "
-        f"acceleration {_fmt(r.common_acceleration, 3)} rad/s² and the twist δ oscillates "
-        f"at {_fmt(joint.natural_frequency_hz, 3)} Hz about {_fmt(r.relative_equilibrium_twist, 4)} rad.",
-        [("Reduced inertia μ (kg m²)", _fmt(joint.reduced_inertia)),
-         ("Natural frequency ωn (rad/s)", _fmt(joint.natural_frequency)),
-         ("Natural frequency (Hz)", _fmt(joint.natural_frequency_hz)),
-         ("Period (s)", _fmt(joint.period)),
-         ("Initial mean angle α (rad)", _fmt(r(0.0).mean_angle)),
-         ("Relative equilibrium δ_eq (rad)", _fmt(r.relative_equilibrium_twist)),
-         ("Common acceleration (rad/s²)", _fmt(r.common_acceleration)),
-         ("θ after half a period (rad)", _fmt(half.theta)),
-         ("q after half a period (rad)", _fmt(half.q))])
+        f"acceleration {fmt(r.common_acceleration, 3)} rad/s² and the twist δ oscillates "
+        f"at {fmt(joint.natural_frequency_hz, 3)} Hz about {fmt(r.relative_equilibrium_twist, 4)} rad.",
+        [("Reduced inertia μ (kg m²)", fmt(joint.reduced_inertia)),
+         ("Natural frequency ωn (rad/s)", fmt(joint.natural_frequency)),
+         ("Natural frequency (Hz)", fmt(joint.natural_frequency_hz)),
+         ("Period (s)", fmt(joint.period)),
+         ("Initial mean angle α (rad)", fmt(r(0.0).mean_angle)),
+         ("Relative equilibrium δ_eq (rad)", fmt(r.relative_equilibrium_twist)),
+         ("Common acceleration (rad/s²)", fmt(r.common_acceleration)),
+         ("θ after half a period (rad)", fmt(half.theta)),
+         ("q after half a period (rad)", fmt(half.q))])
 
 
 def modal_panel() -> LivePanel:
@@ -472,10 +467,6 @@ def modal_panel() -> LivePanel:
 # Panels of lessons 4 (damping), 5 (energy) and 6 (RK4 step). Each view
 # function computes everything it shows with flexjoint; the panel only wires
 # it to sliders. The ``*_view`` functions are public so tests can call them.
-
-import numpy as np  # noqa: E402
-
-from .readouts import fmt  # noqa: E402
 
 
 def damping_view(k=8.0, c=0.2, twist=0.1) -> View:
