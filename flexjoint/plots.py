@@ -46,9 +46,15 @@ DPI = 100
 WIDTH = 6.4
 #: Height of one stacked axes, inches (the figure grows with the number of plots).
 PANEL_HEIGHT = 2.6
-_MARGINS = dict(left=0.12, right=0.97)
-_LEGEND = dict(loc="lower left", bbox_to_anchor=(0.0, 1.01), ncols=4, frameon=False,
+#: Left margin, figure fraction: at least room for tick labels such as -0.025
+#: and the y label (:func:`chart` widens it further when its labels need it).
+_MARGINS = dict(left=0.14, right=0.97)
+_LEGEND = dict(loc="lower left", bbox_to_anchor=(0.0, 1.01), frameon=False,
                fontsize="small", borderaxespad=0.2, handlelength=2.2)
+#: Room above an axes for one legend row, and for each further row, inches.
+_LEGEND_ROOM, _LEGEND_ROW = 0.35, 0.22
+#: Space kept left of the y tick labels and y label, pixels.
+_LABEL_PAD = 6
 
 
 class Curve(NamedTuple):
@@ -154,11 +160,59 @@ def new_figure(nrows: int = 1, *, height: float | None = None, sharex: bool = Tr
         raise ValueError(f"nrows (number of axes) must be a positive integer, got {nrows!r}")
     height = nrows * PANEL_HEIGHT + 0.3 if height is None else float(height)
     fig = Figure(figsize=(WIDTH, height), dpi=DPI)
+    FigureCanvasAgg(fig)   # the one canvas every measurement and render uses
     axes = fig.subplots(nrows, 1, sharex=sharex, squeeze=False)[:, 0].tolist()
     bottom = 0.55 / height
     top = 1.0 - 0.35 / height
     fig.subplots_adjust(bottom=bottom, top=top, hspace=0.95 / PANEL_HEIGHT, **_MARGINS)
     return fig, axes
+
+
+def _renderer(fig):
+    """The Agg renderer of `fig` (attaching an Agg canvas if it has none)."""
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    return canvas.get_renderer()
+
+
+def _legend(ax) -> int:
+    """Put the legend above `ax` in the fewest rows that fit its width; return the rows."""
+    handles, labels = ax.get_legend_handles_labels()
+    if not handles:
+        return 0
+    renderer = _renderer(ax.figure)
+    for rows in range(1, len(handles) + 1):
+        ncols = -(-len(handles) // rows)
+        drawn = ax.legend(handles, labels, ncols=ncols, **_LEGEND)
+        if drawn.get_window_extent(renderer).width <= ax.bbox.width:
+            break
+    return -(-len(handles) // ncols)
+
+
+def _fit_layout(fig) -> None:
+    """Widen the left margin for the y labels, then make room for every legend's rows.
+
+    The layout is computed once, when a chart is built; :meth:`Chart.update`
+    keeps it.
+    """
+    axes = fig.axes
+    renderer = _renderer(fig)
+    width = fig.bbox.width
+    need = max(ax.bbox.x0 - ax.yaxis.get_tightbbox(renderer).x0 for ax in axes) + _LABEL_PAD
+    fig.subplots_adjust(left=max(_MARGINS["left"], need / width))
+    rows = [max(1, _legend(ax)) if ax.get_legend() is not None else 1 for ax in axes]
+    height = fig.get_figheight()
+    params = fig.subplotpars
+    top = 1.0 - (_LEGEND_ROOM + _LEGEND_ROW * (rows[0] - 1)) / height
+    n = len(axes)
+    if n == 1:
+        fig.subplots_adjust(top=top)
+        return
+    # Gaps between axes: the one-row gap of new_figure, plus the extra legend rows.
+    base = 0.95 / PANEL_HEIGHT
+    avail = (top - params.bottom) * height
+    gap = base * avail / (n + (n - 1) * base) + _LEGEND_ROW * (max(rows[1:]) - 1)
+    axes_height = (avail - (n - 1) * gap) / n
+    fig.subplots_adjust(top=top, hspace=gap / axes_height)
 
 
 def finish_axes(ax, xlabel: str, ylabel: str, *, legend: bool = True) -> None:
@@ -170,7 +224,8 @@ def finish_axes(ax, xlabel: str, ylabel: str, *, legend: bool = True) -> None:
     xlabel, ylabel : str
         Labels with units in parentheses, e.g. ``"Time (s)"``.
     legend : bool, default True
-        Draw the legend of every labelled artist, in one row above the axes.
+        Draw the legend of every labelled artist above the axes, in as few
+        rows as fit the axes' width.
     """
     for name, text in (("xlabel", xlabel), ("ylabel", ylabel)):
         if not isinstance(text, str) or "(" not in text or not text.rstrip().endswith(")"):
@@ -181,7 +236,7 @@ def finish_axes(ax, xlabel: str, ylabel: str, *, legend: bool = True) -> None:
     ax.grid(True, color="#dddddd", linewidth=0.6)
     ax.set_axisbelow(True)
     if legend:
-        ax.legend(**_LEGEND)
+        _legend(ax)
 
 
 class Chart:
@@ -214,7 +269,9 @@ class Chart:
         self.description = _one_line(description)
         self.lines = dict(lines or {})
         self._cursors: list = []
-        self._canvas = FigureCanvasAgg(figure)   # one Agg canvas, reused by every render
+        # One Agg canvas, reused by every render (new_figure attaches it).
+        self._canvas = (figure.canvas if isinstance(figure.canvas, FigureCanvasAgg)
+                        else FigureCanvasAgg(figure))
 
     @property
     def axes(self):
@@ -362,6 +419,7 @@ def chart(plots: Sequence[Plot], description: str, *, height: float | None = Non
         _limits(ax, plot)
     for ax in axes[:-1]:
         ax.tick_params(labelbottom=True)
+    _fit_layout(fig)
     out = Chart(fig, description, lines)
     out._cursors = cursors
     return out
@@ -594,27 +652,6 @@ def restart_chart(load: float = 0.5, k_old: float = 8.0, k_new: float = 16.0, *,
 LESSON_TIMES = np.linspace(0.0, 1.0, 1001)
 
 
-def _tidy(out, ncols=None, left=0.14):
-    """Widen a chart's left margin and, if `ncols` is given, re-lay its legends.
-
-    Long legend entries do not fit the default single row above each axes;
-    with `ncols` the legends wrap and the top margin grows to leave room.
-    Tick labels such as ``-0.025`` need the wider margin for the y label.
-    """
-    fig = out.figure
-    rows = 1
-    if ncols is not None:
-        for ax in fig.axes:
-            handles, labels = ax.get_legend_handles_labels()
-            if handles:
-                rows = max(rows, -(-len(handles) // ncols))
-                ax.legend(handles, labels, **{**_LEGEND, "ncols": ncols})
-    fig.subplots_adjust(left=left)
-    if rows > 1:
-        fig.subplots_adjust(top=1.0 - (0.15 + 0.22 * rows) / fig.get_figheight())
-    return out
-
-
 def damping_cases(joint):
     """The four damping values lesson 4 compares, at the stiffness of `joint`.
 
@@ -673,7 +710,7 @@ def damping_regimes_figure(k=8.0, twist=0.1, t=LESSON_TIMES) -> Chart:
             f"a shrinking envelope, the critical c = {fmt(joints[2].c)} N m s/rad returns "
             f"fastest without crossing zero, and c = {fmt(joints[3].c, 3)} N m s/rad creeps "
             f"back more slowly.")
-    return _tidy(chart([Plot(curves, "Time (s)", "Twist (rad)")], desc, height=3.6), ncols=2)
+    return chart([Plot(curves, "Time (s)", "Twist (rad)")], desc, height=3.6)
 
 
 def common_rotation_figure(joint, spin=1.0, twist=0.1, t=LESSON_TIMES) -> Chart:
@@ -715,7 +752,7 @@ def common_rotation_figure(joint, spin=1.0, twist=0.1, t=LESSON_TIMES) -> Chart:
             f"merge and keep turning at {fmt(moving.mean_speed[-1], 3)} rad/s; bottom, the "
             f"free release of {_num(twist)} rad settles with both angles at the mean angle "
             f"{fmt(still.mean_angle[-1])} rad.")
-    return _tidy(chart([speeds, angles], desc))
+    return chart([speeds, angles], desc)
 
 
 def stiffness_figure(stiffnesses=(8.0, 32.0), twist=0.1, t=LESSON_TIMES) -> Chart:
@@ -754,7 +791,7 @@ def stiffness_figure(stiffnesses=(8.0, 32.0), twist=0.1, t=LESSON_TIMES) -> Char
             f"{fmt(soft.joint.natural_frequency_hz, 3)} Hz, starting with "
             f"{fmt(stiff.initial_energy, 3)} J of spring energy instead of "
             f"{fmt(soft.initial_energy, 3)} J.")
-    return _tidy(chart([twist_plot, energy_plot], desc))
+    return chart([twist_plot, energy_plot], desc)
 
 
 #: Ledger entries drawn by :func:`energy_ledger_figure`: (field, legend, colour).
@@ -817,7 +854,7 @@ def energy_ledger_figure(response, cursor=None) -> Chart:
             f"the motor has done {fmt(end.motor_work)} J and the signed load work is "
             f"{fmt(end.load_work)} J; the dashed balance stays at the initial "
             f"{fmt(end.initial_energy)} J.")
-    return _tidy(chart([plot], desc, height=3.8), ncols=3)
+    return chart([plot], desc, height=3.8)
 
 
 def _order_reference(x, y, order=4):
@@ -855,8 +892,8 @@ def damper_loss_convergence_figure(response, intervals=QUADRATURE_INTERVALS) -> 
             f"log-log axes: it falls along a slope of {fmt(fitted_order(h, study['residual']), 2)}"
             f" (the last halving divides it by {fmt(study['ratio'][-1], 1)}) and matches the "
             f"Simpson-minus-exact loss error point for point.")
-    return _tidy(chart([Plot(curves, "Simpson interval h (s)", "Error (J)", xscale="log",
-                             yscale="log")], desc, height=3.4))
+    return chart([Plot(curves, "Simpson interval h (s)", "Error (J)", xscale="log",
+                       yscale="log")], desc, height=3.4)
 
 
 def rk4_convergence_figure(joint, duration=0.1, counts=RK4_STEP_COUNTS, **initial) -> Chart:
@@ -888,8 +925,8 @@ def rk4_convergence_figure(joint, duration=0.1, counts=RK4_STEP_COUNTS, **initia
             f"the twist error falls along a slope of "
             f"{fmt(fitted_order(h, study['twist_error']), 2)}, and the last halving of the "
             f"step divides it by {fmt(study['ratio'][-1], 1)} (fourth order predicts 16).")
-    return _tidy(chart([Plot(curves, "RK4 step h (s)", f"Error at {_num(duration)} s (rad)",
-                             xscale="log", yscale="log")], desc, height=3.4))
+    return chart([Plot(curves, "RK4 step h (s)", f"Error at {_num(duration)} s (rad)",
+                       xscale="log", yscale="log")], desc, height=3.4)
 
 
 def agreement_figure(preset_name="damped", duration=1.0, h=1e-4) -> Chart:
@@ -934,4 +971,4 @@ def agreement_figure(preset_name="damped", duration=1.0, h=1e-4) -> Chart:
     desc = (f"{p.title} over {_num(duration)} s: RK4 with h = {_num(h)} s and scipy's "
             f"solve_ivp lie on the exact twist (top); the largest differences so far (bottom) "
             f"stay {order_bound(worst_rk4[-1])} rad and {order_bound(worst_ivp[-1])} rad.")
-    return _tidy(chart([top, bottom], desc))
+    return chart([top, bottom], desc)

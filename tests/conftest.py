@@ -47,3 +47,39 @@ def expm_reference():
 def augmented():
     """``augmented(joint, u=0, load=0)``: the 5x5 augmented system matrix."""
     return augmented_matrix
+
+
+def chart_layout_problems(chart):
+    """What is cut off or overlapping in a :class:`flexjoint.plots.Chart`, as sentences.
+
+    Checks, in pixels of the rendered PNG: every artist lies inside the
+    canvas; each legend is no wider than its axes and overlaps neither its
+    own axes nor any other axes' ticks and labels.
+    """
+    fig = chart.figure
+    chart.png()
+    renderer = chart._canvas.get_renderer()
+    width, height = fig.bbox.width, fig.bbox.height
+    out = []
+    box = fig.get_tightbbox(renderer).transformed(fig.dpi_scale_trans)
+    if box.x0 < -0.5 or box.y0 < -0.5 or box.x1 > width + 0.5 or box.y1 > height + 0.5:
+        out.append(f"drawn outside the {width:.0f}x{height:.0f} canvas: {box.bounds}")
+    for i, ax in enumerate(fig.axes):
+        legend = ax.get_legend()
+        if legend is None:
+            continue
+        extent = legend.get_window_extent(renderer)
+        if extent.width > ax.bbox.width + 0.5:
+            out.append(f"legend {i} wider than its axes")
+        if extent.overlaps(ax.bbox):
+            out.append(f"legend {i} overlaps its axes")
+        for j, other in enumerate(fig.axes):
+            if j != i and extent.overlaps(other.get_tightbbox(renderer)):
+                out.append(f"legend {i} overlaps axes {j}")
+    return out
+
+
+@pytest.fixture(scope="session")
+def layout_problems():
+    """``layout_problems(chart)``: list of clipping/overlap problems (empty when fine)."""
+    return chart_layout_problems

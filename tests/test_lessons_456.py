@@ -57,6 +57,11 @@ def test_every_chart_has_units_legend_colours_and_one_line_description(charts):
         assert "0x" not in repr(chart)
 
 
+def test_nothing_is_clipped_and_legends_fit(charts, layout_problems):
+    for chart in charts:
+        assert layout_problems(chart) == [], chart.description
+
+
 def test_no_pyplot_state_left_behind(charts):
     import matplotlib.pyplot as plt
 

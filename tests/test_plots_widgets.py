@@ -115,6 +115,23 @@ def test_chart_values_come_from_the_model():
     assert "0.03125" in r.description
 
 
+@pytest.mark.parametrize("chart", list(_charts()), ids=lambda c: c.description[:30])
+def test_nothing_is_clipped_and_legends_fit(chart, layout_problems):
+    assert layout_problems(chart) == []
+    assert chart.figure.subplotpars.left >= 0.14      # room for labels such as -0.025
+
+
+def test_long_legends_wrap_into_rows_that_fit(layout_problems):
+    t = plots.time_grid()
+    curves = [plots.Curve(f"c{i}", f"a rather long legend entry number {i}", t, i * t, "motor")
+              for i in range(5)]
+    c = plots.chart([plots.Plot(curves[:2], "Time (s)", "Angle (rad)"),
+                     plots.Plot(curves[2:], "Time (s)", "Angle (rad)")], "Five long entries.")
+    legend = c.axes[1].get_legend()
+    assert -(-len(legend.get_texts()) // legend._ncols) > 1   # three long entries need rows
+    assert layout_problems(c) == []                          # and the layout made room
+
+
 def test_no_pyplot_figures_left_open():
     import matplotlib.pyplot as plt
 
