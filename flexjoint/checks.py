@@ -47,14 +47,28 @@ MISSING = _Missing()
 
 @dataclass(frozen=True)
 class Raised:
-    """A call of the student's function raised; `text` is ``"Type: message"``."""
+    """A call of the student's function raised.
+
+    Parameters
+    ----------
+    text : str
+        What it raised, as ``"Type: message"``.
+    """
 
     text: str
 
 
 @dataclass(frozen=True)
 class Opaque:
-    """A value the grader could not carry out of the kernel (its type and repr)."""
+    """A value the grader could not carry out of the kernel.
+
+    Parameters
+    ----------
+    type : str
+        The name of the value's type.
+    repr : str
+        Its ``repr``, as the kernel printed it.
+    """
 
     type: str
     repr: str
@@ -83,7 +97,19 @@ class Verdict:
     shown: str
 
     def line(self, qid: str) -> str:
-        """The one-line check output for question `qid`."""
+        """The one-line check output for question `qid`.
+
+        Parameters
+        ----------
+        qid : str
+            The question id shown at the start of the line.
+
+        Returns
+        -------
+        str
+            ``"✓ qid: correct (...)"``, ``"✗ qid: not yet — ..."`` or
+            ``"… qid: not answered yet — ..."``.
+        """
         if self.state == CORRECT:
             return f"✓ {qid}: correct ({self.shown})"
         if self.state == UNANSWERED:
@@ -100,7 +126,19 @@ def _num(x) -> str:
 
 
 def describe(value) -> str:
-    """A short, safe description of any answer value (for messages and feedback)."""
+    """A short, safe description of any answer value (for messages and feedback).
+
+    Parameters
+    ----------
+    value : object
+        Any answer: a number, an array, a function, :data:`MISSING`,
+        :class:`Raised` or :class:`Opaque`.
+
+    Returns
+    -------
+    str
+        A short text (strings and reprs cut to 60 characters); never raises.
+    """
     try:
         if value is MISSING:
             return "not defined"
@@ -370,7 +408,22 @@ class Checker:
         return f"Checker({self.sheet.id!r}, seed={self.seed})"
 
     def verdict(self, qid: str, *value, namespace=None) -> Verdict:
-        """The :class:`Verdict` for question `qid` (value given, or read by name)."""
+        """The :class:`Verdict` for question `qid` (value given, or read by name).
+
+        Parameters
+        ----------
+        qid : str
+            The question id, which is also the answer's variable name.
+        *value : object, optional
+            The answer; when omitted it is read from `namespace` by name.
+        namespace : dict, optional
+            Where to look the answer up by `qid` (e.g. a notebook's globals);
+            an empty namespace (the answer is missing) by default.
+
+        Returns
+        -------
+        Verdict
+        """
         q = self.sheet.question(qid)
         if value:
             v = value[0]

@@ -541,6 +541,14 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
 
 
 def add_arguments(parser):
+    """Add the ``grade`` options to a subcommand parser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The ``grade`` subparser; gets the ``SUBMISSION`` paths and ``--out``,
+        ``--timeout`` (s), ``--jobs``, ``--feedback`` and ``--regrade``.
+    """
     parser.add_argument("submissions", nargs="+", metavar="SUBMISSION",
                         help="notebooks, or folders searched for *.ipynb")
     parser.add_argument("--out", required=True, metavar="CSV", help="grades file to write")
@@ -555,6 +563,19 @@ def add_arguments(parser):
 
 
 def run(args) -> int:
+    """Grade the submissions the options name and write the grades CSV.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options of ``grade`` (see :func:`add_arguments`).
+
+    Returns
+    -------
+    int
+        0; how each submission went is in its row's ``status``. Bad
+        options raise :class:`flexjoint.cli.UsageError`.
+    """
     from .cli import UsageError
 
     try:

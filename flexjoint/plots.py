@@ -305,7 +305,13 @@ class Chart:
         return buf.getvalue()
 
     def save(self, path) -> None:
-        """Write the PNG to `path`."""
+        """Write the PNG (:meth:`png`, saved-notebook compression) to `path`.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file to write (overwritten).
+        """
         with open(path, "wb") as fh:
             fh.write(self.png())
 

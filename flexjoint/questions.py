@@ -149,7 +149,18 @@ class Question:
         return f"**`{self.id}`** ({pts}{unit}). {body}\n\n{where}."
 
     def call_inputs(self, params: dict) -> list:
-        """Argument tuples a function question is checked on (empty otherwise)."""
+        """Argument tuples a function question is checked on (empty otherwise).
+
+        Parameters
+        ----------
+        params : dict
+            The variant's parameters, from :meth:`Sheet.params`.
+
+        Returns
+        -------
+        list of tuple
+            One tuple of arguments per call; ``[]`` for other kinds of question.
+        """
         if self.kind != "function":
             return []
         return [tuple(args) for args in self.inputs(params)]
@@ -158,6 +169,22 @@ class Question:
 def _grid(lo, hi, step):
     n = int(round((hi - lo) / step))
     return lo, step, n
+
+
+def _no_derived(params: dict) -> dict:
+    """The default of :attr:`Sheet.derived`: no parameter follows from the others.
+
+    Parameters
+    ----------
+    params : dict
+        The variant's drawn parameters.
+
+    Returns
+    -------
+    dict
+        Empty.
+    """
+    return {}
 
 
 @dataclass(frozen=True)
@@ -190,7 +217,7 @@ class Sheet:
     ranges: dict
     info: dict
     questions: tuple
-    derived: Callable[[dict], dict] = field(default=lambda p: {})
+    derived: Callable[[dict], dict] = field(default=_no_derived)
 
     def params(self, seed: int = 0) -> dict:
         """The sheet's parameters for a variant.
@@ -218,7 +245,22 @@ class Sheet:
         return p
 
     def question(self, qid: str) -> Question:
-        """The question with id `qid`; KeyError names the sheet's ids."""
+        """The question with id `qid`.
+
+        Parameters
+        ----------
+        qid : str
+            A question id of this sheet (also the answer's variable name).
+
+        Returns
+        -------
+        Question
+
+        Raises
+        ------
+        KeyError
+            An unknown id; the message lists the sheet's ids.
+        """
         for q in self.questions:
             if q.id == qid:
                 return q
@@ -811,7 +853,22 @@ _check_bank()
 
 
 def sheet(sheet_id: str) -> Sheet:
-    """The sheet with this id; ValueError lists the known ids."""
+    """The sheet with this id.
+
+    Parameters
+    ----------
+    sheet_id : str
+        A key of :data:`SHEETS`, e.g. ``"01_coupling"``.
+
+    Returns
+    -------
+    Sheet
+
+    Raises
+    ------
+    ValueError
+        An unknown id; the message lists the known ones.
+    """
     try:
         return SHEETS[sheet_id]
     except (KeyError, TypeError):

@@ -81,7 +81,19 @@ def _question_markdown(sheet: Sheet, q: Question, params: dict) -> str:
 
 
 def placeholder(q: Question) -> str:
-    """What replaces the solution to question `q` in the student copy."""
+    """What replaces the solution to question `q` in the student copy.
+
+    Parameters
+    ----------
+    q : flexjoint.questions.Question
+        A question of the bank.
+
+    Returns
+    -------
+    str
+        A stub ``def`` for a function question, else ``"<id> = ...  # your
+        answer, in <unit>"`` (or the list of choices).
+    """
     if q.kind == "function":
         return (f"def {q.signature}:\n"
                 f'    """Return {q.returns}."""\n'
@@ -283,6 +295,14 @@ def _read_roster(path: Path):
 
 
 def add_arguments(parser):
+    """Add the ``build-exercises`` options to a subcommand parser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The ``build-exercises`` subparser; gets ``--solutions``, ``--out``,
+        ``--check`` and ``--roster``.
+    """
     parser.add_argument("--solutions", default="solutions", metavar="DIR",
                         help="folder of solution notebooks (default solutions)")
     parser.add_argument("--out", default=None, metavar="DIR",
@@ -295,6 +315,20 @@ def add_arguments(parser):
 
 
 def run(args) -> int:
+    """Write the student sheets (or per-student variants) from the solutions, or check them.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options of ``build-exercises`` (see :func:`add_arguments`).
+
+    Returns
+    -------
+    int
+        0 when every sheet was written (or, with ``--check``, is up to date);
+        1 when a sheet is stale or missing, or a solution cell is stale. Bad
+        options raise :class:`flexjoint.cli.UsageError`.
+    """
     from .cli import UsageError
     from .grading import _light_imports
 

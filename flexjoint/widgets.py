@@ -65,7 +65,19 @@ class View(NamedTuple):
 
 
 def readout_text(view: View) -> str:
-    """The readouts of `view` as an aligned plain-text table (plus the note)."""
+    """The readouts of `view` as an aligned plain-text table (plus the note).
+
+    Parameters
+    ----------
+    view : View
+        Its ``readouts`` and ``note`` are used.
+
+    Returns
+    -------
+    str
+        One line per readout, labels left-aligned and values right-aligned,
+        then the note (if any) on a line of its own.
+    """
     width = max((len(label) for label, _ in view.readouts), default=0)
     lines = [f"{label:<{width}}  {value:>12}" for label, value in view.readouts]
     if view.note:
@@ -74,7 +86,18 @@ def readout_text(view: View) -> str:
 
 
 def readout_html(view: View) -> str:
-    """The readouts of `view` as a small HTML table (plus the note)."""
+    """The readouts of `view` as a small HTML table (plus the note).
+
+    Parameters
+    ----------
+    view : View
+        Its ``readouts`` and ``note`` are used (HTML-escaped).
+
+    Returns
+    -------
+    str
+        A ``<table>`` of label and value cells, then the note as a ``<p>``.
+    """
     rows = "".join(
         f"<tr><td style='padding:0 1em 0 0'>{html.escape(label)}</td>"
         f"<td style='text-align:right;font-family:monospace'>{html.escape(value)}</td></tr>"
@@ -88,6 +111,13 @@ class Snapshot:
 
     Displays as the chart's PNG + description and a text/plain (and HTML)
     readout table, all deterministic.
+
+    Parameters
+    ----------
+    chart : flexjoint.plots.Chart
+        A fresh chart of the view (not the live panel's own).
+    view : View
+        The view whose readouts are shown.
     """
 
     def __init__(self, chart: Chart, view: View):
@@ -219,6 +249,12 @@ class LivePanel:
 
     def set(self, **values) -> None:
         """Move controls to `values` (by keyword) and update once.
+
+        Parameters
+        ----------
+        **values
+            New control values by keyword name (e.g. ``k=16.0``), in the
+            controls' units.
 
         Raises
         ------

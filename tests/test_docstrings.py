@@ -152,16 +152,7 @@ def check_class(qualname, cls, problems):
 #: to their authors. Listed one by one so that any NEW gap fails; delete an
 #: entry once its docstring is fixed (a stale entry fails too).
 KNOWN_GAPS = {
-    "flexjoint.checks.Checker.verdict", "flexjoint.checks.Opaque", "flexjoint.checks.Raised",
-    "flexjoint.checks.Verdict.line", "flexjoint.checks.describe",
-    "flexjoint.grading.add_arguments", "flexjoint.grading.run",
     "flexjoint.lab.Lab", "flexjoint.lab.Lab.apply_preset",
-    "flexjoint.plots.Chart.save",
-    "flexjoint.questions.Question.call_inputs", "flexjoint.questions.Sheet.derived",
-    "flexjoint.questions.Sheet.question", "flexjoint.questions.sheet",
-    "flexjoint.sheets.add_arguments", "flexjoint.sheets.placeholder", "flexjoint.sheets.run",
-    "flexjoint.widgets.LivePanel.set", "flexjoint.widgets.Snapshot",
-    "flexjoint.widgets.readout_html", "flexjoint.widgets.readout_text",
 }
 
 
