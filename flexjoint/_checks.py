@@ -58,11 +58,15 @@ def nonnegative(value, name: str, unit: str = "") -> float:
 def times(t, name: str = "t", unit: str = "s") -> np.ndarray:
     """Return `t` as a float array of finite, non-negative times.
 
-    Accepts a scalar or any array-like; the shape is kept (a scalar gives a
-    0-d array).
+    Accepts a scalar or any array-like of real numbers; the shape is kept (a
+    scalar gives a 0-d array). ``None``, strings and other objects are
+    refused rather than turned into NaN.
     """
     try:
-        arr = np.asarray(t, dtype=float)
+        raw = np.asarray(t)
+        if raw.dtype.kind not in "biuf":  # None, str, object, complex, dates
+            raise TypeError
+        arr = raw.astype(float, copy=False)
     except (TypeError, ValueError):
         raise TypeError(
             f"{_label(name, unit)} must be a number or an array of numbers, got {t!r}"

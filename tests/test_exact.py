@@ -294,10 +294,19 @@ def test_solve_rejects_bad_times(t, message):
     assert str(info.value).startswith(message)
 
 
-@pytest.mark.parametrize("t", ["abc", [0.1, "x"], 1j, {"t": 0.1}])
+@pytest.mark.parametrize("t", ["abc", "0.1", [0.1, "x"], 1j, {"t": 0.1}, [None, 0.1], object(),
+                               [[0.1], [0.1, 0.2]]])
 def test_solve_rejects_non_numeric_times(t):
-    with pytest.raises(TypeError, match=r"^t \(s\)"):
+    with pytest.raises(TypeError, match=r"^t \(s\) must be a number or an array of numbers"):
         fj.solve(J8, t)
+
+
+def test_solve_rejects_none_as_time_by_name():
+    with pytest.raises(TypeError) as info:
+        fj.solve(J8, None)
+    assert str(info.value) == "t (s) must be a number or an array of numbers, got None"
+    with pytest.raises(TypeError, match=r"^t \(s\) must be a number"):
+        fj.solve(J8, 0.1)(None)
 
 
 @pytest.mark.parametrize("name, unit", [
