@@ -5,7 +5,9 @@ module provides ``add_arguments(parser)`` and ``run(args) -> int`` and is
 imported only when its subcommand is used, so ``readouts`` stays fast.
 
 Every input error prints one line on stderr that names the parameter and
-exits with status 2; no traceback reaches the user.
+exits with status 2; no traceback reaches the user. Output piped into a
+reader that stops early (``python -m flexjoint readouts | head -1``) ends
+quietly with status 1, as the Python documentation's note on SIGPIPE does.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import re
 import sys
 
@@ -149,8 +152,31 @@ def main(argv=None) -> int:
     Returns
     -------
     int
-        0 on success, 2 on bad input, or the subcommand's own status.
+        0 on success, 2 on bad input, 1 when stdout was closed early (a
+        broken pipe), or the subcommand's own status.
     """
+    try:
+        try:
+            return _main(argv)
+        finally:
+            sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+    except BrokenPipeError:
+        _stdout_to_devnull()
+        return 1
+
+
+def _stdout_to_devnull() -> None:
+    """Point stdout at the null device, so Python's final flush cannot fail again."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # not a real file (e.g. StringIO)
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, fd)
+    os.close(devnull)
+
+
+def _main(argv) -> int:
     parser = _Parser(prog="python -m flexjoint",
                      description="Tools for the flexjoint course.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")

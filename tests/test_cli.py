@@ -196,3 +196,28 @@ def test_unknown_command_is_one_line(capsys):
     assert main(["nope"]) == 2
     err = capsys.readouterr().err
     assert len(err.splitlines()) == 1 and "nope" in err
+
+
+@pytest.mark.parametrize("argv, status", [
+    (["readouts", "--json"], 1), (["readouts"], 1),
+    (["--help"], 0),       # argparse itself ignores a failed write of its help
+])
+def test_a_reader_that_stops_early_gets_no_traceback(argv, status, tmp_path):
+    # The reading end is closed before the command writes anything, so its
+    # output always meets a broken pipe (as with ``... | head -1`` on a long
+    # output): it must end quietly with status 1, as the Python docs advise.
+    err = tmp_path / "stderr.txt"
+    with open(err, "wb") as fh:
+        proc = subprocess.Popen([sys.executable, "-m", "flexjoint", *argv],
+                                stdout=subprocess.PIPE, stderr=fh)
+        proc.stdout.close()
+        code = proc.wait(timeout=60)
+    assert err.read_text() == ""
+    assert code == status
+
+
+def test_head_of_the_json_output_is_its_first_line():
+    proc = subprocess.run(f'"{sys.executable}" -m flexjoint readouts --json | head -1',
+                          shell=True, capture_output=True, text=True, timeout=60)
+    assert proc.stdout == "{\n"
+    assert proc.stderr == ""
