@@ -556,6 +556,8 @@ class Lab(w.VBox):
     ----------
     settings : Settings, optional
         Starting controls; defaults to the free release at 0.10 s.
+    **kwargs
+        Passed on to :class:`ipywidgets.VBox` (e.g. ``layout``).
 
     Attributes
     ----------
@@ -678,7 +680,14 @@ class Lab(w.VBox):
         self._push()
 
     def apply_preset(self, name: str) -> None:
-        """Load a preset (keeping the replay time) and update every view."""
+        """Load a preset (keeping the replay time) and update every view.
+
+        Parameters
+        ----------
+        name : str
+            A key of :data:`flexjoint.PRESETS` (``free``, ``damped``,
+            ``balanced``, ``held``, ``accelerate``).
+        """
         self.state.apply_preset(name)
         self._sync_sliders()
 

@@ -151,9 +151,7 @@ def check_class(qualname, cls, problems):
 #: Gaps found in modules outside the core when this test was written, reported
 #: to their authors. Listed one by one so that any NEW gap fails; delete an
 #: entry once its docstring is fixed (a stale entry fails too).
-KNOWN_GAPS = {
-    "flexjoint.lab.Lab", "flexjoint.lab.Lab.apply_preset",
-}
+KNOWN_GAPS: set = set()
 
 
 def owner(qualname):
