@@ -26,6 +26,8 @@ def _label(name: str, unit: str) -> str:
 
 def real(value, name: str, unit: str = "") -> float:
     """Return `value` as a finite float or raise a message naming `name`."""
+    if type(value) is float and -math.inf < value < math.inf:  # the usual case, fast
+        return value
     if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
         if isinstance(value, np.ndarray) and value.shape == ():
             return real(value.item(), name, unit)

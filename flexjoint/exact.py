@@ -59,13 +59,6 @@ DEFAULT_QUADRATURE_STEP = 0.002
 _INPUTS = ("theta0", "q0", "theta_dot0", "q_dot0", "u", "load", "quadrature_step")
 
 
-def _real(value, name, unit):
-    """:func:`_checks.real` with a fast path for the usual finite float."""
-    if type(value) is float and -math.inf < value < math.inf:
-        return value
-    return _checks.real(value, name, unit)
-
-
 class _TwistMode:
     """The relative (twist) oscillator, with its regime-specific basis."""
 
@@ -143,15 +136,13 @@ class _Experiment:
         if not isinstance(joint, Joint):
             raise TypeError(f"joint must be a flexjoint.Joint, got {type(joint).__name__}")
         self.joint = joint
-        self.theta0 = _real(theta0, "theta0", "rad")
-        self.q0 = _real(q0, "q0", "rad")
-        self.theta_dot0 = _real(theta_dot0, "theta_dot0", "rad/s")
-        self.q_dot0 = _real(q_dot0, "q_dot0", "rad/s")
-        self.u = _real(u, "u", "N m")
-        self.load = _real(load, "load", "N m")
-        self.quadrature_step = (quadrature_step if type(quadrature_step) is float
-                                and 0.0 < quadrature_step < math.inf else
-                                _checks.positive(quadrature_step, "quadrature_step", "s"))
+        self.theta0 = _checks.real(theta0, "theta0", "rad")
+        self.q0 = _checks.real(q0, "q0", "rad")
+        self.theta_dot0 = _checks.real(theta_dot0, "theta_dot0", "rad/s")
+        self.q_dot0 = _checks.real(q_dot0, "q_dot0", "rad/s")
+        self.u = _checks.real(u, "u", "N m")
+        self.load = _checks.real(load, "load", "N m")
+        self.quadrature_step = _checks.positive(quadrature_step, "quadrature_step", "s")
 
         J = joint.total_inertia
         self.mode = _TwistMode(joint)
