@@ -11,30 +11,10 @@ import pytest
 import flexjoint as fj
 from flexjoint.readouts import READOUT_KEYS
 
-# (preset, readout key) -> the seed's printed value
-SEED_READOUTS = {
-    "free": {  # the lab's default readouts at 0.10 s
-        "theta": "-0.029382", "q": "0.032345", "twist": "-0.061727",
-        "transmitted_torque": "-0.493818", "spring_torque": "-0.493818",
-        "damper_torque": "0.000000", "relative_equilibrium_twist": "0.000000",
-        "common_acceleration": "0.000000", "natural_frequency_hz": "3.558813",
-        "damping_ratio": "0.000000", "stored_energy": "0.040000",
-        "damper_loss": "0.000000", "energy_residual": "0.000000",
-        "kinetic_energy": "0.024759", "spring_energy": "0.015241",
-        "initial_energy": "0.040000", "motor_work": "0.000000", "load_work": "0.000000",
-    },
-    "damped": {"twist": "-0.016094", "transmitted_torque": "-0.337821",
-               "stored_energy": "0.009778", "damper_loss": "0.030222",
-               "damping_ratio": "0.279508"},
-    "balanced": {"twist": "0.072559", "transmitted_torque": "0.711138",
-                 "stored_energy": "0.024474"},
-    "held": {"twist": "0.062500", "transmitted_torque": "0.500000",
-             "stored_energy": "0.015625"},
-    "accelerate": {"theta": "2.540056", "q": "2.489986", "twist": "0.050070",
-                   "transmitted_torque": "0.400781", "stored_energy": "1.260028",
-                   "relative_equilibrium_twist": "0.050000",
-                   "common_acceleration": "5.000000"},
-}
+from seed_figures import DEFAULT_READOUTS, PRESET_READOUTS
+
+# (preset, readout key) -> the seed's printed value (tests/seed_figures.py cites the lines)
+SEED_READOUTS = {"free": DEFAULT_READOUTS, **PRESET_READOUTS}
 
 CASES = [(name, key, value) for name, figures in SEED_READOUTS.items()
          for key, value in figures.items()]
