@@ -30,7 +30,10 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .energy import QUADRATURE_INTERVALS, damper_loss_study
+from .exact import solve
+from .model import Joint
 from .numeric import RK4_STEP_COUNTS, fitted_order, rk4_study, simulate, solve_ivp_state
+from .presets import preset
 from .readouts import fmt, order_bound
 from .style import COLORS, DASHED, OKABE_ITO
 
@@ -454,6 +457,16 @@ def time_grid(duration: float = 1.0, points: int = 501) -> np.ndarray:
     return np.linspace(0.0, float(duration), int(points))
 
 
+def _over_time(r, ylabel: str, cursor, curves) -> Plot:
+    """Fields of the Response `r` against its times, as one :class:`Plot`.
+
+    `curves` holds ``(key, legend, field of r, colour, dashed)`` per curve.
+    """
+    return Plot([Curve(key, label, r.t, getattr(r, field), color, dashed=dashed)
+                 for key, label, field, color, dashed in curves],
+                "Time (s)", ylabel, cursor=cursor)
+
+
 def angle_plot(r, *, cursor: float | None = None, mean: bool = True) -> Plot:
     """Motor coordinate and load angle (and optionally the mean angle) against time.
 
@@ -471,11 +484,11 @@ def angle_plot(r, *, cursor: float | None = None, mean: bool = True) -> Plot:
     Plot
         Curve keys ``theta``, ``q`` and (if `mean`) ``mean``; angles in rad.
     """
-    curves = [Curve("theta", "Motor coordinate θ (joint side)", r.t, r.theta, "motor"),
-              Curve("q", "Load angle q", r.t, r.q, "load")]
+    curves = [("theta", "Motor coordinate θ (joint side)", "theta", "motor", False),
+              ("q", "Load angle q", "q", "load", False)]
     if mean:
-        curves.append(Curve("mean", "Mean angle α", r.t, r.mean_angle, "mean", dashed=True))
-    return Plot(curves, "Time (s)", "Angle (rad)", cursor=cursor)
+        curves.append(("mean", "Mean angle α", "mean_angle", "mean", True))
+    return _over_time(r, "Angle (rad)", cursor, curves)
 
 
 def twist_plot(r, *, cursor: float | None = None) -> Plot:
@@ -493,10 +506,10 @@ def twist_plot(r, *, cursor: float | None = None) -> Plot:
     Plot
         Curve keys ``twist`` and ``equilibrium`` (dashed); twist in rad.
     """
-    return Plot([Curve("twist", "Twist δ = θ − q", r.t, r.twist, "twist"),
-                 Curve("equilibrium", "Relative equilibrium δ_eq", r.t,
-                       r.relative_equilibrium_twist, "reference", dashed=True)],
-                "Time (s)", "Twist (rad)", cursor=cursor)
+    return _over_time(r, "Twist (rad)", cursor, [
+        ("twist", "Twist δ = θ − q", "twist", "twist", False),
+        ("equilibrium", "Relative equilibrium δ_eq", "relative_equilibrium_twist", "reference",
+         True)])
 
 
 def torque_plot(r, *, cursor: float | None = None) -> Plot:
@@ -514,10 +527,10 @@ def torque_plot(r, *, cursor: float | None = None) -> Plot:
     Plot
         Curve keys ``spring``, ``damper``, ``transmitted``; torques in N m.
     """
-    return Plot([Curve("spring", "Spring kδ", r.t, r.spring_torque, "spring"),
-                 Curve("damper", "Damper cδ̇", r.t, r.damper_torque, "loss", dashed=True),
-                 Curve("transmitted", "Transmitted τs", r.t, r.transmitted_torque, "stored")],
-                "Time (s)", "Torque on the load (N m)", cursor=cursor)
+    return _over_time(r, "Torque on the load (N m)", cursor, [
+        ("spring", "Spring kδ", "spring_torque", "spring", False),
+        ("damper", "Damper cδ̇", "damper_torque", "loss", True),
+        ("transmitted", "Transmitted τs", "transmitted_torque", "stored", False)])
 
 
 def modal_plots(r, *, cursor: float | None = None) -> list[Plot]:
@@ -536,13 +549,11 @@ def modal_plots(r, *, cursor: float | None = None) -> list[Plot]:
         Top: keys ``theta``, ``q`` (rad). Bottom: keys ``mean`` (alpha),
         ``twist`` and ``equilibrium`` (rad).
     """
-    top = angle_plot(r, cursor=cursor, mean=False)
-    bottom = Plot([Curve("mean", "Mean angle α", r.t, r.mean_angle, "mean"),
-                   Curve("twist", "Twist δ", r.t, r.twist, "twist"),
-                   Curve("equilibrium", "δ_eq", r.t, r.relative_equilibrium_twist,
-                         "reference", dashed=True)],
-                  "Time (s)", "Modal coordinate (rad)", cursor=cursor)
-    return [top, bottom]
+    return [angle_plot(r, cursor=cursor, mean=False),
+            _over_time(r, "Modal coordinate (rad)", cursor, [
+                ("mean", "Mean angle α", "mean_angle", "mean", False),
+                ("twist", "Twist δ", "twist", "twist", False),
+                ("equilibrium", "δ_eq", "relative_equilibrium_twist", "reference", True)])]
 
 
 def release_chart(twist: float = 0.1, k: float = 8.0, *, time: float = 0.1,
@@ -564,9 +575,6 @@ def release_chart(twist: float = 0.1, k: float = 8.0, *, time: float = 0.1,
     -------
     Chart
     """
-    from .exact import solve
-    from .model import Joint
-
     r = solve(Joint(k=k), time_grid(duration), theta0=twist)
     alpha = float(r.mean_angle[0])
     return chart([twist_plot(r, cursor=time), angle_plot(r, cursor=time)],
@@ -596,9 +604,6 @@ def torque_split_chart(k: float = 8.0, c: float = 0.2, twist: float = 0.1, *,
     -------
     Chart
     """
-    from .exact import solve
-    from .model import Joint
-
     r = solve(Joint(k=k, c=c), time_grid(duration), theta0=twist)
     at = r(time)
     return chart([torque_plot(r, cursor=time)],
@@ -630,9 +635,6 @@ def restart_chart(load: float = 0.5, k_old: float = 8.0, k_new: float = 16.0, *,
     -------
     Chart
     """
-    from .exact import solve
-    from .model import Joint
-
     t = time_grid(duration)
     old_twist = load / k_old
     held = solve(Joint(k=k_old, c=c), t, theta0=old_twist, u=load, load=load)
@@ -705,9 +707,6 @@ def damping_regimes_figure(k=8.0, twist=0.1, t=LESSON_TIMES) -> Chart:
         Twist (rad) against time (s), one curve per joint of
         :func:`damping_cases`; the curve keys are the regime names.
     """
-    from .exact import solve
-    from .model import Joint
-
     joints = damping_cases(Joint(k=k))
     curves = [Curve(j.regime, _regime_label(j), t, solve(j, t, theta0=twist).twist, j.regime)
               for j in joints]
@@ -742,8 +741,6 @@ def common_rotation_figure(joint, spin=1.0, twist=0.1, t=LESSON_TIMES) -> Chart:
     Chart
         Two stacked plots: speeds (rad/s) and angles (rad) against time (s).
     """
-    from .exact import solve
-
     moving = solve(joint, t, theta0=twist, theta_dot0=spin, q_dot0=spin)
     still = solve(joint, t, theta0=twist)
     speeds = Plot([Curve("theta_dot", "motor speed", t, moving.theta_dot, "motor"),
@@ -778,9 +775,6 @@ def stiffness_figure(stiffnesses=(8.0, 32.0), twist=0.1, t=LESSON_TIMES) -> Char
     Chart
         Top: twist (rad); bottom: spring energy (J); against time (s).
     """
-    from .exact import solve
-    from .model import Joint
-
     if len(stiffnesses) != 2:
         raise ValueError(f"stiffnesses (N m/rad) must be two values, got {stiffnesses!r}")
     soft, stiff = (solve(Joint(k=k), t, theta0=twist) for k in stiffnesses)
@@ -953,8 +947,6 @@ def agreement_figure(preset_name="damped", duration=1.0, h=1e-4) -> Chart:
         Top: the exact twist (rad) with RK4 and solve_ivp points; bottom: the
         largest |RK4 - exact| and |solve_ivp - exact| twist so far (rad), log scale.
     """
-    from .presets import preset
-
     p = preset(preset_name)
     initial = dict(theta0=p.twist, u=p.u, load=p.load)
     rk4 = simulate(p.joint, duration, h=h, **initial)

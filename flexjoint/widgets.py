@@ -33,8 +33,12 @@ from typing import Callable, NamedTuple, Sequence
 import numpy as np
 
 from . import plots
+from .exact import solve
+from .model import Joint, motor_torque, reflect_rotor_inertia, rotor_angle, static_hold
+from .numeric import simulate
 from .plots import Chart, Plot
-from .readouts import fmt
+from .presets import preset
+from .readouts import fmt, status
 
 __all__ = ["View", "LivePanel", "Snapshot", "slider", "readout_text", "readout_html",
            "release_view", "release_panel", "GEAR_ROTOR_INERTIA", "gear_view", "gear_panel",
@@ -312,9 +316,6 @@ def release_view(twist: float = 0.1, time: float = 0.1, k: float = 8.0) -> View:
     View
         Twist and angle plots over one second; readouts at `time`.
     """
-    from .exact import solve
-    from .model import Joint
-
     r = solve(Joint(k=k), plots.time_grid(), theta0=twist)
     at = r(time)
     return View(
@@ -364,9 +365,6 @@ def gear_view(N: float = 10.0, *, J_rotor: float = GEAR_ROTOR_INERTIA, u: float 
         Top: reflected inertia ``N**2 * J_rotor`` against N, with the load
         inertia for comparison. Bottom: the free release with that ``Jm``.
     """
-    from .exact import solve
-    from .model import (Joint, motor_torque, reflect_rotor_inertia, rotor_angle)
-
     Jm = reflect_rotor_inertia(J_rotor, N)
     joint = Joint(k=k, Jm=Jm)
     ratios = np.linspace(1.0, 40.0, 157)
@@ -417,9 +415,6 @@ def hold_view(load: float = 0.5, k: float = 8.0, *, c: float = 0.2) -> View:
         Twist of the start from rest at zero twist against its equilibrium
         (top) and the two angles (bottom); readouts of the static hold.
     """
-    from .exact import solve
-    from .model import Joint, static_hold
-
     joint = Joint(k=k, c=c)
     hold = static_hold(joint, load)
     r = solve(joint, plots.time_grid(), u=load, load=load)
@@ -468,9 +463,6 @@ def modal_view(k: float = 8.0, u: float = 0.0, load: float = 0.0, *,
         Top: theta and q. Bottom: alpha, delta and delta_eq. Readouts of the
         modal quantities.
     """
-    from .exact import solve
-    from .model import Joint
-
     joint = Joint(k=k)
     r = solve(joint, plots.time_grid(), theta0=twist, u=u, load=load)
     half = r(joint.period / 2)
@@ -524,10 +516,6 @@ def damping_view(k=8.0, c=0.2, twist=0.1) -> View:
         it; readouts of zeta, the critical damping, the natural frequency and
         the twist at 0.1 s; the note is :func:`flexjoint.status`.
     """
-    from .exact import solve
-    from .model import Joint
-    from .readouts import status
-
     joint = Joint(k=k, c=c)
     t = plots.LESSON_TIMES
     r = solve(joint, t, theta0=twist)
@@ -590,9 +578,6 @@ def energy_view(c=0.2, time=0.1, twist=0.1) -> View:
         Kinetic, spring, damper loss and stored + loss (J) against time (s),
         the cursor at `time`; readouts of every ledger entry at `time`.
     """
-    from .exact import solve
-    from .model import Joint
-
     joint = Joint(k=8.0, c=c)
     t = plots.LESSON_TIMES
     r = solve(joint, t, theta0=twist)
@@ -669,9 +654,6 @@ def rk4_step_view(h=0.005, duration=0.5) -> View:
         RK4 and exact twist at 0.1 s, their difference, the largest error of
         the run and the factor by which halving `h` shrinks it.
     """
-    from .numeric import simulate
-    from .presets import preset
-
     p = preset("free")
     run = simulate(p.joint, duration, h=h, theta0=p.twist)
     half = simulate(p.joint, duration, h=h / 2, theta0=p.twist)
