@@ -43,6 +43,14 @@ KINDS = ("number", "choice", "function")
 JM, JL = 0.02, 0.08
 
 
+def _joint(p, **changes):
+    """The course joint (``Jm = JM``, ``Jl = JL``, no damping) at the variant's ``k``.
+
+    `changes` override any of its parameters, e.g. ``c=p["c"]``.
+    """
+    return Joint(**{"k": p["k"], "Jm": JM, "Jl": JL, **changes})
+
+
 @dataclass(frozen=True)
 class Hint:
     """A classic mistake a question recognises.
@@ -393,11 +401,11 @@ COUPLING = Sheet(
 
 # -- 02 twist under load -------------------------------------------------------------
 def _hold(p, k=None):
-    return static_hold(Joint(k=p["k"] if k is None else k, Jm=JM, Jl=JL), p["load"])
+    return static_hold(_joint(p, k=p["k"] if k is None else k), p["load"])
 
 
 def _balanced_peak(p):
-    j = Joint(k=p["k"], Jm=JM, Jl=JL)
+    j = _joint(p)
     return float(solve(j, j.period / 2, u=p["load"], load=p["load"]).twist)
 
 
@@ -471,11 +479,11 @@ TWIST = Sheet(
 
 # -- 03 modal decomposition ------------------------------------------------------------
 def _free(p, t):
-    return solve(Joint(k=p["k"], Jm=JM, Jl=JL), t, theta0=p["theta0"])
+    return solve(_joint(p), t, theta0=p["theta0"])
 
 
 def _half_period(p):
-    return _free(p, Joint(k=p["k"], Jm=JM, Jl=JL).period / 2)
+    return _free(p, _joint(p).period / 2)
 
 
 def _swapped_half(p):
@@ -500,7 +508,7 @@ MODAL = Sheet(
             "Release the spring: Jm = 0.02, Jl = 0.08 kg m², k = {k:g} N m/rad, no damping or "
             "external torques, θ = {theta0:g} rad, q = 0, both at rest. What is the motor's "
             "initial acceleration?",
-            lambda p: initial_accelerations(Joint(k=p["k"], Jm=JM, Jl=JL), theta0=p["theta0"])[0],
+            lambda p: initial_accelerations(_joint(p), theta0=p["theta0"])[0],
             unit="rad/s^2",
             hints=(Hint(lambda p: -p["k"] * p["theta0"] / JL,
                         "You divided by Jl; the motor equation is Jm θ̈ = u − τs."),
@@ -509,7 +517,7 @@ MODAL = Sheet(
         Question(
             "release_q_ddot", 1, "number",
             "And the load's initial acceleration?",
-            lambda p: initial_accelerations(Joint(k=p["k"], Jm=JM, Jl=JL), theta0=p["theta0"])[1],
+            lambda p: initial_accelerations(_joint(p), theta0=p["theta0"])[1],
             unit="rad/s^2",
             hints=(Hint(lambda p: p["k"] * p["theta0"] / JM,
                         "You divided by Jm; the load equation is Jl q̈ = τs − load."),
@@ -523,7 +531,7 @@ MODAL = Sheet(
         Question(
             "omega_n", 1, "number",
             "What is the angular natural frequency ωn of the twist?",
-            lambda p: Joint(k=p["k"], Jm=JM, Jl=JL).natural_frequency, unit="rad/s",
+            lambda p: _joint(p).natural_frequency, unit="rad/s",
             hints=(Hint(lambda p: math.sqrt(p["k"] / JM),
                         "You used Jm; the twist oscillates with the reduced inertia "
                         "μ = Jm Jl/(Jm + Jl)."),
@@ -533,10 +541,10 @@ MODAL = Sheet(
         Question(
             "period", 1, "number",
             "What is the period of the elastic oscillation?",
-            lambda p: Joint(k=p["k"], Jm=JM, Jl=JL).period, unit="s",
-            hints=(Hint(lambda p: 1.0 / Joint(k=p["k"], Jm=JM, Jl=JL).natural_frequency,
+            lambda p: _joint(p).period, unit="s",
+            hints=(Hint(lambda p: 1.0 / _joint(p).natural_frequency,
                         "That is 1/ωn; the period is 2π/ωn (ωn is in rad/s)."),
-                   Hint(lambda p: Joint(k=p["k"], Jm=JM, Jl=JL).natural_frequency_hz,
+                   Hint(lambda p: _joint(p).natural_frequency_hz,
                         "That is the frequency in Hz, not the period."))),
         Question(
             "half_theta", 1, "number",
@@ -565,7 +573,7 @@ MODAL = Sheet(
             "twist_eq", 1, "number",
             "Now apply a constant motor torque u = {u:g} N m with no load (still k = {k:g} "
             "N m/rad). About which twist does the joint oscillate?",
-            lambda p: float(solve(Joint(k=p["k"], Jm=JM, Jl=JL), 0.0,
+            lambda p: float(solve(_joint(p), 0.0,
                                   u=p["u"]).relative_equilibrium_twist),
             unit="rad",
             hints=(Hint(lambda p: p["u"] / p["k"],
@@ -576,7 +584,7 @@ MODAL = Sheet(
         Question(
             "common_acc", 1, "number",
             "And the common (mean) acceleration?",
-            lambda p: float(solve(Joint(k=p["k"], Jm=JM, Jl=JL), 0.0,
+            lambda p: float(solve(_joint(p), 0.0,
                                   u=p["u"]).common_acceleration),
             unit="rad/s^2",
             hints=(Hint(lambda p: p["u"] / JM,
@@ -589,7 +597,7 @@ MODAL = Sheet(
 
 # -- 04 damping --------------------------------------------------------------------
 def _joint4(p, c=None):
-    return Joint(k=p["k"], c=p["c"] if c is None else c, Jm=JM, Jl=JL)
+    return _joint(p, c=p["c"] if c is None else c)
 
 
 _regimes = ("undamped", "underdamped", "critical", "overdamped")
@@ -662,7 +670,7 @@ DAMPING = Sheet(
 
 # -- 05 energy ---------------------------------------------------------------------
 def _damped(p, t=None, h=0.002):
-    j = Joint(k=p["k"], c=p["c"], Jm=JM, Jl=JL)
+    j = _joint(p, c=p["c"])
     return solve(j, p["time"] if t is None else t, theta0=p["theta0"], quadrature_step=h)
 
 
@@ -748,11 +756,11 @@ ENERGY = Sheet(
 
 # -- 06 numerical check --------------------------------------------------------------
 def _rk4_twist(p, h):
-    return float(simulate(Joint(k=p["k"], Jm=JM, Jl=JL), p["duration"], theta0=p["theta0"], h=h).twist[-1])
+    return float(simulate(_joint(p), p["duration"], theta0=p["theta0"], h=h).twist[-1])
 
 
 def _exact_twist(p):
-    return float(solve(Joint(k=p["k"], Jm=JM, Jl=JL), p["duration"], theta0=p["theta0"]).twist)
+    return float(solve(_joint(p), p["duration"], theta0=p["theta0"]).twist)
 
 
 def _error(p, h):
@@ -794,7 +802,7 @@ NUMERIC = Sheet(
         Question(
             "steps_needed", 1, "number",
             "How many RK4 steps of h = {h_fine:g} s cover a run of {duration:g} s?",
-            lambda p: float(simulate(Joint(k=p["k"]), p["duration"], theta0=p["theta0"],
+            lambda p: float(simulate(_joint(p), p["duration"], theta0=p["theta0"],
                                      h=p["h_fine"]).t.size - 1),
             rtol=0.0, atol=1e-9,
             hints=(Hint(lambda p: p["duration"] / p["h_fine"] + 1,
