@@ -871,7 +871,7 @@ def damper_loss_convergence_figure(response, intervals=QUADRATURE_INTERVALS) -> 
     ----------
     response : flexjoint.Response
         At one time, s (e.g. the damped preset at 0.1 s).
-    intervals : sequence of int, default :data:`QUADRATURE_INTERVALS`
+    intervals : sequence of int, default :data:`flexjoint.energy.QUADRATURE_INTERVALS`
         Even Simpson interval counts on ``[0, t]``.
 
     Returns
@@ -904,7 +904,7 @@ def rk4_convergence_figure(joint, duration=0.1, counts=RK4_STEP_COUNTS, **initia
     joint : flexjoint.Joint
     duration : float, default 0.1
         End time, s.
-    counts : sequence of int, default :data:`RK4_STEP_COUNTS`
+    counts : sequence of int, default :data:`flexjoint.numeric.RK4_STEP_COUNTS`
         Numbers of RK4 steps over `duration`.
     **initial
         Initial state and torques, as for :func:`flexjoint.simulate`.
