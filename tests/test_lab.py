@@ -16,15 +16,7 @@ import flexjoint as fj
 from flexjoint.lab import (CHART_STRIDE, CONTROLS, GRID, PANELS, Lab, LabState, Settings,
                            cumulative_damper_loss, lab_figure, readout_html)
 
-# The seed lesson's readouts for the default experiment (free release, 0.10 s).
-SEED_DEFAULT = {"theta": "-0.029382", "q": "0.032345", "twist": "-0.061727",
-                "transmitted_torque": "-0.493818", "spring_torque": "-0.493818",
-                "damper_torque": "0.000000", "natural_frequency_hz": "3.558813",
-                "damping_ratio": "0.000000", "stored_energy": "0.040000",
-                "damper_loss": "0.000000", "energy_residual": "0.000000",
-                "kinetic_energy": "0.024759", "spring_energy": "0.015241",
-                "initial_energy": "0.040000", "motor_work": "0.000000",
-                "load_work": "0.000000"}
+from seed_figures import DEFAULT_READOUTS as SEED_DEFAULT  # free release at 0.10 s
 
 
 def shown(state, *keys):
