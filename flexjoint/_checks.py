@@ -13,7 +13,7 @@ from numbers import Real
 
 import numpy as np
 
-__all__ = ["real", "positive", "nonnegative", "times"]
+__all__ = ["real", "positive", "nonnegative", "times", "values"]
 
 
 def _fmt(value) -> str:
@@ -57,29 +57,50 @@ def nonnegative(value, name: str, unit: str = "") -> float:
     return v
 
 
-def times(t, name: str = "t", unit: str = "s") -> np.ndarray:
-    """Return `t` as a float array of finite, non-negative times.
+def values(x, name: str, unit: str = "") -> np.ndarray:
+    """Return `x` (a number or an array of numbers) as a finite float array.
 
-    Accepts a scalar or any array-like of real numbers; the shape is kept (a
-    scalar gives a 0-d array). ``None``, strings and other objects are
-    refused rather than turned into NaN.
+    The shape is kept (a scalar gives a 0-d array). Booleans, ``None``,
+    strings and other objects are refused rather than coerced, and so are
+    NaN and infinities; the message names `name` and its `unit`.
     """
+    return _values_range(x, name, unit)[0]
+
+
+def _values_range(x, name, unit):
+    """:func:`values` plus the array's minimum and maximum (0.0 when empty)."""
     try:
-        raw = np.asarray(t)
-        if raw.dtype.kind not in "biuf":  # None, str, object, complex, dates
+        raw = np.asarray(x)
+        if raw.dtype.kind not in "iuf":  # bool, None, str, object, complex, dates
             raise TypeError
         arr = raw.astype(float, copy=False)
     except (TypeError, ValueError):
         raise TypeError(
-            f"{_label(name, unit)} must be a number or an array of numbers, got {t!r}"
+            f"{_label(name, unit)} must be a number or an array of numbers, got {x!r}"
         ) from None
-    if arr.size and not (arr.min() >= 0.0 and arr.max() < math.inf):  # NaN fails both
-        bad = ~np.isfinite(arr)
-        if bad.any():
-            raise ValueError(
-                f"{_label(name, unit)} must be finite, got {arr[bad].flat[0]!r}")
+    lo, hi = (float(arr.min()), float(arr.max())) if arr.size else (0.0, 0.0)
+    if not (-math.inf < lo and hi < math.inf):  # NaN fails both
+        raise ValueError(
+            f"{_label(name, unit)} must be finite, got {arr[~np.isfinite(arr)].flat[0]!r}")
+    return arr, lo, hi
+
+
+def times(t, name: str = "t", unit: str = "s") -> np.ndarray:
+    """Return `t` as a float array of finite, non-negative times.
+
+    Accepts a scalar or any array-like of real numbers; the shape is kept (a
+    scalar gives a 0-d array). ``None``, booleans, strings and other objects
+    are refused rather than turned into numbers.
+    """
+    return times_range(t, name, unit)[0]
+
+
+def times_range(t, name: str = "t", unit: str = "s"):
+    """:func:`times` plus the latest time (0.0 for an empty array)."""
+    arr, lo, hi = _values_range(t, name, unit)
+    if lo < 0.0:
         raise ValueError(
             f"{_label(name, unit)} must be 0 or greater (the experiment starts at "
-            f"t = 0), got minimum {arr.min()!r}"
+            f"t = 0), got minimum {lo!r}"
         )
-    return arr
+    return arr, hi

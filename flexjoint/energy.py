@@ -38,6 +38,8 @@ _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(_GL_ORDER)
 #: whose exponents have modulus up to twice the mode's rates).
 _PANEL_REACH = 4.0
 _CHUNK = 1 << 21  # nodes evaluated per batch, bounds memory
+#: Most integrand evaluations one damper-loss call may make (bounds time and memory).
+MAX_QUADRATURE_NODES = 50_000_000
 
 
 def simpson_intervals(t, h):
@@ -90,6 +92,12 @@ def simpson_damper_loss(c, twist_rate, t, h=0.002):
         return out[()]
     flat_t = t.ravel()
     n_all = simpson_intervals(flat_t, h)
+    total = int(n_all.sum()) + n_all.size
+    if total > MAX_QUADRATURE_NODES:
+        raise ValueError(
+            f"quadrature_step (s) = {h!r} is too short for times up to {float(flat_t.max())!r}"
+            f" s: Simpson's rule would evaluate {total:,} points (at most "
+            f"{MAX_QUADRATURE_NODES:,}); use a longer quadrature_step or fewer/shorter times")
     flat = out.ravel()
     # Group limits that share an interval count: one 2-D evaluation per group.
     for n in np.unique(n_all):
@@ -121,6 +129,11 @@ def _panel_edges(t_max, rates):
     geo = geo[geo < t_max]
     start = geo[-1]
     n_uni = int(math.ceil((t_max - start) / longest))
+    if n_uni * _GL_ORDER > MAX_QUADRATURE_NODES:
+        raise ValueError(
+            f"t (s) up to {t_max!r} is too long for the exact damper loss of this joint: "
+            f"{n_uni:,} quadrature panels of {longest:.3g} s would be needed (at most "
+            f"{MAX_QUADRATURE_NODES // _GL_ORDER:,}); use shorter times")
     uni = start + longest * np.arange(1, n_uni + 1)
     edges = np.concatenate([geo, uni])
     edges[-1] = max(edges[-1], t_max)
@@ -201,6 +214,11 @@ def energy_ledger(response):
     names = ("kinetic_energy", "spring_energy", "stored_energy", "initial_energy",
              "motor_work", "load_work", "damper_loss", "damper_loss_exact",
              "energy_residual")
+    from .exact import Response
+
+    if not isinstance(response, Response):
+        raise TypeError(f"response must be a flexjoint.Response (from flexjoint.solve), got "
+                        f"{type(response).__name__}")
     return {n: getattr(response, n) for n in names}
 
 

@@ -49,7 +49,7 @@ from functools import cached_property
 import numpy as np
 
 from . import _checks
-from .model import Joint
+from .model import Joint, require_joint
 
 __all__ = ["solve", "Response", "DEFAULT_QUADRATURE_STEP"]
 
@@ -133,9 +133,7 @@ class _Experiment:
     """A joint, an initial state and constant torques: everything but the times."""
 
     def __init__(self, joint, theta0, q0, theta_dot0, q_dot0, u, load, quadrature_step):
-        if not isinstance(joint, Joint):
-            raise TypeError(f"joint must be a flexjoint.Joint, got {type(joint).__name__}")
-        self.joint = joint
+        self.joint = require_joint(joint)
         self.theta0 = _checks.real(theta0, "theta0", "rad")
         self.q0 = _checks.real(q0, "q0", "rad")
         self.theta_dot0 = _checks.real(theta_dot0, "theta_dot0", "rad/s")
@@ -154,14 +152,42 @@ class _Experiment:
         self.twist_rate0 = self.theta_dot0 - self.q_dot0
         self.x0 = self.twist0 - self.relative_equilibrium_twist
         self.v0 = self.twist_rate0
-        self.initial_energy = 0.5 * (joint.Jm * self.theta_dot0 ** 2
-                                     + joint.Jl * self.q_dot0 ** 2
-                                     + joint.k * self.twist0 ** 2)
+        # x*x, not x**2: float ** raises OverflowError where * gives inf.
+        self.initial_energy = 0.5 * (joint.Jm * self.theta_dot0 * self.theta_dot0
+                                     + joint.Jl * self.q_dot0 * self.q_dot0
+                                     + joint.k * self.twist0 * self.twist0)
 
         sigma, wn2 = self.mode.sigma, self.mode.wn2
         #: ``x - x0 = x0*P + twist_q*Q`` and ``x' - v0 = v0*P - rate_q*Q``.
         self.twist_q = self.v0 + sigma * self.x0
         self.rate_q = sigma * self.v0 + wn2 * self.x0
+
+    #: Latest time already shown to stay inside floating-point range, s.
+    checked_until = 0.0
+
+    def check_range(self, T):
+        """Refuse an experiment whose response would overflow by time `T` (s).
+
+        Uses bounds that hold in every regime (``|E| <= 1``, ``|C| <= 1``,
+        ``|S| <= t``), so finite results are guaranteed up to `T`.
+        """
+        j, m = self.joint, self.mode
+        ax0, av0 = abs(self.x0), abs(self.v0)
+        twist = abs(self.twist0) + abs(self.relative_equilibrium_twist) + ax0 + (
+            av0 + m.sigma * ax0) * T
+        rate = av0 * (1.0 + m.sigma * T) + m.wn2 * ax0 * T
+        a = abs(self.common_acceleration)
+        angle = (abs(self.theta0) + abs(self.q0) + abs(self.alpha_dot0) * T + a * T * T
+                 + twist)
+        speed = abs(self.alpha_dot0) + a * T + rate
+        energy = (j.total_inertia * speed * speed + j.k * twist * twist
+                  + (abs(self.u) + abs(self.load)) * angle + j.c * rate * rate * T)
+        if not energy < 1e300:  # also catches inf and nan
+            raise ValueError(
+                f"the response would leave floating-point range by t = {T!r} s: reduce the "
+                "torques u and load (N m), the initial speeds (rad/s) or angles (rad), or "
+                "the time t (s)")
+        self.checked_until = T
 
     # Both functions return the change since t = 0, which is exactly 0 at t = 0.
     def twist_change(self, P, Q):
@@ -266,7 +292,9 @@ class Response:
 
     def __init__(self, experiment: _Experiment, t):
         self._x = experiment
-        self.t = _checks.times(t, "t", "s")
+        self.t, latest = _checks.times_range(t, "t", "s")
+        if latest > experiment.checked_until:
+            experiment.check_range(latest)
 
     def __call__(self, t) -> "Response":
         """Return this experiment evaluated at other times.
@@ -368,35 +396,43 @@ class Response:
 
     @cached_property
     def twist(self):
+        """Twist ``theta - q``, rad, shape of ``t``."""
         return (self._x.twist0 + self._twist_change)[()]
 
     @cached_property
     def twist_rate(self):
+        """Twist rate ``theta_dot - q_dot``, rad/s, shape of ``t``."""
         return (self._x.twist_rate0 + self._twist_rate_change)[()]
 
     @cached_property
     def mean_angle(self):
+        """Inertia-weighted mean angle ``(Jm*theta + Jl*q)/(Jm + Jl)``, rad, shape of ``t``."""
         return (self._x.alpha0 + self._mean_change)[()]
 
     @cached_property
     def mean_speed(self):
+        """Rate of the mean angle, rad/s, shape of ``t``."""
         return (self._x.alpha_dot0 + self._mean_speed_change)[()]
 
     # The four states come from one matrix product (rows of one array).
     @cached_property
     def theta(self):
+        """Motor coordinate on the joint side, rad, shape of ``t``."""
         return self._state[0][()]
 
     @cached_property
     def q(self):
+        """Load angle, rad, shape of ``t``."""
         return self._state[1][()]
 
     @cached_property
     def theta_dot(self):
+        """Motor speed on the joint side, rad/s, shape of ``t``."""
         return self._state[2][()]
 
     @cached_property
     def q_dot(self):
+        """Load speed, rad/s, shape of ``t``."""
         return self._state[3][()]
 
     @property
@@ -405,49 +441,60 @@ class Response:
 
     @cached_property
     def theta_ddot(self):
+        """Motor acceleration ``(u - tau_s)/Jm``, rad/s^2, shape of ``t``."""
         return ((self._x.u - self.transmitted_torque) / self._x.joint.Jm)[()]
 
     @cached_property
     def q_ddot(self):
+        """Load acceleration ``(tau_s - load)/Jl``, rad/s^2, shape of ``t``."""
         return ((self.transmitted_torque - self._x.load) / self._x.joint.Jl)[()]
 
     # -- torques -------------------------------------------------------------------
     @cached_property
     def spring_torque(self):
+        """Spring part of the coupling torque ``k*twist``, N m, shape of ``t``."""
         return self._x.joint.spring_torque(self.twist)
 
     @cached_property
     def damper_torque(self):
+        """Damper part of the coupling torque ``c*twist_rate``, N m, shape of ``t``."""
         return self._x.joint.damper_torque(self.twist_rate)
 
     @cached_property
     def transmitted_torque(self):
+        """Coupling torque on the load (spring + damper), N m, shape of ``t``."""
         return self.spring_torque + self.damper_torque
 
     # -- energy ----------------------------------------------------------------------
     @cached_property
     def kinetic_energy(self):
+        """``(Jm*theta_dot**2 + Jl*q_dot**2)/2``, J, shape of ``t``."""
         j = self._x.joint
         return 0.5 * (j.Jm * self.theta_dot ** 2 + j.Jl * self.q_dot ** 2)
 
     @cached_property
     def spring_energy(self):
+        """``k*twist**2/2``, J, shape of ``t``."""
         return 0.5 * self._x.joint.k * self.twist ** 2
 
     @cached_property
     def stored_energy(self):
+        """Kinetic plus spring energy, J, shape of ``t``."""
         return self.kinetic_energy + self.spring_energy
 
     @cached_property
     def motor_work(self):
+        """Work of the reflected motor torque ``u*(theta - theta0)``, J, shape of ``t``."""
         return self._x.u * (self.theta - self._x.theta0)
 
     @cached_property
     def load_work(self):
+        """Signed load work ``load*(q - q0)``, J, shape of ``t``."""
         return self._x.load * (self.q - self._x.q0)
 
     @cached_property
     def damper_loss(self):
+        """Damper loss by composite Simpson (intervals <= ``quadrature_step``), J."""
         from .energy import simpson_damper_loss
 
         return simpson_damper_loss(self._x.joint.c, self._x.twist_rate_at, self.t,
@@ -455,6 +502,7 @@ class Response:
 
     @cached_property
     def damper_loss_exact(self):
+        """Damper loss by composite Gauss-Legendre of the exact twist rate, J, shape of ``t``."""
         from .energy import exact_damper_loss
 
         return exact_damper_loss(self._x.joint.c, self._x.twist_rate_at, self.t,
@@ -462,6 +510,7 @@ class Response:
 
     @cached_property
     def energy_residual(self):
+        """``motor_work - load_work - (stored - initial) - damper_loss``, J, shape of ``t``."""
         return (self.motor_work - self.load_work
                 - (self.stored_energy - self._x.initial_energy) - self.damper_loss)
 

@@ -93,6 +93,16 @@ class Joint:
         object.__setattr__(self, "c", _checks.nonnegative(self.c, "c", "N m s/rad"))
         object.__setattr__(self, "Jm", _checks.positive(self.Jm, "Jm", "kg m^2"))
         object.__setattr__(self, "Jl", _checks.positive(self.Jl, "Jl", "kg m^2"))
+        # Finite inputs can still overflow or underflow the derived rates
+        # (Jm = 1e-320, c = 1e300): refuse them here rather than return NaN later.
+        derived = (self.reduced_inertia, self.natural_frequency, self.critical_damping,
+                   self.damping_ratio, (self.c / self.reduced_inertia) ** 2 * 0.25
+                   if self.c < 1e150 else math.inf)
+        if not all(math.isfinite(v) for v in derived) or not all(derived[:3]):
+            raise ValueError(
+                f"k (N m/rad) = {self.k!r}, c (N m s/rad) = {self.c!r}, Jm (kg m^2) = "
+                f"{self.Jm!r} and Jl (kg m^2) = {self.Jl!r} are too extreme together: the "
+                "natural frequency or damping ratio is not a finite, nonzero float")
 
     def replace(self, **changes) -> "Joint":
         """Return a new validated joint with the given parameters changed.
@@ -183,7 +193,7 @@ class Joint:
         float or ndarray
             Same shape as `twist`.
         """
-        return self.k * np.asarray(twist, dtype=float)[()]
+        return self.k * _checks.values(twist, "twist", "rad")[()]
 
     def damper_torque(self, twist_rate):
         """Damper part of the coupling torque, ``c * twist_rate``, N m.
@@ -198,7 +208,7 @@ class Joint:
         float or ndarray
             Same shape as `twist_rate`.
         """
-        return self.c * np.asarray(twist_rate, dtype=float)[()]
+        return self.c * _checks.values(twist_rate, "twist_rate", "rad/s")[()]
 
     def coupling_torque(self, twist, twist_rate=0.0):
         """Total torque the coupling applies to the load, N m.
@@ -240,7 +250,12 @@ def reflect_rotor_inertia(J_rotor, N):
     float
         ``Jm``, kg m^2.
     """
-    return _ratio(N) ** 2 * _checks.positive(J_rotor, "J_rotor", "kg m^2")
+    N = _ratio(N)
+    Jm = N * N * _checks.positive(J_rotor, "J_rotor", "kg m^2")
+    if not 0.0 < Jm < math.inf:
+        raise ValueError(f"N (gear ratio) = {N!r} and J_rotor (kg m^2) = {J_rotor!r} give a "
+                         f"reflected inertia outside floating-point range")
+    return Jm
 
 
 def reflect_motor_torque(tau_motor, N):
@@ -358,6 +373,7 @@ def coupling_torque(joint: Joint, twist, twist_rate=0.0) -> CouplingTorque:
     >>> print(tau.spring, tau.damper, tau.total)
     0.4 -0.2 0.2
     """
+    require_joint(joint)
     spring = joint.spring_torque(twist)
     damper = joint.damper_torque(twist_rate)
     return CouplingTorque(spring, damper, spring + damper)
@@ -382,13 +398,34 @@ def rates(joint: Joint, state, u=0.0, load=0.0):
     ndarray, shape (4, ...)
         ``[theta_dot, q_dot, theta_ddot, q_ddot]`` in rad/s and rad/s^2.
     """
-    s = np.asarray(state, dtype=float)
+    require_joint(joint)
+    s = _checks.values(state, "state", "rad and rad/s")
     if s.shape[:1] != (4,):
         raise ValueError(
             f"state must have shape (4, ...) ordered [theta, q, theta_dot, q_dot], "
             f"got shape {s.shape}"
         )
     return _rates(joint, s, _checks.real(u, "u", "N m"), _checks.real(load, "load", "N m"))
+
+
+def require_joint(joint, name: str = "joint") -> Joint:
+    """Return `joint` if it is a :class:`Joint`, else raise a TypeError naming `name`.
+
+    Parameters
+    ----------
+    joint : object
+        The value to check.
+    name : str, default "joint"
+        The parameter name used in the message.
+
+    Returns
+    -------
+    Joint
+    """
+    if not isinstance(joint, Joint):
+        raise TypeError(f"{name} must be a flexjoint.Joint (e.g. Joint(k=8.0)), got "
+                        f"{joint!r} of type {type(joint).__name__}")
+    return joint
 
 
 def _rates(joint: Joint, s, u: float, load: float):
@@ -423,6 +460,7 @@ def initial_accelerations(joint: Joint, theta0=0.0, q0=0.0, theta_dot0=0.0,
     >>> initial_accelerations(Joint(k=8), theta0=0.1)
     (-40.0, 10.0)
     """
+    require_joint(joint)
     names = ("theta0", "q0", "theta_dot0", "q_dot0")
     units = ("rad", "rad", "rad/s", "rad/s")
     vals = [_checks.real(v, n, un) for v, n, un in
@@ -470,6 +508,7 @@ def static_hold(joint: Joint, load) -> StaticHold:
     >>> static_hold(Joint(k=8), 0.5)
     StaticHold(u=0.5, twist=0.0625, spring_energy=0.015625)
     """
+    require_joint(joint)
     load = _checks.real(load, "load", "N m")
     twist = load / joint.k
     return StaticHold(load, twist, 0.5 * joint.k * twist * twist)

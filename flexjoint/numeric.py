@@ -13,19 +13,24 @@ shrinks), :func:`fitted_order` (the observed order of convergence) and
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import _checks
 from .exact import solve
-from .model import Joint, _rates, rates
+from .model import Joint, _rates, require_joint, rates
 
 __all__ = ["simulate", "Trajectory", "DEFAULT_STEP", "RK4_STEP_COUNTS", "rk4_study",
            "fitted_order", "solve_ivp_state"]
 
 #: Default RK4 step, s (the seed lesson's).
 DEFAULT_STEP = 1e-4
+#: Most steps one :func:`simulate` call takes (it loops in Python).
+MAX_STEPS = 10_000_000
+#: RK4 is stable for an undamped oscillator while ``h*omega_n <= 2*sqrt(2)``.
+RK4_STABILITY_LIMIT = 2.0 * math.sqrt(2.0)
 
 
 @dataclass(frozen=True)
@@ -82,6 +87,7 @@ def simulate(joint: Joint, duration, *, theta0=0.0, q0=0.0, theta_dot0=0.0,
     Parameters
     ----------
     joint : Joint
+        Stiffness, damping and inertias (``docs/conventions.md``).
     duration : float
         End time, s (>= 0); must be a whole number of steps `h`.
     theta0, q0 : float, default 0.0
@@ -112,10 +118,22 @@ def simulate(joint: Joint, duration, *, theta0=0.0, q0=0.0, theta_dot0=0.0,
     """
     duration = _checks.nonnegative(duration, "duration", "s")
     h = _checks.positive(h, "h", "s")
+    require_joint(joint)
     steps = round(duration / h)
     if not math.isclose(steps * h, duration, rel_tol=0.0, abs_tol=1e-12 + 1e-9 * h):
         raise ValueError(
             f"duration (s) must be a whole number of steps h = {h!r} s, got {duration!r}")
+    if steps > MAX_STEPS:
+        raise ValueError(
+            f"duration (s) = {duration!r} with h = {h!r} s needs {steps:,} RK4 steps (at most "
+            f"{MAX_STEPS:,}); use a shorter duration or a longer step h (s)")
+    if h * joint.natural_frequency > RK4_STABILITY_LIMIT:
+        warnings.warn(
+            f"h (s) = {h!r} is beyond RK4's stability limit for this joint "
+            f"(h*omega_n = {h * joint.natural_frequency:.3g} > {RK4_STABILITY_LIMIT:.3g}): "
+            f"the numerical twist will grow without bound; use h < "
+            f"{RK4_STABILITY_LIMIT / joint.natural_frequency:.3g} s", RuntimeWarning,
+            stacklevel=2)
     y = np.array([_checks.real(theta0, "theta0", "rad"), _checks.real(q0, "q0", "rad"),
                   _checks.real(theta_dot0, "theta_dot0", "rad/s"),
                   _checks.real(q_dot0, "q_dot0", "rad/s")])

@@ -118,28 +118,30 @@ def status(response: Response) -> str:
     zeta = joint.damping_ratio
     regime = {
         "undamped": "Undamped twist: it oscillates forever and no energy is lost.",
-        "underdamped": f"Underdamped twist (zeta = {zeta:.3f}): it oscillates inside "
-                       "a shrinking envelope.",
-        "critical": "Critically damped twist (zeta = 1): it settles as fast as it can "
-                    "without overshooting its equilibrium.",
-        "overdamped": f"Overdamped twist (zeta = {zeta:.3f}): two real modes decay "
-                      "without oscillation.",
+        "underdamped": f"Underdamped twist (\N{GREEK SMALL LETTER ZETA} = {zeta:.3f}): it "
+                       "oscillates inside a shrinking envelope.",
+        "critical": "Critically damped twist (\N{GREEK SMALL LETTER ZETA} = 1): it settles as "
+                    "fast as it can without overshooting its equilibrium.",
+        "overdamped": f"Overdamped twist (\N{GREEK SMALL LETTER ZETA} = {zeta:.3f}): two real "
+                      "modes decay without oscillation.",
     }[joint.regime]
-    alpha0 = float(np.asarray(response(0.0).mean_angle))
-    speed0 = float(np.asarray(response(0.0).mean_speed))
+    start = response(0.0)
+    alpha0, speed0 = float(start.mean_angle), float(start.mean_speed)
     accel = response.common_acceleration
     if accel != 0.0:
         mean = (f"The net external torque u - load = {fmt(response.u - response.load, 3)} "
-                f"N m accelerates the mean angle at {fmt(accel, 3)} rad/s^2.")
+                f"N m accelerates the mean angle at {fmt(accel, 3)} rad/s\N{SUPERSCRIPT TWO}.")
     elif speed0 != 0.0:
+        why = ("the damper acts only on the twist, so it cannot slow the shared rotation"
+               if joint.c else "nothing acts on the shared rotation")
         mean = (f"The mean angle keeps turning at {fmt(speed0, 3)} rad/s: with no net "
-                "external torque, coupling damping cannot brake the common rotation.")
+                f"external torque, {why}.")
     elif response.u != 0.0:
-        mean = ("The balanced external torques leave the inertia-weighted mean angle "
-                f"fixed at {fmt(alpha0, 3)} rad.")
+        mean = (f"Motor torque and load cancel, so the inertia-weighted mean angle never "
+                f"moves from {fmt(alpha0, 3)} rad.")
     else:
-        mean = ("With no external torque, the inertia-weighted mean angle stays fixed "
-                f"at {fmt(alpha0, 3)} rad.")
+        mean = ("No external torque acts, so the inertia-weighted mean angle never moves "
+                f"from {fmt(alpha0, 3)} rad.")
     return f"{regime} {mean}"
 
 
@@ -176,7 +178,7 @@ def readouts(response: Response) -> dict:
         elif key == "status":
             out[key] = status(response)
         else:
-            out[key] = float(getattr(response, key))
+            out[key] = float(getattr(response, key)) + 0.0  # + 0.0 turns -0.0 into 0.0
     return out
 
 

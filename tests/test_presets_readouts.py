@@ -102,10 +102,10 @@ def test_readouts_match_the_response_fields():
 
 
 @pytest.mark.parametrize("name, words", [
-    ("free", ("Undamped", "mean angle stays fixed at 0.020 rad")),
-    ("damped", ("Underdamped", "zeta = 0.280", "stays fixed at 0.020 rad")),
-    ("balanced", ("Underdamped", "balanced external torques", "fixed at 0.000 rad")),
-    ("accelerate", ("accelerates the mean angle at 5.000 rad/s^2",)),
+    ("free", ("Undamped", "No external torque", "mean angle never moves from 0.020 rad")),
+    ("damped", ("Underdamped", "\N{GREEK SMALL LETTER ZETA} = 0.280", "never moves from 0.020 rad")),
+    ("balanced", ("Underdamped", "Motor torque and load cancel", "never moves from 0.000 rad")),
+    ("accelerate", ("accelerates the mean angle at 5.000 rad/s\N{SUPERSCRIPT TWO}",)),
 ])
 def test_status_sentence(values, name, words):
     for w in words:
