@@ -35,7 +35,7 @@ from .readouts import fmt, readouts, status
 from .style import COLORS
 
 __all__ = ["Control", "CONTROLS", "DURATION", "GRID", "CHART_STRIDE", "Settings", "LabState",
-           "cumulative_damper_loss", "readout_html", "lab_figure", "LabChart", "Lab"]
+           "cumulative_damper_loss", "readout_html", "lab_chart", "lab_figure", "LabChart", "Lab"]
 
 #: Length of every lab experiment, s.
 DURATION = 1.0
@@ -187,12 +187,12 @@ def cumulative_damper_loss(response, substeps: int = 2):
 #: The charts: (key, title, vertical label, series); each series is
 #: (key, legend label, colour name in style.COLORS, dashed).
 PANELS = (
-    ("twist", "Twist between the two inertias", "Twist (rad)", (
-        ("twist", "Spring twist \N{GREEK SMALL LETTER DELTA} = \N{GREEK SMALL LETTER THETA} - q",
-         "twist", False),
+    ("twist", "Spring twist", "Twist (rad)", (
+        ("twist", "Spring twist \N{GREEK SMALL LETTER DELTA} = \N{GREEK SMALL LETTER THETA} "
+         "\N{MINUS SIGN} q", "twist", False),
         ("twist_eq", "Relative-equilibrium twist", "reference", True),
     )),
-    ("angles", "Motor coordinate and load angle", "Angle (rad)", (
+    ("angles", "Motor and load angles", "Angle (rad)", (
         ("theta", "Motor coordinate \N{GREEK SMALL LETTER THETA} (joint side)", "motor", False),
         ("q", "Load angle q", "load", False),
     )),
@@ -206,15 +206,17 @@ PANELS = (
 
 #: One-line text description of each chart; ``{t}`` is the replay time.
 DESCRIPTIONS = {
-    "twist": "Blue: motor coordinate minus load angle over one second. Dashed vermillion: "
-             "the relative-equilibrium twist for the constant torques, which does not need "
-             "the whole joint to be at rest. The black cursor marks the replay time {t} s.",
-    "angles": "Blue: motor coordinate reflected to the joint side. Orange: load angle. Both "
-              "use the same sign and zero, and are unwrapped, so they can drift apart. The "
-              "cursor marks {t} s.",
-    "energy": "Blue: stored (kinetic plus spring) energy. Vermillion: energy the damper has "
-              "removed. Purple: work of the motor torque; dashed orange: signed load work. "
-              "Motor work minus load work equals stored-energy rise plus loss. Cursor at {t} s.",
+    "twist": "Green: the spring twist, motor coordinate less load angle, over one second. "
+             "Dashed vermillion: the twist at which the spring would balance the constant "
+             "torques, even while the joint as a whole keeps accelerating. The black line "
+             "is the replay time, {t} s.",
+    "angles": "Blue: the motor angle as seen through the gear. Orange: the load angle. "
+              "Both share one positive sense and one zero and are never wrapped, so they "
+              "may drift apart. The black line is the replay time, {t} s.",
+    "energy": "Blue: energy held in the joint (kinetic plus spring). Vermillion: energy the "
+              "damper has taken so far. Purple: work of the motor torque; dashed orange: "
+              "signed load work. Motor work less load work is always the stored-energy gain "
+              "plus the loss. The black line is the replay time, {t} s.",
 }
 
 
@@ -384,7 +386,7 @@ class LabState:
         return (f"Twist (with its dashed relative equilibrium), motor and load angles, and "
                 f"stored energy, damper loss and work over one second for k = {s.k:g} N m/rad, "
                 f"c = {s.c:g} N m s/rad, initial twist {s.twist:g} rad, u = {s.u:g} N m and "
-                f"load torque {s.load:g} N m; the black line marks the replay time "
+                f"load torque {s.load:g} N m; the dotted black line marks the replay time "
                 f"{fmt(s.time, 2)} s.")
 
     def figure(self):
@@ -393,18 +395,16 @@ class LabState:
         Returns
         -------
         flexjoint.plots.Chart
-            :func:`lab_figure` plus :meth:`description`; in a notebook it
-            shows the PNG followed by the sentence.
+            :func:`lab_chart`; in a notebook it shows the PNG followed by
+            :meth:`description`.
         """
-        from .plots import Chart
-
-        return Chart(lab_figure(self), self.description())
+        return lab_chart(self)
 
 
 _READOUT_ROWS = (
-    ("theta", "Motor coordinate (joint side)", "rad"),
+    ("theta", "Motor coordinate \N{GREEK SMALL LETTER THETA}, joint side", "rad"),
     ("q", "Load angle", "rad"),
-    ("theta_dot", "Motor speed (joint side)", "rad/s"),
+    ("theta_dot", "Motor speed, joint side", "rad/s"),
     ("q_dot", "Load speed", "rad/s"),
     ("twist", "Twist", "rad"),
     ("transmitted_torque", "Transmitted torque", "N m"),
@@ -415,7 +415,7 @@ _READOUT_ROWS = (
     ("natural_frequency_hz", "Natural frequency", "Hz"),
     ("damping_ratio", "Damping ratio", ""),
     ("stored_energy", "Stored energy", "J"),
-    ("damper_loss", "Damper loss (Simpson, 0.002 s)", "J"),
+    ("damper_loss", "Damper loss, Simpson 0.002 s", "J"),
     ("energy_residual", "Energy balance residual", "J"),
 )
 _ENERGY_ROWS = (
@@ -458,47 +458,54 @@ def readout_html(state: LabState) -> str:
         f'<p class="fj-status" data-key="status" data-regime="{regime}">'
         f'{html.escape(values["status"])}</p>'
         f'<h4>Energy and work at {t} s (J)</h4><table class="fj-energy">{rows}</table>'
-        '<p class="fj-note">Motor work minus signed load work equals the rise in stored '
-        'energy plus damper loss; negative load work means the load supplies energy. The '
-        'damper loss is a Simpson quadrature with 0.002 s intervals, so the residual shows '
-        'that quadrature and rounding.</p></div>')
+        '<p class="fj-note">The ledger closes: the motor\'s work, less the signed load work, '
+        'is what the joint gained in stored energy plus what the damper took. A negative '
+        'signed load work is energy handed in by the load. The loss is summed on its own by '
+        'Simpson\'s rule on 0.002 s intervals, so the residual measures that rule and '
+        'rounding, nothing else.</p></div>')
 
 
-def lab_figure(state: LabState, *, width: float = 7.5):
-    """The lab's three charts drawn with matplotlib (Agg), for saved notebooks.
+def lab_chart(state: LabState):
+    """The lab's three charts in the course chart style, for saved notebooks.
+
+    Built with :func:`flexjoint.plots.chart`: legends above each axes, the
+    course colours, and the replay time as a dotted black line in every legend.
 
     Parameters
     ----------
     state : LabState
-    width : float, default 7.5
-        Figure width, inches.
+
+    Returns
+    -------
+    flexjoint.plots.Chart
+        Three stacked plots (twist in rad, angles in rad, energy in J) over
+        0-1 s, described by :meth:`LabState.description`.
+    """
+    from .plots import Curve, Plot, chart
+
+    s = state.series()
+    t0 = state.settings.time
+    plots = [Plot([Curve(skey, label, GRID, s[skey], colour, dashed=dashed)
+                   for skey, label, colour, dashed in series], "Time (s)", ylabel,
+                  cursor=t0, cursor_label=f"Replay time {fmt(t0, 2)} s")
+             for _key, _title, ylabel, series in PANELS]
+    return chart(plots, state.description())
+
+
+def lab_figure(state: LabState):
+    """The figure of :func:`lab_chart` (matplotlib, Agg, no pyplot).
+
+    Parameters
+    ----------
+    state : LabState
 
     Returns
     -------
     matplotlib.figure.Figure
         Three stacked axes (twist, angles, energy) over 0-1 s with the
-        replay-time cursor, legends and labelled axes.
+        dotted replay-time line, legends above the axes and labelled axes.
     """
-    from matplotlib.figure import Figure
-
-    from .style import DASHED
-
-    s = state.series()
-    t0 = state.settings.time
-    fig = Figure(figsize=(width, 8.4), dpi=80, layout="constrained")
-    axes = fig.subplots(3, 1, sharex=True)
-    for ax, (key, title, ylabel, series) in zip(axes, PANELS):
-        for skey, label, colour, dashed in series:
-            ax.plot(GRID, s[skey], color=COLORS[colour], lw=1.8, label=label,
-                    linestyle=DASHED if dashed else "-")
-        ax.axvline(t0, color=COLORS["cursor"], lw=1.0, label=f"Replay time {fmt(t0, 2)} s")
-        ax.set_title(title, loc="left", fontsize=11)
-        ax.set_ylabel(ylabel)
-        ax.legend(fontsize=8, loc="upper right", framealpha=0.9)
-        ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("Time (s)")
-    axes[-1].set_xlim(0.0, DURATION)
-    return fig
+    return lab_chart(state).figure
 
 
 # -- widgets -----------------------------------------------------------------------
@@ -614,13 +621,13 @@ class Lab(w.VBox):
         self.regime.add_class("fj-regime")
         self._refresh_text()
         header = w.HTML(
-            "<h3>How much does the joint twist?</h3><p>Release an initial twist or apply "
-            "constant torques; compare the motor and load motion and read the torque the "
-            "coupling transmits. Reflected motor inertia 0.02 kg m\N{SUPERSCRIPT TWO}, load "
-            "inertia 0.08 kg m\N{SUPERSCRIPT TWO}. Both angles increase in the same "
-            "direction; the load starts at angle 0 and the motor coordinate at the initial "
-            "twist. Parameter changes start a new experiment; the replay time only moves "
-            "the cursor and the readouts.</p>")
+            "<h3>Flexible-joint lab</h3><p>Let a twisted spring go, or switch on constant "
+            "torques, then follow the two angles and the torque that the spring and damper "
+            "pass to the load. The motor side (0.02 kg m\N{SUPERSCRIPT TWO}, seen through "
+            "the gear) and the load (0.08 kg m\N{SUPERSCRIPT TWO}) share one positive sense "
+            "and one zero; every run starts with the load at 0 and the motor coordinate at "
+            "the initial twist. Any slider but the replay time solves a fresh one-second "
+            "run; the replay time moves only the cursor and the readouts.</p>")
         # Row by row: experiment settings on the left, torques and speeds on the right.
         names = ["k", "u", "c", "load", "twist", "theta_dot0", "time", "q_dot0"]
         controls = w.GridBox(

@@ -232,3 +232,21 @@ def test_static_figure_has_three_labelled_charts():
     for ax in axes:
         assert ax.get_legend() is not None
         assert any("Replay time 0.10 s" == t.get_text() for t in ax.get_legend().get_texts())
+
+
+@pytest.mark.parametrize("preset", ["free", "accelerate"])
+def test_static_figure_keeps_its_legends_off_the_curves(preset, layout_problems):
+    state = LabState()
+    state.apply_preset(preset)
+    chart = state.figure()
+    assert layout_problems(chart) == []          # legends above the axes, nothing cut off
+    assert chart.description == state.description()
+    twist = chart.lines["twist"]
+    np.testing.assert_allclose(twist.get_ydata(), state.response.twist, rtol=0, atol=0)
+
+
+def test_lab_text_uses_minus_signs_and_single_brackets():
+    labels = [label for _, _, _, series in PANELS for _, label, _, _ in series]
+    assert not any(" - " in label for label in labels), labels
+    text = LabState().report() + readout_html(LabState())
+    assert not re.search(r"\([^()]*\) \(", text), "a label with two brackets in a row"

@@ -41,8 +41,8 @@ def _student_checks(page):
         assert readout(page, key) == value, key
     charts = _charts_drawn(page)
     assert charts["canvases"] == 3 and charts["inked"] == 3 and charts["described"] == 3, charts
-    assert charts["titles"][:2] == ["Twist between the two inertias",
-                                    "Motor coordinate and load angle"]
+    assert charts["titles"] == ["Spring twist", "Motor and load angles",
+                                "Stored energy and the work done"]
 
     page.locator(".fj-lab .fj-preset-damped").first.click()
     page.wait_for_function(
