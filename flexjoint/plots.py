@@ -35,7 +35,7 @@ from .model import Joint
 from .numeric import RK4_STEP_COUNTS, fitted_order, rk4_study, simulate, solve_ivp_state
 from .presets import preset
 from .readouts import fmt, order_bound
-from .style import COLORS, DASHED, OKABE_ITO
+from .style import COLORS, DASHED, OKABE_ITO, REGIME_LINESTYLES
 
 __all__ = [
     "DPI", "WIDTH", "PANEL_HEIGHT", "Curve", "Plot", "Chart", "chart",
@@ -81,6 +81,9 @@ class Curve(NamedTuple):
         Draw with :data:`flexjoint.style.DASHED` (reference curves).
     marker : str, optional
         A matplotlib marker (``"o"``) to draw points instead of a line.
+    linestyle : str or tuple, optional
+        A matplotlib line style that overrides `dashed` (e.g. one of
+        :data:`flexjoint.style.REGIME_LINESTYLES`).
     """
 
     key: str
@@ -90,6 +93,7 @@ class Curve(NamedTuple):
     color: str = "motor"
     dashed: bool = False
     marker: str | None = None
+    linestyle: object = None
 
 
 class Plot(NamedTuple):
@@ -105,6 +109,8 @@ class Plot(NamedTuple):
         Draw a thin vertical line at this x (e.g. the readout time, s).
     ylim : (float, float), optional
         Fixed vertical limits; otherwise the limits follow the data.
+    cursor_label : str, optional
+        Legend entry for the cursor line (none by default).
     """
 
     curves: Sequence[Curve]
@@ -114,6 +120,7 @@ class Plot(NamedTuple):
     yscale: str = "linear"
     cursor: float | None = None
     ylim: tuple[float, float] | None = None
+    cursor_label: str | None = None
 
 
 def _color(name: str) -> str:
@@ -420,10 +427,12 @@ def chart(plots: Sequence[Plot], description: str, *, height: float | None = Non
             if curve.marker:
                 style.update(marker=curve.marker, linestyle="none", markersize=7)
             else:
-                style.update(linewidth=1.8, linestyle=DASHED if curve.dashed else "-")
+                style.update(linewidth=1.8, linestyle=curve.linestyle if curve.linestyle
+                             is not None else DASHED if curve.dashed else "-")
             (lines[curve.key],) = ax.plot(x, y, **style)
         cursors.append(None if plot.cursor is None else ax.axvline(
-            plot.cursor, color=COLORS["cursor"], linewidth=0.8, linestyle=":"))
+            plot.cursor, color=COLORS["cursor"], linewidth=0.8, linestyle=":",
+            label=plot.cursor_label or "_cursor"))
         finish_axes(ax, plot.xlabel, plot.ylabel)
         _limits(ax, plot)
     for ax in axes[:-1]:
@@ -641,7 +650,7 @@ def restart_chart(load: float = 0.5, k_old: float = 8.0, k_new: float = 16.0, *,
     moved = solve(Joint(k=k_new, c=c), t, theta0=old_twist, u=load, load=load)
     return chart([Plot([
         Curve("held", f"k = {fmt(k_old, 0)}: held", t, held.twist, "twist"),
-        Curve("moved", f"k = {fmt(k_new, 0)}, same twist", t, moved.twist, "underdamped"),
+        Curve("moved", f"k = {fmt(k_new, 0)}, same twist", t, moved.twist, "reddish_purple"),
         Curve("new_equilibrium", f"Equilibrium at k = {fmt(k_new, 0)}", t,
               moved.relative_equilibrium_twist, "reference", dashed=True)],
         "Time (s)", "Twist (rad)")],
@@ -708,7 +717,8 @@ def damping_regimes_figure(k=8.0, twist=0.1, t=LESSON_TIMES) -> Chart:
         :func:`damping_cases`; the curve keys are the regime names.
     """
     joints = damping_cases(Joint(k=k))
-    curves = [Curve(j.regime, _regime_label(j), t, solve(j, t, theta0=twist).twist, j.regime)
+    curves = [Curve(j.regime, _regime_label(j), t, solve(j, t, theta0=twist).twist, j.regime,
+                    linestyle=REGIME_LINESTYLES[j.regime])
               for j in joints]
     desc = (f"Twist after releasing {_num(twist)} rad at k = {_num(k)} N m/rad with four "
             f"dampers: c = 0 swings forever, c = {fmt(joints[1].c, 3)} N m s/rad swings inside "
@@ -743,13 +753,14 @@ def common_rotation_figure(joint, spin=1.0, twist=0.1, t=LESSON_TIMES) -> Chart:
     """
     moving = solve(joint, t, theta0=twist, theta_dot0=spin, q_dot0=spin)
     still = solve(joint, t, theta0=twist)
-    speeds = Plot([Curve("theta_dot", "motor speed", t, moving.theta_dot, "motor"),
-                   Curve("q_dot", "load speed", t, moving.q_dot, "load"),
-                   Curve("mean_speed", "mean speed", t, moving.mean_speed, "mean", dashed=True)],
+    speeds = Plot([Curve("theta_dot", "Motor speed θ̇", t, moving.theta_dot, "motor"),
+                   Curve("q_dot", "Load speed q̇", t, moving.q_dot, "load"),
+                   Curve("mean_speed", "Mean speed α̇", t, moving.mean_speed, "mean",
+                         dashed=True)],
                   "Time (s)", "Speed (rad/s)")
-    angles = Plot([Curve("theta", "motor angle", t, still.theta, "motor"),
-                   Curve("q", "load angle", t, still.q, "load"),
-                   Curve("mean_angle", "mean angle", t, still.mean_angle, "mean", dashed=True)],
+    angles = Plot([Curve("theta", "Motor coordinate θ", t, still.theta, "motor"),
+                   Curve("q", "Load angle q", t, still.q, "load"),
+                   Curve("mean_angle", "Mean angle α", t, still.mean_angle, "mean", dashed=True)],
                   "Time (s)", "Angle (rad)")
     desc = (f"With c = {_num(joint.c)} N m s/rad: top, both sides spun at {_num(spin)} rad/s "
             f"merge and keep turning at {fmt(moving.mean_speed[-1], 3)} rad/s; bottom, the "
@@ -779,11 +790,12 @@ def stiffness_figure(stiffnesses=(8.0, 32.0), twist=0.1, t=LESSON_TIMES) -> Char
         raise ValueError(f"stiffnesses (N m/rad) must be two values, got {stiffnesses!r}")
     soft, stiff = (solve(Joint(k=k), t, theta0=twist) for k in stiffnesses)
     names = [f"k = {_num(r.joint.k)} N m/rad" for r in (soft, stiff)]
-    twist_plot = Plot([Curve("soft", names[0], t, soft.twist, "motor"),
-                       Curve("stiff", names[1], t, stiff.twist, "load")],
+    twist_plot = Plot([Curve("soft", names[0], t, soft.twist, "twist"),
+                       Curve("stiff", names[1], t, stiff.twist, "reddish_purple")],
                       "Time (s)", "Twist (rad)")
-    energy_plot = Plot([Curve("soft_energy", names[0], t, soft.spring_energy, "motor"),
-                        Curve("stiff_energy", names[1], t, stiff.spring_energy, "load")],
+    energy_plot = Plot([Curve("soft_energy", names[0], t, soft.spring_energy, "twist"),
+                        Curve("stiff_energy", names[1], t, stiff.spring_energy,
+                              "reddish_purple")],
                        "Time (s)", "Spring energy (J)")
     desc = (f"Both springs start at {_num(twist)} rad and swing back to the same "
             f"{fmt(max(soft.twist.min(), stiff.twist.min()), 3)} rad, but the stiffer "
@@ -802,6 +814,15 @@ LEDGER_CURVES = (
     ("motor_work", "motor work", "motor_work"),
     ("load_work", "signed load work", "load_work"),
 )
+
+
+#: Names of the ledger curves in a figure's description.
+_LEDGER_NAMES = {"kinetic_energy": "kinetic energy", "spring_energy": "spring energy",
+                 "damper_loss": "damper loss", "motor_work": "motor work",
+                 "load_work": "signed load work", "balance": "dashed balance"}
+#: A ledger curve whose largest magnitude is below this share of the largest
+#: curve's is described as lying along 0 J.
+_NEAR_ZERO = 0.01
 
 
 def ledger_plot(response, cursor=None) -> Plot:
@@ -826,7 +847,7 @@ def ledger_plot(response, cursor=None) -> Plot:
               for key, label, color in LEDGER_CURVES]
     balance = (response.stored_energy + response.damper_loss + response.load_work
                - response.motor_work)
-    curves.append(Curve("balance", "stored + loss + load work - motor work", t, balance,
+    curves.append(Curve("balance", "stored + loss + load work − motor work", t, balance,
                         "black", dashed=True))
     return Plot(curves, "Time (s)", "Energy (J)", cursor=cursor)
 
@@ -854,6 +875,16 @@ def energy_ledger_figure(response, cursor=None) -> Chart:
             f"the motor has done {fmt(end.motor_work)} J and the signed load work is "
             f"{fmt(end.load_work)} J; the dashed balance stays at the initial "
             f"{fmt(end.initial_energy)} J.")
+    # Curves that never leave the neighbourhood of 0 J lie on top of each other: say so.
+    peaks = {c.key: float(np.max(np.abs(np.asarray(c.y, dtype=float)))) for c in plot.curves}
+    near = _NEAR_ZERO * max(peaks.values())
+    flat = [c.key for c in plot.curves if peaks[c.key] <= near]
+    if len(flat) > 1:
+        names = [_LEDGER_NAMES[key] for key in flat]
+        largest = max(peaks[key] for key in flat)
+        where = "are zero" if largest == 0.0 else f"stay within {fmt(largest)} J of zero"
+        desc += (f" The {', '.join(names[:-1])} and {names[-1]} {where} throughout, so their "
+                 f"curves overlap along 0 J.")
     return chart([plot], desc, height=3.8)
 
 
@@ -884,7 +915,7 @@ def damper_loss_convergence_figure(response, intervals=QUADRATURE_INTERVALS) -> 
     h = study["step"]
     curves = [Curve("residual", "|energy residual|", h, np.abs(study["residual"]), "stored",
                     marker="o"),
-              Curve("error", "|Simpson - exact loss|", h,
+              Curve("error", "|Simpson − exact loss|", h,
                     np.abs(study["simpson"] - study["exact"]), "loss", marker="x"),
               Curve("slope4", "slope 4", h, _order_reference(h, study["residual"]), "black",
                     dashed=True)]
@@ -959,7 +990,7 @@ def agreement_figure(preset_name="damped", duration=1.0, h=1e-4) -> Chart:
     worst_rk4 = np.maximum.accumulate(np.abs(rk4.twist - exact.twist))
     worst_ivp = np.maximum.accumulate(np.abs(ivp_twist - exact.twist))
     later = t >= 10 * h
-    top = Plot([Curve("exact", "exact", t, exact.twist, "motor"),
+    top = Plot([Curve("exact", "exact", t, exact.twist, "twist"),
                 Curve("rk4", "RK4", t[::every], rk4.twist[::every], "load", marker="o"),
                 Curve("ivp", "solve_ivp", t[::every], ivp_twist[::every], "mean", marker="x")],
                "Time (s)", "Twist (rad)")

@@ -1,13 +1,15 @@
 """Colours and line styles shared by every figure and chart of the course.
 
 The palette is Okabe and Ito's colour-blind-safe set. Each physical quantity
-keeps one colour everywhere (motor blue, load orange, references dashed
-vermillion), so a student recognises a curve across lessons.
+keeps one colour everywhere (motor blue, load orange, twist bluish green,
+mean angle black, references dashed vermillion), so a student recognises a
+curve across lessons; no quantity shares its colour with another drawn in the
+same figure.
 """
 
 from __future__ import annotations
 
-__all__ = ["OKABE_ITO", "COLORS", "DASHED"]
+__all__ = ["OKABE_ITO", "COLORS", "DASHED", "REGIME_LINESTYLES"]
 
 #: The eight Okabe-Ito colours, by name.
 OKABE_ITO = {
@@ -25,9 +27,9 @@ OKABE_ITO = {
 COLORS = {
     "motor": OKABE_ITO["blue"],
     "load": OKABE_ITO["orange"],
-    "twist": OKABE_ITO["blue"],
+    "twist": OKABE_ITO["bluish_green"],
     "reference": OKABE_ITO["vermillion"],
-    "mean": OKABE_ITO["bluish_green"],
+    "mean": OKABE_ITO["black"],
     "cursor": OKABE_ITO["black"],
     "kinetic": OKABE_ITO["sky_blue"],
     "spring": OKABE_ITO["bluish_green"],
@@ -43,3 +45,11 @@ COLORS = {
 
 #: Line style for reference (equilibrium, exact) curves.
 DASHED = (0, (5, 3))
+
+#: Line style of each damping regime, so the four regimes differ without colour.
+REGIME_LINESTYLES = {
+    "undamped": (0, (1, 1.5)),
+    "underdamped": "-",
+    "critical": (0, (7, 2.5)),
+    "overdamped": (0, (7, 2, 1.5, 2)),
+}

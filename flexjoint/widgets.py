@@ -28,6 +28,9 @@ neither this module nor matplotlib.
 from __future__ import annotations
 
 import html
+import math
+import numbers
+import re
 from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
@@ -38,9 +41,10 @@ from .model import Joint, motor_torque, reflect_rotor_inertia, rotor_angle, stat
 from .numeric import simulate
 from .plots import Chart, Plot
 from .presets import preset
-from .readouts import fmt, status
+from .readouts import fmt, order_bound, status
 
-__all__ = ["View", "LivePanel", "Snapshot", "slider", "readout_text", "readout_html",
+__all__ = ["View", "LivePanel", "Snapshot", "Table", "table", "slider", "readout_text",
+           "readout_html",
            "release_view", "release_panel", "GEAR_ROTOR_INERTIA", "gear_view", "gear_panel",
            "hold_view", "hold_panel", "modal_view", "modal_panel"]
 
@@ -139,6 +143,90 @@ class Snapshot:
                  "text/html": readout_html(self.view)}, raw=True)
 
 
+class Table:
+    """A small table of numbers as static output: aligned plain text.
+
+    Made by :func:`table`; displays as its text (``text/plain``), which is
+    deterministic, so strict nbval compares it.
+
+    Parameters
+    ----------
+    headers : sequence of str
+        Column headings, with units in parentheses.
+    rows : sequence of sequence of str
+        The formatted cells, one sequence per row.
+    """
+
+    def __init__(self, headers: Sequence[str], rows: Sequence[Sequence[str]]):
+        self.headers = list(headers)
+        self.rows = [list(row) for row in rows]
+
+    def __repr__(self) -> str:
+        widths = [max([len(h)] + [len(r[i]) for r in self.rows])
+                  for i, h in enumerate(self.headers)]
+        left = [all(not _NUMBER.match(r[i]) for r in self.rows if r[i])
+                for i in range(len(self.headers))]
+
+        def line(cells):
+            return "   ".join(c.ljust(w) if lft else c.rjust(w)
+                              for c, w, lft in zip(cells, widths, left)).rstrip()
+
+        return "\n".join([line(self.headers)] + [line(r) for r in self.rows])
+
+    __str__ = __repr__
+
+
+_NUMBER = re.compile(r"^[-+<=\d.]")
+_FIXED = re.compile(r"^\.(\d+)f$")
+
+
+def _cell(value, spec: str) -> str:
+    if isinstance(value, str):
+        return value
+    value = float(value)
+    if math.isnan(value):
+        return ""
+    if spec == "bound":
+        return order_bound(value)
+    fixed = _FIXED.match(spec)
+    return fmt(value, int(fixed.group(1))) if fixed else format(value, spec)
+
+
+def table(columns) -> Table:
+    """Lay out columns of numbers (a study, a comparison) as an aligned text table.
+
+    Parameters
+    ----------
+    columns : sequence of (str, sequence, str)
+        ``(heading with unit, values, format)`` per column, all columns of
+        the same length. `format` is a Python format spec (``".3e"``; a fixed
+        ``".Nf"`` goes through :func:`flexjoint.fmt`, so no ``-0.000``),
+        ``"bound"`` for an order-of-magnitude bound such as ``< 1e-12``
+        (:func:`flexjoint.readouts.order_bound`), or ``""`` for text. A NaN
+        is an empty cell (e.g. the first ratio of a study, which has nothing
+        to compare with).
+
+    Returns
+    -------
+    Table
+
+    Raises
+    ------
+    ValueError
+        No columns, or columns of different lengths.
+    """
+    columns = [(str(head), list(values), spec) for head, values, spec in columns]
+    if not columns:
+        raise ValueError("columns must hold at least one (heading, values, format) entry")
+    lengths = {len(values) for _, values, _ in columns}
+    if len(lengths) != 1:
+        raise ValueError(f"columns must all have the same length, got lengths "
+                         f"{[len(v) for _, v, _ in columns]}")
+    rows = [[_cell(values[i], spec) for _, values, spec in columns]
+            for i in range(lengths.pop())]
+    return Table([head for head, _, _ in columns], rows)
+
+
 def slider(name: str, value: float, min: float, max: float, step: float, unit: str = "",
            *, decimals: int | None = None):
     """A labelled ipywidgets ``FloatSlider`` for one parameter.
@@ -169,6 +257,22 @@ def slider(name: str, value: float, min: float, max: float, step: float, unit: s
         value=value, min=min, max=max, step=step, description=label,
         readout_format=f".{decimals}f", continuous_update=True,
         style={"description_width": "9em"}, layout={"width": "26em"})
+
+
+def _check_value(control, value) -> None:
+    """Raise the constructor's error if `control` would not take `value` as it is."""
+    label = control.description
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{label} slider value must be a real number, got {value!r}")
+    options = getattr(control, "options", None)
+    if options is not None:
+        allowed = [v for _, v in options] if options and isinstance(options[0], tuple) \
+            else list(options)
+        if value not in allowed:
+            raise ValueError(f"{label} slider value must be one of {allowed}, got {value!r}")
+    elif not control.min <= value <= control.max:
+        raise ValueError(f"{label} slider value must lie in [{control.min}, {control.max}], "
+                         f"got {value}")
 
 
 class LivePanel:
@@ -254,6 +358,10 @@ class LivePanel:
     def set(self, **values) -> None:
         """Move controls to `values` (by keyword) and update once.
 
+        Each value is checked against its control first, with the error the
+        constructor gives (:func:`slider`): a slider never clamps a value
+        from code silently.
+
         Parameters
         ----------
         **values
@@ -263,12 +371,17 @@ class LivePanel:
         Raises
         ------
         ValueError
-            A name that is not one of the controls.
+            A name that is not one of the controls, or a value outside the
+            slider's range (or not among its options).
+        TypeError
+            A value that is not a real number.
         """
         unknown = set(values) - set(self.controls)
         if unknown:
             raise ValueError(f"unknown control(s) {', '.join(sorted(unknown))}; "
                              f"this panel has {', '.join(self.controls)}")
+        for name, value in values.items():
+            _check_value(self.controls[name], value)
         self._muted = True
         try:
             for name, value in values.items():
@@ -665,7 +778,7 @@ def rk4_step_view(h=0.005, duration=0.5) -> View:
     i = int(round(0.1 / h))
     later = t > 0.0
     chart_plots = [plots.Plot(
-        [plots.Curve("error", "|RK4 - exact| twist", t[later], error[later], "twist")],
+        [plots.Curve("error", "|RK4 − exact| twist", t[later], error[later], "twist")],
         "Time (s)", "Twist error (rad)", yscale="log", cursor=0.1, ylim=(1e-16, 1e-1))]
     description = (f"Twist error of RK4 with h = {h:g} s ({run.t.size - 1} steps) on the free "
                    f"release: the largest over {duration:g} s is {worst:.2e} rad.")

@@ -243,3 +243,39 @@ def test_slider_validates_its_default():
         widgets.slider("k", 50.0, 1.0, 32.0, 0.5, "N m/rad")
     s = widgets.slider("k", 8.0, 1.0, 32.0, 0.5, "N m/rad")
     assert s.description == "k (N m/rad)" and s.readout_format == ".1f"
+
+
+def test_panel_set_refuses_values_the_slider_would_clamp():
+    p = widgets.damping_panel()
+    before = p.readout_values()
+    with pytest.raises(ValueError, match=re.escape(
+            "k (N m/rad) slider value must lie in [1.0, 32.0], got -1")):
+        p.set(k=-1)
+    with pytest.raises(ValueError, match=r"c \(N m s/rad\) slider value must lie in \[0\.0, 3\.0\]"):
+        p.set(k=16.0, c=3.5)          # nothing moves when one value is bad
+    with pytest.raises(ValueError, match=r"k \(N m/rad\) slider value must lie"):
+        p.set(k=float("nan"))
+    with pytest.raises(TypeError, match=r"k \(N m/rad\) slider value must be a real number"):
+        p.set(k="8")
+    assert p.values == {"k": 8.0, "c": 0.2} and p.readout_values() == before
+    step = widgets.rk4_step_panel()
+    with pytest.raises(ValueError, match=r"h \(s\) slider value must be one of"):
+        step.set(h=0.003)
+    p.set(k=32.0)                     # the ends of the range are allowed
+    assert p.controls["k"].value == 32.0
+
+
+def test_table_aligns_columns_and_leaves_nan_blank():
+    t = widgets.table([("experiment", ["free", "held"], ""),
+                       ("h (s)", [0.025, 0.0125], ".8f"),
+                       ("residual (J)", [-1.28e-4, -0.0], ".3e"),
+                       ("shrink", [float("nan"), 18.17], ".1f"),
+                       ("|error|", [3e-13, 0.0], "bound")])
+    lines = repr(t).splitlines()
+    assert lines[0].split() == ["experiment", "h", "(s)", "residual", "(J)", "shrink", "|error|"]
+    assert lines[1].split() == ["free", "0.02500000", "-1.280e-04", "<", "1e-12"]
+    assert lines[2].split() == ["held", "0.01250000", "-0.000e+00", "18.2", "=", "0"]
+    assert len({len(line) for line in lines}) == 1          # right-aligned to one width
+    assert widgets.table([("x", [-0.0000001], ".3f")]).rows == [["0.000"]]   # never -0.000
+    with pytest.raises(ValueError, match="same length"):
+        widgets.table([("a", [1, 2], ".1f"), ("b", [1], ".1f")])
