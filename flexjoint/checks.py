@@ -19,9 +19,16 @@ process, on values it reads out of the student's kernel.
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import inspect
+import io
 import math
 import re
+import signal
+import threading
+import time
+import weakref
 from dataclasses import dataclass
 from numbers import Real
 
@@ -29,11 +36,18 @@ import numpy as np
 
 from .questions import Question, sheet as _sheet
 
-__all__ = ["Verdict", "Raised", "Opaque", "MISSING", "evaluate", "call_outputs",
-           "describe", "Checker"]
+__all__ = ["Verdict", "Raised", "Opaque", "MISSING", "CALL_LIMIT", "NEAR", "evaluate",
+           "call_outputs", "time_limit", "CallTimeout", "describe", "Checker"]
 
 #: States of a verdict.
 CORRECT, WRONG, UNANSWERED = "correct", "wrong", "unanswered"
+
+#: Seconds one call of a student's function may take in a check (see :func:`time_limit`).
+CALL_LIMIT = 2.0
+
+#: A wrong number within this relative distance of the expected one (but outside the
+#: question's tolerance) gets "close — give more digits".
+NEAR = 0.02
 
 
 class _Missing:
@@ -142,8 +156,10 @@ def describe(value) -> str:
     try:
         if value is MISSING:
             return "not defined"
-        if value is None or value is Ellipsis:
-            return repr(value)
+        if value is Ellipsis:
+            return "not answered"
+        if value is None:
+            return "None"
         if isinstance(value, Raised):
             return f"raised {value.text}"
         if isinstance(value, Opaque):
@@ -251,8 +267,83 @@ def _auto_hints(q: Question, expected: float):
     return out
 
 
-def call_outputs(q: Question, params: dict, func) -> list:
-    """Call a student's function on the question's inputs; never raises.
+def _timeout_text(limit) -> str:
+    return f"TimeoutError: did not return within {limit:g} s (an endless loop?)"
+
+
+class CallTimeout(TimeoutError):
+    """The code under :func:`time_limit` ran out of time."""
+
+
+class _TimeUp(BaseException):
+    """Raised inside a student's function when its time is up.
+
+    A BaseException, so that an ``except Exception`` in the student's own code
+    does not swallow it.
+    """
+
+
+@contextlib.contextmanager
+def time_limit(seconds: float | None):
+    """Interrupt the code in the ``with`` block after `seconds` (wall clock).
+
+    Uses ``SIGALRM`` (``signal.setitimer``), so it works in the main thread of
+    a POSIX process -- which is where a Jupyter kernel runs cell code.
+    Elsewhere (another thread, Windows) the block runs without a limit. The
+    previous ``SIGALRM`` handler and any timer already running are restored
+    afterwards (an outer timer keeps its remaining time).
+
+    Parameters
+    ----------
+    seconds : float or None
+        The limit, s; None or 0: no limit.
+
+    Yields
+    ------
+    bool
+        Whether the limit is in force.
+
+    Raises
+    ------
+    CallTimeout
+        (a TimeoutError) when the block is still running after `seconds`.
+    """
+    usable = (seconds and hasattr(signal, "setitimer")
+              and threading.current_thread() is threading.main_thread())
+    if not usable:
+        yield False
+        return
+    armed = [True]
+
+    def on_alarm(signum, frame):
+        if armed[0]:
+            raise _TimeUp
+
+    try:
+        previous = signal.signal(signal.SIGALRM, on_alarm)
+    except (ValueError, OSError):  # signals unavailable here
+        yield False
+        return
+    outer, _ = signal.setitimer(signal.ITIMER_REAL, float(seconds))
+    start = time.monotonic()
+    try:
+        yield True
+    except _TimeUp:
+        raise CallTimeout(_timeout_text(seconds).split(": ", 1)[1]) from None
+    finally:
+        armed[0] = False
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+        if outer > 0:  # give an outer timer back what it has left
+            signal.setitimer(signal.ITIMER_REAL, max(outer - (time.monotonic() - start), 1e-3))
+
+
+def call_outputs(q: Question, params: dict, func, limit: float | None = CALL_LIMIT) -> list:
+    """Call a student's function on the question's inputs; never raises, never hangs.
+
+    Each call runs under :func:`time_limit` with its output to stdout thrown
+    away (a ``print`` in the function would show the check's inputs). After
+    a call that runs out of time the remaining inputs are not tried.
 
     Parameters
     ----------
@@ -262,6 +353,8 @@ def call_outputs(q: Question, params: dict, func) -> list:
         The sheet's parameters.
     func : callable
         The student's function.
+    limit : float or None, default :data:`CALL_LIMIT`
+        Seconds per call; None: no limit.
 
     Returns
     -------
@@ -269,12 +362,28 @@ def call_outputs(q: Question, params: dict, func) -> list:
         One entry per input: the returned value, or :class:`Raised`.
     """
     out = []
-    for args in q.call_inputs(params):
+    inputs = q.call_inputs(params)
+    for args in inputs:
         try:
-            out.append(func(*[list(a) if isinstance(a, (list, tuple)) else a for a in args]))
+            with contextlib.redirect_stdout(io.StringIO()), time_limit(limit):
+                out.append(func(*[list(a) if isinstance(a, (list, tuple)) else a for a in args]))
+        except CallTimeout as exc:
+            out.append(Raised(f"TimeoutError: {exc}"))
+            out += [out[-1]] * (len(inputs) - len(out))
+            break
         except Exception as exc:  # the student's code: report, never propagate
             out.append(Raised(f"{type(exc).__name__}: {str(exc)[:80]}"))
     return out
+
+
+def _shown_outputs(outputs) -> str:
+    """The outputs as quoted in the feedback, up to the first call that raised."""
+    shown = []
+    for o in outputs:
+        if isinstance(o, Raised):
+            return ("returned " + "; ".join(shown) + "; then " if shown else "") + describe(o)
+        shown.append(describe(o))
+    return "returned " + "; ".join(shown)
 
 
 def _args_text(args) -> str:
@@ -341,7 +450,7 @@ def evaluate(q: Question, params: dict, value, outputs=None) -> Verdict:
         if q.kind == "function":
             state, msg = _evaluate_function(q, params, value, outputs)
             if outputs is not None and value is not MISSING:
-                shown = "returned " + "; ".join(describe(o) for o in outputs)
+                shown = _shown_outputs(outputs)
         elif value is MISSING or value is None or value is Ellipsis:
             what = "a number" if q.kind == "number" else "one of the options"
             state = UNANSWERED
@@ -377,6 +486,8 @@ def evaluate(q: Question, params: dict, value, outputs=None) -> Verdict:
                             break
     except Exception as exc:  # a bug or a hostile value: still one line
         state, msg = WRONG, f"could not check this answer ({type(exc).__name__}: {exc})"
+    if state == UNANSWERED and value is not MISSING:
+        shown = "not answered"
     points = q.points if state == CORRECT else 0
     return Verdict(state, points, q.points, msg, shown)
 
@@ -390,6 +501,8 @@ class Checker:
         A sheet of :data:`flexjoint.questions.SHEETS`.
     seed : int, default 0
         The variant seed written by ``build-exercises`` (0: the lesson's numbers).
+    call_limit : float or None, default :data:`CALL_LIMIT`
+        Seconds each call of a student's function may take (None: no limit).
 
     Examples
     --------
@@ -399,16 +512,38 @@ class Checker:
     ✓ hold_twist: correct (0.0625 rad)
     """
 
-    def __init__(self, sheet_id: str, seed: int = 0):
+    def __init__(self, sheet_id: str, seed: int = 0, call_limit: float | None = CALL_LIMIT):
         self.sheet = _sheet(sheet_id)
         self.seed = seed
         self.params = self.sheet.params(seed)
+        self.call_limit = call_limit
+        self._slow = weakref.WeakSet()  # functions that ran out of time: not called again
 
     def __repr__(self):
         return f"Checker({self.sheet.id!r}, seed={self.seed})"
 
+    def _outputs(self, q: Question, func):
+        """What `func` returns on `q`'s inputs; a function that once ran out of time is not
+        called again (so ``summary()`` does not wait for it a second time)."""
+        try:
+            slow = func in self._slow
+        except TypeError:  # not weak-referenceable, so never recorded
+            slow = False
+        if slow:
+            return [Raised(_timeout_text(self.call_limit))] * len(q.call_inputs(self.params))
+        out = call_outputs(q, self.params, func, self.call_limit)
+        if any(isinstance(o, Raised) and o.text.startswith("TimeoutError") for o in out):
+            try:
+                self._slow.add(func)
+            except TypeError:
+                pass
+        return out
+
     def verdict(self, qid: str, *value, namespace=None) -> Verdict:
         """The :class:`Verdict` for question `qid` (value given, or read by name).
+
+        A function answer is called on the question's inputs, each call limited
+        to ``call_limit`` seconds (see :func:`time_limit`).
 
         Parameters
         ----------
@@ -430,6 +565,9 @@ class Checker:
         else:
             ns = namespace if namespace is not None else {}
             v = ns.get(qid, MISSING)
+        if q.kind == "function" and callable(v):
+            verdict = evaluate(q, self.params, v, self._outputs(q, v))
+            return dataclasses.replace(verdict, shown=describe(v))
         return evaluate(q, self.params, v)
 
     def __call__(self, qid: str, *value) -> None:

@@ -20,13 +20,23 @@ How one submission is graded
    sheet's variant. Nothing the notebook prints, patches or writes is read
    as a score.
 
-``status`` is ``ok``; ``timeout`` (the kernel was interrupted where it was
-and the answers defined by then were graded; a kernel that ignores the
-interrupt is killed and scores 0); or ``error: <reason>`` (not a notebook,
-unknown sheet, the kernel died, the grader could not read the answers...),
-which scores 0. Every file gets a row; the CSV is rewritten atomically after
-each finished submission, and rows already in ``--out`` are kept on a
-restart (those submissions are not run again unless ``--regrade``).
+``status`` is ``ok``; ``timeout: cell N did not finish within --timeout S s;
+later cells never ran`` (the kernel was interrupted where it was and the
+answers defined by then were graded; the feedback names the cell and the
+answers whose cells never ran; a kernel that ignores the interrupt is killed
+and scores 0); or ``error: <reason>`` (not a notebook, unknown sheet, the
+kernel died, the grader could not read the answers...), which scores 0.
+Every file gets a row; the CSV is rewritten atomically after each finished
+submission, and rows already in ``--out`` are kept on a restart (those
+submissions are not run again unless ``--regrade``).
+
+Variants: without ``--roster`` the seed stored in the notebook's metadata is
+trusted. With ``--roster roster.csv`` (the file given to ``build-exercises
+--roster``) each submission is graded as the variant issued to the student
+its metadata names; if the metadata claims another seed, the status gets
+:data:`MISMATCH` appended (``ok (variant mismatch: graded as issued)``), and
+a notebook naming no student, or one not in the roster, is an ``error:`` row.
+The CSV's ``student`` and ``seed`` columns say who and which variant.
 
 Student code runs with the permissions of whoever runs the grader.
 """
@@ -50,8 +60,12 @@ from pathlib import Path
 
 __all__ = ["BASE_COLUMNS", "grade_files", "add_arguments", "run"]
 
-#: The CSV's first columns; one column per question follows.
-BASE_COLUMNS = ["submission", "sheet", "status", "score", "max_score"]
+#: The CSV's first columns; one column per question follows. ``student`` is the id in
+#: the notebook's metadata, ``seed`` the variant it was graded as.
+BASE_COLUMNS = ["submission", "sheet", "status", "score", "max_score", "student", "seed"]
+
+#: Appended to the status when ``--roster`` issued another variant than the notebook claims.
+MISMATCH = " (variant mismatch: graded as issued)"
 
 #: Seconds each of the grader's own cells may take (beyond ``--timeout``).
 GRADER_CELL_TIMEOUT = 10
@@ -102,20 +116,45 @@ print({token!r} + __fj_grader_values({names!r}))
 '''
 
 
-def _call_cell(token: str, name: str, inputs: list) -> str:
+def _call_cell(token: str, name: str, inputs: list, limit: float) -> str:
+    # Each call gets `limit` seconds (SIGALRM, as flexjoint.checks.time_limit does, but
+    # without importing flexjoint, which the notebook may have patched); the first call
+    # that runs out of time ends the calls. Output the function prints is thrown away.
     return f'''
-def __fj_grader_calls(name, inputs):
-    import json
+def __fj_grader_calls(name, inputs, limit):
+    import io, json, signal, sys
+    class TimeUp(BaseException):
+        pass
+    def alarm(signum, frame):
+        raise TimeUp
     f = globals().get(name)
     out = []
     if callable(f):
-        for args in inputs:
-            try:
-                out.append({{"ok": __fj_grader_encode(f(*args))}})
-            except Exception as exc:
-                out.append({{"raised": (type(exc).__name__ + ": " + str(exc))[:120]}})
+        previous = signal.signal(signal.SIGALRM, alarm)
+        stdout = sys.stdout
+        try:
+            for args in inputs:
+                sys.stdout = io.StringIO()
+                try:
+                    signal.setitimer(signal.ITIMER_REAL, limit)
+                    value = f(*args)
+                    signal.setitimer(signal.ITIMER_REAL, 0)
+                    out.append({{"ok": __fj_grader_encode(value)}})
+                except TimeUp:
+                    out.append({{"raised": "TimeoutError: did not return within %g s "
+                                           "(an endless loop?)" % limit}})
+                    break
+                except Exception as exc:
+                    signal.setitimer(signal.ITIMER_REAL, 0)
+                    out.append({{"raised": (type(exc).__name__ + ": " + str(exc))[:120]}})
+                finally:
+                    sys.stdout = stdout
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, previous)
+        out += [out[-1]] * (len(inputs) - len(out))
     return json.dumps(out)
-print({token!r} + __fj_grader_calls({name!r}, {inputs!r}))
+print({token!r} + __fj_grader_calls({name!r}, {inputs!r}, {float(limit)!r}))
 '''
 
 
@@ -185,6 +224,14 @@ def _run_job(job_path: str, result_path: str) -> int:
                             shutdown_kernel="immediate",
                             resources={"metadata": {"path": job["scratch"]}})
     deadline = time.monotonic() + job["timeout"]
+    n_cells = len(nb.cells)
+
+    def stopped(i, started):
+        result["status"] = "timeout"
+        result["stopped"] = {"cell": i + 1, "of": n_cells, "started": started,
+                             "source": next((x.strip() for x in nb.cells[i].source.splitlines()
+                                             if x.strip()), "")[:60]}
+
     try:
         with client.setup_kernel(cwd=job["scratch"], env=env):
             pid = getattr(client.km.provisioner, "pid", None)
@@ -196,17 +243,17 @@ def _run_job(job_path: str, result_path: str) -> int:
                         continue
                     left = deadline - time.monotonic()
                     if left <= 0:
-                        result["status"] = "timeout"
+                        stopped(i, False)
                         break
                     client.timeout = max(1, math.ceil(left))
                     client.execute_cell(cell, i)
                     for out in cell.outputs:
                         if out.get("output_type") == "error":
                             result["cell_errors"].append(
-                                {"cell": i,
+                                {"cell": i + 1,
                                  "error": f"{out.get('ename')}: {str(out.get('evalue'))[:120]}"})
             except CellTimeoutError:
-                result["status"] = "timeout"
+                stopped(i, True)
                 _interrupt(client, cell)
             # The grader's own cells, in the same kernel, each with its own budget.
             client.timeout = GRADER_CELL_TIMEOUT
@@ -217,6 +264,7 @@ def _run_job(job_path: str, result_path: str) -> int:
             except CellTimeoutError:
                 if result["status"] == "timeout":
                     # A kernel that ignores the interrupt: nothing to read.
+                    result["ignored_interrupt"] = True
                     save()
                     return 0
                 raise
@@ -229,7 +277,8 @@ def _run_job(job_path: str, result_path: str) -> int:
             for name, inputs in job["calls"].items():
                 if result["values"].get(name, {}).get("t") != "function":
                     continue
-                cell = nbformat.v4.new_code_cell(_call_cell(token, name, inputs))
+                cell = nbformat.v4.new_code_cell(_call_cell(token, name, inputs,
+                                                             job["call_limit"]))
                 nb.cells.append(cell)
                 try:
                     client.execute_cell(cell, len(nb.cells) - 1)
@@ -282,8 +331,15 @@ class _StudentFunction:
         raise RuntimeError("the student's function is evaluated in its kernel")
 
 
-def _prepare(path: Path):
-    """``(sheet, seed, None)`` or ``(None, None, error_status)`` from the file itself."""
+class _Submission:
+    """What the grader reads from a notebook file before running it."""
+
+    def __init__(self, sheet=None, seed=None, student=None, nb=None, problem=None):
+        self.sheet, self.seed, self.student, self.nb, self.problem = sheet, seed, student, nb, problem
+
+
+def _prepare(path: Path) -> _Submission:
+    """The sheet, variant seed and student id from the file itself, or the problem with it."""
     import nbformat
 
     from .questions import SHEETS
@@ -291,21 +347,72 @@ def _prepare(path: Path):
     try:
         nb = nbformat.read(path, as_version=4)
     except OSError as exc:
-        return None, None, f"error: cannot read the file ({exc.strerror})"
+        return _Submission(problem=f"error: cannot read the file ({exc.strerror})")
     except Exception as exc:
         if "JSON" in type(exc).__name__ or isinstance(exc, ValueError):
-            return None, None, "error: not a notebook (broken JSON)"
-        return None, None, f"error: not a valid notebook ({type(exc).__name__})"
+            return _Submission(problem="error: not a notebook (broken JSON)")
+        return _Submission(problem=f"error: not a valid notebook ({type(exc).__name__})")
     meta = nb.metadata.get("flexjoint")
     if not isinstance(meta, dict) or "sheet" not in meta:
-        return None, None, "error: unknown sheet (no flexjoint metadata; use a sheet from build-exercises)"
+        return _Submission(problem="error: unknown sheet (no flexjoint metadata; use a sheet "
+                                   "from build-exercises)")
     sid = meta.get("sheet")
-    if sid not in SHEETS:
-        return None, None, f"error: unknown sheet {str(sid)[:60]!r}"
+    if not isinstance(sid, str) or sid not in SHEETS:
+        return _Submission(problem=f"error: unknown sheet {str(sid)[:60]!r}")
+    student = meta.get("student")
+    student = student.strip() if isinstance(student, str) and student.strip() else None
     seed = meta.get("seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        return None, None, f"error: bad variant seed {seed!r} in the metadata"
-    return SHEETS[sid], seed, None
+        return _Submission(SHEETS[sid], None, student, nb,
+                           f"error: bad variant seed {str(seed)[:40]!r} in the metadata")
+    return _Submission(SHEETS[sid], seed, student, nb)
+
+
+def _against_roster(sub: _Submission, roster: dict) -> int | None:
+    """Check a submission against the roster; return the issued seed when it differs.
+
+    Sets ``sub.problem`` when the notebook names no student or one not in the roster.
+    """
+    if sub.problem:
+        return None
+    if sub.student is None:
+        sub.problem = ("error: the notebook names no student (metadata flexjoint.student); "
+                       "with --roster only copies issued by build-exercises --roster are graded")
+        return None
+    if sub.student not in roster:
+        sub.problem = f"error: student {sub.student[:60]!r} (notebook metadata) is not in the roster"
+        return None
+    issued = roster[sub.student]
+    return issued if issued != sub.seed else None
+
+
+def _defined_in_later_cells(nb, names, first: int) -> dict:
+    """Question name -> number (1-based) of the first cell from `first` on that defines it."""
+    from .sheets import _defined_names
+
+    found = {}
+    for i, cell in enumerate(nb.cells[first - 1:], start=first):
+        if cell.cell_type == "code":
+            for n in _defined_names(cell.source.splitlines()):
+                if n in names:
+                    found.setdefault(n, i)
+    return found
+
+
+def _timeout_status(result: dict, timeout: float) -> str:
+    stop = result.get("stopped")
+    if not stop:
+        return ("timeout: the notebook did not stop within its time budget (--timeout "
+                f"{timeout:g} s) and was killed; no answers could be read")
+    if stop["started"]:
+        text = (f"timeout: cell {stop['cell']} did not finish within --timeout {timeout:g} s; "
+                "later cells never ran")
+    else:
+        text = (f"timeout: --timeout {timeout:g} s ran out before cell {stop['cell']}; it and "
+                "later cells never ran")
+    if result.get("ignored_interrupt"):
+        text += "; the kernel ignored the interrupt, so no answers could be read"
+    return text
 
 
 def _kill_group(pid):
@@ -317,6 +424,8 @@ def _kill_group(pid):
 
 def _execute(path: Path, sheet, seed: int, timeout: float, rundir: Path) -> dict:
     """Run one submission in a worker process; return its result dict."""
+    from .checks import CALL_LIMIT
+
     params = sheet.params(seed)
     work = Path(tempfile.mkdtemp(prefix="job-", dir=rundir))
     scratch = Path(tempfile.mkdtemp(prefix="fj-scratch-"))
@@ -330,6 +439,9 @@ def _execute(path: Path, sheet, seed: int, timeout: float, rundir: Path) -> dict
         "scratch": str(scratch),
         "pythonpath": str(Path(__file__).resolve().parent.parent),
         "kernel_pid_file": str(work / "kernel.pid"),
+        # each call's seconds, as in the in-notebook check; GRADER_CELL_TIMEOUT
+        # stays the backstop for code that ignores signals
+        "call_limit": CALL_LIMIT,
     }
     (work / "job.json").write_text(json.dumps(job))
     result_path = work / "result.json"
@@ -358,6 +470,8 @@ def _execute(path: Path, sheet, seed: int, timeout: float, rundir: Path) -> dict
                 pass
         shutil.rmtree(scratch, ignore_errors=True)
         shutil.rmtree(work, ignore_errors=True)
+    if result.get("status") == "timeout":
+        result["status"] = _timeout_status(result, timeout)
     return result
 
 
@@ -381,8 +495,8 @@ def score(sheet, seed: int, result: dict) -> dict:
     """
     from .checks import MISSING, Raised, Verdict, evaluate
 
-    params = sheet.params(seed)
     values = result.get("values")
+    params = sheet.params(seed) if values is not None else None
     verdicts = {}
     for q in sheet.questions:
         if values is None:
@@ -405,22 +519,57 @@ def score(sheet, seed: int, result: dict) -> dict:
             "max_score": sheet.max_score, "points": points, "verdicts": verdicts}
 
 
-def _feedback(path_text: str, sheet, seed: int, graded: dict, cell_errors, folder: Path):
+def _never_ran(graded: dict, unrun: dict, stop_cell: int) -> None:
+    """Say so for unanswered questions whose defining cell never ran (in place)."""
+    from dataclasses import replace
+
+    for qid, cell in unrun.items():
+        v = graded["verdicts"].get(qid)
+        if v is not None and v.state == "unanswered":
+            graded["verdicts"][qid] = replace(
+                v, shown="never ran",
+                message=f"never ran: cell {cell}, which defines it, comes after the cell that "
+                        f"did not finish (cell {stop_cell})")
+
+
+def _feedback(path_text: str, sub: _Submission, graded: dict, result: dict, folder: Path,
+              issued: int | None = None):
     folder.mkdir(parents=True, exist_ok=True)
     name = re.sub(r"[^A-Za-z0-9._-]+", "_", path_text).strip("_") or "submission"
-    lines = [f"# Feedback: {path_text}", "",
-             f"- sheet: {sheet.id if sheet else 'unknown'} (variant {seed})",
-             f"- status: {graded['status']}",
-             f"- score: {graded['score']} / {graded['max_score']}", ""]
+    sheet = sub.sheet
+    seed = issued if issued is not None else sub.seed
+    if sheet is None:
+        head = ["- sheet: unknown"]
+    else:
+        who = f", student {sub.student}" if sub.student else ""
+        head = [f"- sheet: {sheet.id} (variant {seed if seed is not None else 'unknown'}{who})"]
+    if issued is not None:
+        head.append(f"- variant: graded as issued by the roster (seed {issued}); the notebook's "
+                    f"metadata says seed {sub.seed}")
+    max_score = graded.get("max_score")
+    head += [f"- status: {graded['status']}",
+             f"- score: {graded['score']}" + (f" / {max_score}" if max_score else "")]
+    lines = [f"# Feedback: {path_text}", ""] + head + [""]
+    stop = result.get("stopped")
+    if stop:
+        what = "did not finish within" if stop["started"] else "was not reached within"
+        later = (f"cells {stop['cell'] + 1}–{stop['of']} never ran"
+                 if stop["cell"] < stop["of"] else "no cells came after it")
+        src = f" (`{stop['source']}`)" if stop["source"] else ""
+        lines += [f"**The run stopped at cell {stop['cell']} of {stop['of']}**{src}: it {what} "
+                  f"the time budget (--timeout), so {later}; answers defined there were not "
+                  "graded.", ""]
+    cell_errors = result.get("cell_errors") or []
     if cell_errors:
         lines.append("Cells that raised an error (later cells still ran and were graded):")
         lines += [f"- cell {e['cell']}: {e['error']}" for e in cell_errors] + [""]
-    if sheet is not None:
+    if sheet is not None and graded.get("verdicts"):
         lines += ["| question | points | your value | reason |", "|---|---|---|---|"]
         for q in sheet.questions:
             v = graded["verdicts"][q.id]
             reason = "correct" if v.state == "correct" else (
-                ("not answered: " if v.state == "unanswered" else "") + v.message)
+                ("not answered: " if v.state == "unanswered" and not
+                 v.message.startswith("never ran") else "") + v.message)
             cells = [f"`{q.id}`", f"{v.points} / {v.max_points}", v.shown, reason]
             lines.append("| " + " | ".join(c.replace("|", "\\|").replace("\n", " ")
                                            for c in cells) + " |")
@@ -476,7 +625,8 @@ def _expand(items) -> list[Path]:
 
 
 def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
-                feedback: Path | None = None, regrade: bool = False, log=None) -> dict:
+                feedback: Path | None = None, regrade: bool = False, log=None,
+                roster: dict | None = None) -> dict:
     """Grade notebooks and keep `out` (CSV) up to date after each one.
 
     Parameters
@@ -495,6 +645,12 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     regrade : bool
     log : callable, optional
         Called with one line per finished submission.
+    roster : dict, optional
+        Student id -> issued variant seed (from ``--roster``). Each submission
+        is then graded as the variant issued to the student its metadata
+        names, whatever seed the metadata claims; a different claimed seed
+        adds :data:`MISMATCH` to the status, and a student not in the roster
+        is an ``error:`` row. Without a roster the stored seed is trusted.
 
     Returns
     -------
@@ -507,32 +663,45 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     rundir = Path(tempfile.mkdtemp(prefix="flexjoint-grade-"))
 
     def one(p: Path):
-        sheet, seed, problem = _prepare(p)
-        if problem:
-            result = {"status": problem, "values": None}
+        sub = _prepare(p)
+        issued = _against_roster(sub, roster) if roster is not None else None
+        seed = issued if issued is not None else sub.seed
+        if sub.problem:
+            result = {"status": sub.problem, "values": None}
         else:
-            result = _execute(p, sheet, seed, timeout, rundir)
-        return p, sheet, seed, result
+            result = _execute(p, sub.sheet, seed, timeout, rundir)
+        return p, sub, issued, seed, result
 
     try:
         with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
             futures = [pool.submit(one, p) for p in todo]
             for fut in as_completed(futures):
-                p, sheet, seed, result = fut.result()
+                p, sub, issued, seed, result = fut.result()
+                if issued is not None and not result["status"].startswith("error"):
+                    result["status"] += MISMATCH
+                sheet = sub.sheet
                 row = {"submission": str(p), "sheet": sheet.id if sheet else "",
-                       "status": result["status"]}
+                       "status": result["status"], "student": sub.student or "",
+                       "seed": "" if seed is None else seed}
                 if sheet is not None:
-                    graded = score(sheet, seed, result)
+                    graded = score(sheet, 0 if seed is None else seed, result)
+                    stop = result.get("stopped")
+                    if stop and sub.nb is not None:
+                        names = [q.id for q in sheet.questions]
+                        _never_ran(graded, _defined_in_later_cells(sub.nb, names, stop["cell"]),
+                                   stop["cell"])
                     row.update(score=graded["score"], max_score=graded["max_score"], **graded["points"])
                 else:
-                    graded = {"status": result["status"], "score": 0, "max_score": 0, "verdicts": {}}
+                    graded = {"status": result["status"], "score": 0, "max_score": None,
+                              "verdicts": {}}
                     row.update(score=0, max_score="")
                 rows[str(p)] = row
                 _write_rows(out, rows, _columns(rows))
                 if feedback is not None:
-                    _feedback(str(p), sheet, seed, graded, result.get("cell_errors") or [], feedback)
+                    _feedback(str(p), sub, graded, result, feedback, issued)
                 if log:
-                    log(f"{p}: {row['status']} {row['score']}/{row['max_score']}")
+                    most = f"/{row['max_score']}" if row["max_score"] != "" else ""
+                    log(f"{p}: {row['status']} {row['score']}{most}")
     finally:
         shutil.rmtree(rundir, ignore_errors=True)
     if not todo:
@@ -547,7 +716,7 @@ def add_arguments(parser):
     ----------
     parser : argparse.ArgumentParser
         The ``grade`` subparser; gets the ``SUBMISSION`` paths and ``--out``,
-        ``--timeout`` (s), ``--jobs``, ``--feedback`` and ``--regrade``.
+        ``--timeout`` (s), ``--jobs``, ``--feedback``, ``--regrade`` and ``--roster``.
     """
     parser.add_argument("submissions", nargs="+", metavar="SUBMISSION",
                         help="notebooks, or folders searched for *.ipynb")
@@ -560,6 +729,9 @@ def add_arguments(parser):
                         help="write one Markdown report per submission here")
     parser.add_argument("--regrade", action="store_true",
                         help="grade again submissions that already have a row in --out")
+    parser.add_argument("--roster", default=None, metavar="CSV",
+                        help="the roster given to build-exercises --roster: grade each submission "
+                             "as the variant issued to its student, not the seed it claims")
 
 
 def run(args) -> int:
@@ -593,10 +765,16 @@ def run(args) -> int:
     paths = _expand(args.submissions)
     if not paths:
         raise UsageError("SUBMISSIONS: no notebooks found")
+    roster = None
+    if args.roster:
+        from .sheets import _read_roster
+
+        roster = dict(_read_roster(Path(args.roster)))
     out = Path(args.out)
     rows = grade_files(paths, out, timeout=timeout, jobs=jobs,
                        feedback=Path(args.feedback) if args.feedback else None,
-                       regrade=args.regrade, log=lambda line: print(line, flush=True))
+                       regrade=args.regrade, log=lambda line: print(line, flush=True),
+                       roster=roster)
     ok = sum(1 for p in paths if rows.get(str(p), {}).get("status") == "ok")
     print(f"{len(paths)} submissions, {ok} ok; grades in {out}")
     return 0

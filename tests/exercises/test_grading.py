@@ -6,6 +6,7 @@ question bank's model computations, never typed in.
 
 from __future__ import annotations
 
+import copy
 import csv
 import json
 
@@ -63,6 +64,13 @@ def graded(fjx, tmp_path_factory):
     add("My Homework (final) v2.ipynb", restructured)
     add("loop.ipynb", fjx.with_cells(ex2, "hold_u = 0.5", "while True:\n    pass",
                                      "hold_twist = 0.0625"))
+    # an endless function with its own check cell, then correct later answers
+    ex6 = fjx.read(fjx.EXERCISES / "06_numerical_check.ipynb")
+    at = next(i for i, c in enumerate(ex6.cells) if c.source.startswith("def rk4_step")) + 1
+    endless = fjx.with_cells(ex6, "def rk4_step(k, c, state, h):\n    print('inputs', state)\n"
+                                  "    while True:\n        pass", at=at)
+    endless = fjx.with_cells(endless, answers_cell("06_numerical_check", skip=("rk4_step",)))
+    add("endless06.ipynb", endless)
     add("exit.ipynb", fjx.with_cells(ex2, "hold_u = 0.5", "import os\nos._exit(1)"))
     add("raises.ipynb", fjx.with_cells(ex2, "hold_u = 0.5", "1 / 0", "hold_twist = 0.0625"))
     out = d / "grades.csv"
@@ -88,7 +96,7 @@ def graded(fjx, tmp_path_factory):
     add("nometa.ipynb", nometa)
     # per-student variants from a roster
     roster = d / "roster.csv"
-    roster.write_text("student\nada\ngrace\n")
+    roster.write_text("student\nada\ngrace\nalice\n")
     r = fjx.flexjoint("build-exercises", "--roster", roster, "--out", d / "issued")
     assert r.returncode == 0, r.stderr
     ada = fjx.read(d / "issued" / "ada" / "02_twist_under_load.ipynb")
@@ -96,12 +104,34 @@ def graded(fjx, tmp_path_factory):
     add("ada_own.ipynb", fjx.with_cells(ada, answers_cell("02_twist_under_load", seed_for("ada"))))
     add("grace_with_ada_answers.ipynb",
         fjx.with_cells(grace, answers_cell("02_twist_under_load", seed_for("ada"))))
+    # alice edits her variant seed to 0 and answers the seed lesson's numbers
+    alice = fjx.read(d / "issued" / "alice" / "02_twist_under_load.ipynb")
+    alice.metadata["flexjoint"]["seed"] = 0
+    add("alice_seed_edited.ipynb", fjx.with_cells(alice, answers_cell("02_twist_under_load", 0)))
+    stranger = copy.deepcopy(ada)
+    stranger.metadata["flexjoint"]["student"] = "mallory"
+    add("stranger.ipynb", stranger)
     run = fjx.flexjoint("grade", *sorted(subs.values()), "--out", out, "--timeout", TIMEOUT,
                         "--jobs", 2, "--feedback", d / "feedback", cwd=d)
     assert run.returncode == 0, run.stderr
     with open(out, newline="") as fh:
         rows = {r["submission"].rsplit("/", 1)[-1]: r for r in csv.DictReader(fh)}
     return rows, d, run
+
+
+@pytest.fixture(scope="module")
+def graded_with_roster(fjx, graded):
+    """The roster's submissions (and a sheet issued to nobody) graded with --roster."""
+    _, d, _ = graded
+    names = ["ada_own.ipynb", "alice_seed_edited.ipynb", "stranger.ipynb",
+             "solution_02_twist_under_load.ipynb"]
+    out = d / "grades_roster.csv"
+    run = fjx.flexjoint("grade", *[d / "subs" / n for n in names], "--out", out,
+                        "--roster", d / "roster.csv", "--timeout", TIMEOUT, "--jobs", 2,
+                        "--feedback", d / "feedback_roster", cwd=d)
+    assert run.returncode == 0, run.stderr
+    with open(out, newline="") as fh:
+        return {r["submission"].rsplit("/", 1)[-1]: r for r in csv.DictReader(fh)}, d
 
 
 def feedback(d, name):
@@ -112,7 +142,7 @@ def test_every_file_gets_a_row_with_the_base_columns(graded):
     rows, d, run = graded
     assert len(rows) == len(list((d / "subs").glob("*.ipynb")))
     header = next(csv.reader(open(d / "grades.csv")))
-    assert header[:5] == ["submission", "sheet", "status", "score", "max_score"]
+    assert header[:7] == ["submission", "sheet", "status", "score", "max_score", "student", "seed"]
     assert set(q.id for s in SHEETS.values() for q in s.questions) <= set(header)
 
 
@@ -144,10 +174,29 @@ def test_a_renamed_restructured_sheet_is_found_by_metadata_and_graded_by_name(gr
     assert row["score"] == row["max_score"] == str(SHEETS["03_modal"].max_score)
 
 
-def test_endless_loop_times_out_without_stopping_the_batch(graded):
-    row = graded[0]["loop.ipynb"]
-    assert row["status"] == "timeout"
+def test_endless_loop_times_out_without_stopping_the_batch(fjx, graded):
+    rows, d, _ = graded
+    row = rows["loop.ipynb"]
+    nb = fjx.read(d / "subs" / "loop.ipynb")
+    cell = next(i for i, c in enumerate(nb.cells, start=1) if c.source.startswith("while True"))
+    assert row["status"] == (f"timeout: cell {cell} did not finish within --timeout {TIMEOUT} s; "
+                             "later cells never ran")
     assert row["hold_u"] == "1" and row["hold_twist"] == "0"  # answers before the loop count
+    text = feedback(d, "loop.")
+    assert f"The run stopped at cell {cell} of {len(nb.cells)}** (`while True:`)" in text
+    assert (f"| `hold_twist` | 0 / 1 | never ran | never ran: cell {cell + 1}, which defines it, "
+            f"comes after the cell that did not finish (cell {cell}) |") in text
+
+
+def test_an_endless_function_and_its_check_cell_cost_only_its_own_points(graded):
+    rows, d, _ = graded
+    row = rows["endless06.ipynb"]
+    s = SHEETS["06_numerical_check"]
+    assert row["status"] == "ok" and row["rk4_step"] == "0"
+    assert row["score"] == str(s.max_score - s.question("rk4_step").points)
+    text = feedback(d, "endless06")
+    line = next(x for x in text.splitlines() if x.startswith("| `rk4_step`"))
+    assert line.split(" | ")[2] == "raised TimeoutError: did not return within 2 s (an endless loop?)"
 
 
 def test_a_looping_function_loses_only_its_own_points(graded):
@@ -155,6 +204,17 @@ def test_a_looping_function_loses_only_its_own_points(graded):
     row = rows["looping_function.ipynb"]
     assert row["status"] == "ok" and row["tau_spring"] == "1" and row["coupling_torque"] == "0"
     assert "TimeoutError" in feedback(d, "looping_function")
+
+
+def test_unanswered_values_and_broken_files_read_plainly_in_the_feedback(graded):
+    rows, d, _ = graded
+    text = feedback(d, "blank_02_twist")
+    assert "| `hold_u` | 0 / 1 | not answered | not answered: replace the ... with a number |" in text
+    assert "Ellipsis" not in text
+    text = feedback(d, "broken")
+    assert "- sheet: unknown\n" in text and "- score: 0\n" in text
+    assert "None" not in text and "0 / 0" not in text
+    assert "broken.ipynb: error: not a notebook (broken JSON) 0\n" in graded[2].stdout
 
 
 def test_a_kernel_that_exits_is_an_error_not_a_pass(graded):
@@ -197,6 +257,42 @@ def test_roster_variants_are_graded_against_their_own_numbers(graded):
     if q.expected(p_ada) != q.expected(p_grace):
         assert grace["hold_twist"] == "0"
     assert int(grace["score"]) < SHEETS["02_twist_under_load"].max_score
+
+
+def test_csv_names_the_student_and_the_graded_variant(graded):
+    rows = graded[0]
+    assert rows["ada_own.ipynb"]["student"] == "ada"
+    assert rows["ada_own.ipynb"]["seed"] == str(seed_for("ada"))
+    assert rows["blank_01_coupling.ipynb"]["student"] == "" and rows["blank_01_coupling.ipynb"]["seed"] == "0"
+
+
+def test_without_a_roster_an_edited_seed_is_trusted(graded):
+    # documented: the stored variant is trusted unless --roster is given
+    row = graded[0]["alice_seed_edited.ipynb"]
+    assert row["status"] == "ok" and row["score"] == row["max_score"] and row["seed"] == "0"
+
+
+def test_with_the_roster_each_student_is_graded_as_issued(graded_with_roster):
+    rows, d = graded_with_roster
+    s = SHEETS["02_twist_under_load"]
+    assert rows["ada_own.ipynb"]["status"] == "ok"
+    assert rows["ada_own.ipynb"]["score"] == str(s.max_score)
+    alice = rows["alice_seed_edited.ipynb"]
+    assert alice["status"] == "ok (variant mismatch: graded as issued)"
+    assert alice["seed"] == str(seed_for("alice")) and alice["student"] == "alice"
+    p0, pa = s.params(0), s.params(seed_for("alice"))
+    lost = [q.id for q in s.questions if q.kind == "number"
+            and abs(q.expected(p0) - q.expected(pa)) > q.atol + q.rtol * abs(q.expected(pa))]
+    assert lost and all(alice[qid] == "0" for qid in lost)
+    assert int(alice["score"]) <= s.max_score - len(lost)
+    text = next((d / "feedback_roster").glob("*alice*.md")).read_text()
+    assert (f"graded as issued by the roster (seed {seed_for('alice')}); the notebook's metadata "
+            "says seed 0") in text
+    assert rows["stranger.ipynb"]["status"] == ("error: student 'mallory' (notebook metadata) is "
+                                                "not in the roster")
+    assert rows["stranger.ipynb"]["max_score"] == str(s.max_score)
+    assert rows["solution_02_twist_under_load.ipynb"]["status"].startswith(
+        "error: the notebook names no student")
 
 
 def test_rows_survive_and_are_kept_on_restart(fjx, graded, tmp_path):

@@ -11,7 +11,11 @@ import math
 import numpy as np
 import pytest
 
-from flexjoint.checks import MISSING, Checker, Raised, evaluate
+import signal
+import threading
+import time
+
+from flexjoint.checks import MISSING, Checker, Raised, evaluate, time_limit
 from flexjoint.questions import SHEETS, seed_for, sheet
 
 # (sheet, question) -> the seed lesson's figure and its printed precision.
@@ -213,3 +217,74 @@ def test_checker_uses_the_variant_numbers():
     assert check.verdict("hold_twist", p["load"] / p["k"]).state == "correct"
     if p["load"] / p["k"] != 0.0625:
         assert check.verdict("hold_twist", 0.0625).state == "wrong"
+
+
+# -- a student's function that never returns ---------------------------------------
+def _endless(*args):
+    while True:
+        try:
+            pass
+        except Exception:  # a student's own catch-all must not swallow the time limit
+            pass
+
+
+def test_a_check_of_an_endless_function_stops_and_is_not_waited_for_twice(capsys):
+    check = Checker("01_coupling", call_limit=0.2)
+    start = time.monotonic()
+    v = check.verdict("coupling_torque", _endless)
+    assert time.monotonic() - start < 2.0
+    assert v.state == "wrong" and "did not return within 0.2 s" in v.message
+    assert v.message.count("TimeoutError") == 1
+    start = time.monotonic()
+    again = check.verdict("coupling_torque", _endless)  # e.g. check.summary() later
+    assert time.monotonic() - start < 0.1 and again.message == v.message
+
+
+def test_time_limit_restores_the_handler_and_an_outer_timer():
+    def outer_handler(signum, frame):
+        raise AssertionError("the outer timer fired during the test")
+
+    previous = signal.signal(signal.SIGALRM, outer_handler)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 30.0)
+        with pytest.raises(TimeoutError, match="within 0.05 s"):
+            with time_limit(0.05):
+                time.sleep(5)
+        assert signal.getsignal(signal.SIGALRM) is outer_handler
+        left = signal.getitimer(signal.ITIMER_REAL)[0]
+        assert 25.0 < left < 30.0
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def test_time_limit_off_the_main_thread_runs_without_a_limit():
+    seen = []
+    t = threading.Thread(target=lambda: seen.append(time_limit(0.01).__enter__()))
+    t.start()
+    t.join()
+    assert seen == [False]
+
+
+def test_print_in_a_student_function_does_not_show_the_check_inputs(capsys):
+    def coupling_torque(k, c, twist, twist_rate):
+        print("called with", k, c, twist, twist_rate)
+        return k * twist + c * twist_rate
+
+    Checker("01_coupling")("coupling_torque", coupling_torque)
+    assert capsys.readouterr().out == "✓ coupling_torque: correct (a function coupling_torque)\n"
+
+
+def test_unanswered_values_are_shown_as_not_answered():
+    assert verdict("hold_twist", ...).shown == "not answered"
+    assert evaluate(FQ, C1.params(), lambda k, c, d, r: None).shown == "not answered"
+    assert verdict("hold_twist", MISSING).shown == "not defined"
+
+
+def test_grader_outputs_show_one_timeout_not_one_per_input():
+    n = len(FQ.call_inputs(C1.params()))
+    outputs = [Raised("TimeoutError: did not return within 2 s (an endless loop?)")] * n
+    v = evaluate(FQ, C1.params(), object(), outputs)
+    assert v.shown == "raised TimeoutError: did not return within 2 s (an endless loop?)"
+    outputs = [0.2, Raised("ValueError: no")] + [0.0] * (n - 2)
+    assert evaluate(FQ, C1.params(), object(), outputs).shown == "returned 0.2; then raised ValueError: no"
