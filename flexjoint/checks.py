@@ -484,6 +484,10 @@ def evaluate(q: Question, params: dict, value, outputs=None) -> Verdict:
                         if not _close(wrong, expected, q) and _close(x, wrong, q):
                             msg = f"{_num(x)}{_unit(q)}: {text}"
                             break
+                    else:
+                        if q.rtol > 0 and abs(x - expected) <= q.atol + NEAR * abs(expected):
+                            msg = (f"{_num(x)}{_unit(q)}: close — give more digits; this answer "
+                                   f"is checked {q.precision}")
     except Exception as exc:  # a bug or a hostile value: still one line
         state, msg = WRONG, f"could not check this answer ({type(exc).__name__}: {exc})"
     if state == UNANSWERED and value is not MISSING:

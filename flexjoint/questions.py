@@ -39,7 +39,7 @@ __all__ = ["Hint", "Question", "Sheet", "SHEETS", "sheet", "seed_for", "KINDS"]
 #: The kinds of answer a question takes.
 KINDS = ("number", "choice", "function")
 
-#: Course inertias, kg m^2 (the lab fixes them; variants do not change them).
+#: Course inertias, kg m² (the lab fixes them; variants do not change them).
 JM, JL = 0.02, 0.08
 
 
@@ -130,6 +130,28 @@ class Question:
         if self.kind == "choice" and not self.choices:
             raise ValueError(f"choice question {self.id} needs choices")
 
+    @property
+    def precision(self) -> str:
+        """How precisely a number answer is checked, in words.
+
+        Returns
+        -------
+        str
+            E.g. ``"to 4 significant figures (within 0.1 %)"`` for the default
+            ``rtol = 1e-3``, ``"exactly"`` or ``"to within ±0.05"``; ``""`` for
+            choice and function questions.
+        """
+        if self.kind != "number":
+            return ""
+        if self.rtol > 0:
+            # n figures are always within rtol when half a unit in the n-th figure,
+            # relative to the smallest mantissa (1.000...), is: 5 * 10**-n <= rtol
+            figures = math.ceil(math.log10(5.0 / self.rtol) - 1e-9)
+            return f"to {figures} significant figures (within {100 * self.rtol:g} %)"
+        if self.atol <= 1e-6:
+            return "exactly"
+        return f"to within ±{self.atol:g}"
+
     def render(self, params: dict) -> str:
         """The question's Markdown for these parameters.
 
@@ -153,7 +175,8 @@ class Question:
             opts = ", ".join(f'`"{c}"`' for c in self.choices)
             where = f"Store one of {opts} in `{self.id}`"
         else:
-            where = f"Store the number in `{self.id}`" + (f" (in {self.unit})" if self.unit else "")
+            where = (f"Store the number in `{self.id}`" + (f" (in {self.unit})" if self.unit else "")
+                     + f", {self.precision}")
         return f"**`{self.id}`** ({pts}{unit}). {body}\n\n{where}."
 
     def call_inputs(self, params: dict) -> list:
@@ -306,7 +329,7 @@ def _flip(f, what="sign"):
 
 def _half(f):
     return Hint(lambda p: 2.0 * f(p), "That is twice the answer: the energy has a factor "
-                                      "1/2 (E = k twist^2 / 2).")
+                                      "1/2 (E = k twist² / 2).")
 
 
 # -- 01 coupling -------------------------------------------------------------------
@@ -331,7 +354,7 @@ COUPLING = Sheet(
                 k=(5.0, 16.0, 0.5), c=(0.1, 0.4, 0.05), twist=(0.02, 0.08, 0.005),
                 twist_rate=(-1.5, -0.5, 0.1)),
     info=dict(N=("", "gear ratio, rotor turns per joint turn"),
-              J_rotor=("kg m^2", "physical rotor inertia"),
+              J_rotor=("kg m²", "physical rotor inertia"),
               k=("N m/rad", "stiffness"), c=("N m s/rad", "coupling damping"),
               twist=("rad", "twist theta - q"), twist_rate=("rad/s", "twist rate")),
     questions=(
@@ -340,7 +363,7 @@ COUPLING = Sheet(
             "A rotor of inertia J_rotor = {J_rotor:g} kg m² drives the joint through an "
             "ideal gear of ratio N = {N:g}. What inertia Jm does the motor have on the "
             "joint side?",
-            lambda p: p["N"] ** 2 * p["J_rotor"], unit="kg m^2",
+            lambda p: p["N"] ** 2 * p["J_rotor"], unit="kg m²",
             hints=(Hint(lambda p: p["N"] * p["J_rotor"],
                         "You multiplied by N once; reflected inertia grows with N² "
                         "(kinetic energy is preserved)."),
@@ -367,7 +390,7 @@ COUPLING = Sheet(
             "theta_ddot", 1, "number",
             "With no motor torque and no load (u = 0, load = 0), Jm = 0.02 and Jl = 0.08 kg m², "
             "what is the motor's acceleration at this instant?",
-            lambda p: -_tau(p) / JM, unit="rad/s^2",
+            lambda p: -_tau(p) / JM, unit="rad/s²",
             hints=(Hint(lambda p: -_tau(p) / JL, "You divided by Jl: the motor equation is "
                                                   "Jm θ̈ = u − τs."),
                    Hint(lambda p: _tau(p) / JM, "The sign is flipped: the coupling torque "
@@ -375,7 +398,7 @@ COUPLING = Sheet(
         Question(
             "q_ddot", 1, "number",
             "And the load's acceleration?",
-            lambda p: _tau(p) / JL, unit="rad/s^2",
+            lambda p: _tau(p) / JL, unit="rad/s²",
             hints=(Hint(lambda p: _tau(p) / JM, "You divided by Jm: the load equation is "
                                                 "Jl q̈ = τs − load."),
                    Hint(lambda p: -_tau(p) / JL, "The sign is flipped: the coupling torque "
@@ -509,7 +532,7 @@ MODAL = Sheet(
             "external torques, θ = {theta0:g} rad, q = 0, both at rest. What is the motor's "
             "initial acceleration?",
             lambda p: initial_accelerations(_joint(p), theta0=p["theta0"])[0],
-            unit="rad/s^2",
+            unit="rad/s²",
             hints=(Hint(lambda p: -p["k"] * p["theta0"] / JL,
                         "You divided by Jl; the motor equation is Jm θ̈ = u − τs."),
                    Hint(lambda p: p["k"] * p["theta0"] / JM,
@@ -518,7 +541,7 @@ MODAL = Sheet(
             "release_q_ddot", 1, "number",
             "And the load's initial acceleration?",
             lambda p: initial_accelerations(_joint(p), theta0=p["theta0"])[1],
-            unit="rad/s^2",
+            unit="rad/s²",
             hints=(Hint(lambda p: p["k"] * p["theta0"] / JM,
                         "You divided by Jm; the load equation is Jl q̈ = τs − load."),
                    Hint(lambda p: -p["k"] * p["theta0"] / JL,
@@ -586,7 +609,7 @@ MODAL = Sheet(
             "And the common (mean) acceleration?",
             lambda p: float(solve(_joint(p), 0.0,
                                   u=p["u"]).common_acceleration),
-            unit="rad/s^2",
+            unit="rad/s²",
             hints=(Hint(lambda p: p["u"] / JM,
                         "You divided by Jm; the mean angle moves with the total inertia Jm + Jl."),
                    Hint(lambda p: p["u"] / (JM * JL / (JM + JL)),
@@ -599,6 +622,9 @@ MODAL = Sheet(
 def _joint4(p, c=None):
     return _joint(p, c=p["c"] if c is None else c)
 
+
+_TOTAL_NOT_REDUCED = ("You used the total inertia J = Jm + Jl; that moves the mean angle. The "
+                      "twist mode has the reduced inertia μ = Jm Jl/(Jm + Jl).")
 
 _regimes = ("undamped", "underdamped", "critical", "overdamped")
 _regime_hints = (
@@ -624,7 +650,9 @@ DAMPING = Sheet(
             hints=(Hint(lambda p: 2 * _joint4(p).damping_ratio,
                         "The factor 2 is missing: ζ = c / (2√(kμ))."),
                    Hint(lambda p: p["c"] / (2 * math.sqrt(p["k"] * JM)),
-                        "You used Jm; the twist mode has the reduced inertia μ = Jm Jl/(Jm + Jl)."))),
+                        "You used Jm; the twist mode has the reduced inertia μ = Jm Jl/(Jm + Jl)."),
+                   Hint(lambda p: p["c"] / (2 * math.sqrt(p["k"] * (JM + JL))),
+                        _TOTAL_NOT_REDUCED))),
         Question(
             "c_critical", 1, "number",
             "Which damping coefficient makes the twist critically damped?",
@@ -632,7 +660,8 @@ DAMPING = Sheet(
             hints=(Hint(lambda p: _joint4(p).critical_damping / 2,
                         "The factor 2 is missing: c_crit = 2√(kμ)."),
                    Hint(lambda p: 2 * math.sqrt(p["k"] * JM),
-                        "You used Jm; use the reduced inertia μ = Jm Jl/(Jm + Jl)."))),
+                        "You used Jm; use the reduced inertia μ = Jm Jl/(Jm + Jl)."),
+                   Hint(lambda p: 2 * math.sqrt(p["k"] * (JM + JL)), _TOTAL_NOT_REDUCED))),
         Question(
             "regime", 1, "choice",
             "Name the damping regime at c = {c:g} N m s/rad.",
@@ -654,7 +683,9 @@ DAMPING = Sheet(
             hints=(Hint(lambda p: (lambda k, c, Jm, Jl: c / math.sqrt(k * Jm * Jl / (Jm + Jl))),
                         "The factor 2 is missing: ζ = c / (2√(kμ))."),
                    Hint(lambda p: (lambda k, c, Jm, Jl: c / (2 * math.sqrt(k * Jm))),
-                        "You used Jm; use μ = Jm Jl/(Jm + Jl)."))),
+                        "You used Jm; use μ = Jm Jl/(Jm + Jl)."),
+                   Hint(lambda p: (lambda k, c, Jm, Jl: c / (2 * math.sqrt(k * (Jm + Jl)))),
+                        _TOTAL_NOT_REDUCED))),
         Question(
             "spin_speed", 1, "number",
             "Both inertias spin together at {spin:g} rad/s with no twist and no external "
@@ -724,7 +755,10 @@ ENERGY = Sheet(
             "exact) by the second. What ratio do you get?",
             _simpson_ratio, rtol=1e-2,
             hints=(Hint(lambda p: 1.0 / _simpson_ratio(p),
-                        "That is the inverse: divide the error at h by the error at h/2."),)),
+                        "That is the inverse: divide the error at h by the error at h/2."),
+                   Hint(lambda p: 16.0,
+                        "16 = 2⁴ is the ratio the theory predicts for Simpson's rule; compute "
+                        "the ratio from your two measured errors."))),
         Question(
             "stored_energy", 2, "function",
             "Write the stored energy (kinetic plus spring) as a function of the inertias, the "
@@ -834,7 +868,10 @@ NUMERIC = Sheet(
             "method, p = log2(error at h / error at h/2).",
             lambda p: math.log2(_error(p, p["h"]) / _error(p, p["h"] / 2)), rtol=0.0, atol=0.05,
             hints=(Hint(lambda p: _error(p, p["h"]) / _error(p, p["h"] / 2),
-                        "That is the error ratio itself; the order is its base-2 logarithm."),)),
+                        "That is the error ratio itself; the order is its base-2 logarithm."),
+                   Hint(lambda p: 4.0,
+                        "4 is the order the theory predicts for RK4; compute p from your two "
+                        "measured errors."))),
         Question(
             "fine_enough", 1, "choice",
             "Of the steps 0.01, 0.005, 0.0025 and 0.001 s, which is the largest whose twist "

@@ -288,3 +288,76 @@ def test_grader_outputs_show_one_timeout_not_one_per_input():
     assert v.shown == "raised TimeoutError: did not return within 2 s (an endless loop?)"
     outputs = [0.2, Raised("ValueError: no")] + [0.0] * (n - 2)
     assert evaluate(FQ, C1.params(), object(), outputs).shown == "returned 0.2; then raised ValueError: no"
+
+
+# -- precision: stated, and near misses told apart from mistakes ----------------------
+def _round_sig(x, n):
+    return float(f"{x:.{n - 1}e}")
+
+
+@pytest.mark.parametrize("sid", list(SHEETS))
+def test_every_number_question_states_a_precision_that_the_check_honours(sid):
+    s = sheet(sid)
+    for seed in (0, seed_for("ada")):
+        p = s.params(seed)
+        for q in s.questions:
+            if q.kind != "number":
+                continue
+            assert q.precision and q.precision in q.render(p), q.id
+            if "significant figures" in q.precision:
+                n = int(q.precision.split()[1])
+                assert evaluate(q, p, _round_sig(q.expected(p), n)).state == "correct", (q.id, seed)
+
+
+def test_precision_wording_follows_the_tolerance():
+    assert sheet("02_twist_under_load").question("hold_twist").precision == \
+        "to 4 significant figures (within 0.1 %)"
+    assert sheet("05_energy").question("simpson_ratio").precision == \
+        "to 3 significant figures (within 1 %)"
+    assert sheet("06_numerical_check").question("steps_needed").precision == "exactly"
+    assert sheet("06_numerical_check").question("order").precision == "to within ±0.05"
+
+
+@pytest.mark.parametrize("sid, qid, near", [
+    ("04_damping", "zeta", 0.28),
+    ("02_twist_under_load", "hold_twist", 0.063),
+    ("03_modal", "period", 0.28),
+])
+def test_a_near_miss_is_told_to_give_more_digits(sid, qid, near):
+    s = sheet(sid)
+    q = s.question(qid)
+    expected = q.expected(s.params())
+    assert 1e-3 < abs(near - expected) / abs(expected) < 0.02  # outside tolerance, within 2 %
+    v = evaluate(q, s.params(), near)
+    assert v.state == "wrong" and "close — give more digits" in v.message
+    assert "4 significant figures" in v.message
+    far = evaluate(q, s.params(), expected * 1.05)
+    assert "close" not in far.message and "is not right" in far.message
+
+
+@pytest.mark.parametrize("sid, qid, value, words", [
+    ("06_numerical_check", "order", 4, "theory predicts"),
+    ("05_energy", "simpson_ratio", 16, "theory predicts"),
+    ("04_damping", "zeta", 0.2 / (2 * math.sqrt(8.0 * 0.1)), "total inertia J = Jm + Jl"),
+    ("04_damping", "c_critical", 2 * math.sqrt(8.0 * 0.1), "total inertia J = Jm + Jl"),
+])
+def test_theory_values_and_the_total_inertia_get_their_hint(sid, qid, value, words):
+    s = sheet(sid)
+    v = evaluate(s.question(qid), s.params(), value)
+    assert v.state == "wrong" and words in v.message, v.message
+
+
+def test_damping_ratio_with_the_total_inertia_gets_its_hint():
+    s = sheet("04_damping")
+    v = evaluate(s.question("damping_ratio"), s.params(),
+                 lambda k, c, Jm, Jl: c / (2 * math.sqrt(k * (Jm + Jl))))
+    assert v.state == "wrong" and "total inertia J = Jm + Jl" in v.message
+
+
+def test_units_are_written_as_in_the_conventions():
+    for s in SHEETS.values():
+        p = s.params()
+        texts = [q.unit for q in s.questions] + [u for u, _ in s.info.values()]
+        texts += [q.render(p) for q in s.questions]
+        assert not any("^" in t for t in texts), s.id
+    assert sheet("01_coupling").question("Jm_reflected").unit == "kg m²"

@@ -117,3 +117,10 @@ def test_blank_sheet_checks_say_not_answered_yet(fjx):
                           for c in checks)
     assert not any(o.output_type == "error" for c in nb.cells if c.cell_type == "code"
                    for o in c.outputs)
+
+
+@pytest.mark.parametrize("sid", list(SHEETS))
+def test_how_this_sheet_works_states_the_precision(fjx, sid):
+    intro = fjx.read(fjx.EXERCISES / f"{sid}.ipynb").cells[0].source
+    assert "**How this sheet works.**" in intro
+    assert "4 significant figures (within 0.1 %)" in intro and "close — give more digits" in intro
