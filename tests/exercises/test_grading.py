@@ -315,6 +315,7 @@ def test_rows_survive_and_are_kept_on_restart(fjx, graded, tmp_path):
     (["--timeout", "0"], "--timeout (s) must be greater than 0"),
     (["--jobs", "x"], "--jobs must be a whole number"),
     (["--jobs", "0"], "--jobs must be 1 or more"),
+    (["--roster", "nowhere.csv"], "--roster: cannot read nowhere.csv"),
 ])
 def test_bad_grade_arguments_are_one_line_exit_2(fjx, tmp_path, args, words):
     sub = fjx.EXERCISES / "01_coupling.ipynb"
