@@ -35,7 +35,8 @@ from .readouts import fmt, readouts, status
 from .style import COLORS
 
 __all__ = ["Control", "CONTROLS", "DURATION", "GRID", "CHART_STRIDE", "Settings", "LabState",
-           "cumulative_damper_loss", "readout_html", "lab_chart", "lab_figure", "LabChart", "Lab"]
+           "cumulative_damper_loss", "readout_html", "lab_chart", "lab_figure", "StaticView",
+           "STATIC_CLASS", "LabChart", "Lab"]
 
 #: Length of every lab experiment, s.
 DURATION = 1.0
@@ -383,11 +384,19 @@ class LabState:
     def description(self) -> str:
         """One sentence saying what the static charts of this state show."""
         s = self.settings
-        return (f"Twist (with its dashed relative equilibrium), motor and load angles, and "
+        text = (f"Twist (with its dashed relative equilibrium), motor and load angles, and "
                 f"stored energy, damper loss and work over one second for k = {s.k:g} N m/rad, "
                 f"c = {s.c:g} N m s/rad, initial twist {s.twist:g} rad, u = {s.u:g} N m and "
                 f"load torque {s.load:g} N m; the dotted black line marks the replay time "
                 f"{fmt(s.time, 2)} s.")
+        # Energy curves that stay at 0 J hide under each other: name them.
+        series = self.series()
+        energy = [(label, np.max(np.abs(series[key]))) for key, label, _, _ in PANELS[2][3]]
+        zero = [label.lower() for label, peak in energy if peak == 0.0]
+        if len(zero) > 1:
+            text += (f" The {', '.join(zero[:-1])} and {zero[-1]} are zero throughout and "
+                     f"overlap along 0 J.")
+        return text
 
     def figure(self):
         """The three charts as a static figure with its description.
@@ -399,6 +408,54 @@ class LabState:
             :meth:`description`.
         """
         return lab_chart(self)
+
+    def static_view(self) -> "StaticView":
+        """The figure's description and :meth:`report` as static output.
+
+        Returns
+        -------
+        StaticView
+            Displays as HTML in an element of class ``fj-static-view``, which
+            the lab's CSS hides wherever the live lab is running (Voila,
+            JupyterLab with a kernel); on GitHub and nbviewer it shows.
+        """
+        return StaticView(self.description(), self.report())
+
+
+#: Class of the static copy's HTML; ``lab.css`` hides it once the live lab runs.
+STATIC_CLASS = "fj-static-view"
+
+
+class StaticView:
+    """The lab's description and readouts for reading without a kernel.
+
+    Parameters
+    ----------
+    description : str
+        One sentence on what the lab's static figure shows.
+    report : str
+        The readouts as plain text (:meth:`LabState.report`).
+
+    Notes
+    -----
+    Its ``text/plain`` and ``text/html`` are deterministic (strict nbval
+    compares both). The HTML sits in a ``<div class="fj-static-view">``:
+    ``lab.css``, which the page loads only when a live :class:`LabChart`
+    exists, hides it, so a running lab is not followed by a stale copy.
+    """
+
+    def __init__(self, description: str, report: str):
+        self.description = description
+        self.report = report
+
+    def __repr__(self) -> str:
+        return f"{self.description}\n{self.report}"
+
+    def _repr_mimebundle_(self, include=None, exclude=None):
+        body = (f'<div class="{STATIC_CLASS}"><p><b>Without a kernel</b> the figure above '
+                f'stands in for the live lab. {html.escape(self.description)}</p>'
+                f'<pre>{html.escape(self.report)}</pre></div>')
+        return {"text/plain": repr(self), "text/html": body}
 
 
 _READOUT_ROWS = (
@@ -710,3 +767,21 @@ class Lab(w.VBox):
     def figure(self):
         """Static figure of the current charts (see :meth:`LabState.figure`)."""
         return self.state.figure()
+
+    def static_view(self) -> StaticView:
+        """Description and readouts of the current state (see :meth:`LabState.static_view`)."""
+        return self.state.static_view()
+
+    def _repr_mimebundle_(self, include=None, exclude=None):
+        """The widget view, plus the static figure as ``image/png`` for pages without a kernel.
+
+        A front end with a widget manager (JupyterLab, Voila) draws the live
+        widget; GitHub, nbviewer and ``nbconvert --to html`` show the PNG.
+        The ``text/plain`` is :func:`repr`, stable for strict nbval.
+        """
+        import base64
+
+        bundle = super()._repr_mimebundle_(include=include, exclude=exclude) or {}
+        bundle["image/png"] = base64.b64encode(self.state.figure().png()).decode("ascii")
+        bundle["text/plain"] = repr(self)
+        return bundle

@@ -7,14 +7,15 @@ Gauss-Legendre damper loss (``damper_loss_exact``), never from the lab itself.
 
 from __future__ import annotations
 
+import base64
 import re
 
 import numpy as np
 import pytest
 
 import flexjoint as fj
-from flexjoint.lab import (CHART_STRIDE, CONTROLS, GRID, PANELS, Lab, LabState, Settings,
-                           cumulative_damper_loss, lab_figure, readout_html)
+from flexjoint.lab import (CHART_STRIDE, CONTROLS, GRID, PANELS, STATIC_CLASS, Lab, LabChart,
+                           LabState, Settings, cumulative_damper_loss, lab_figure, readout_html)
 
 from seed_figures import DEFAULT_READOUTS as SEED_DEFAULT  # free release at 0.10 s
 
@@ -250,3 +251,39 @@ def test_lab_text_uses_minus_signs_and_single_brackets():
     assert not any(" - " in label for label in labels), labels
     text = LabState().report() + readout_html(LabState())
     assert not re.search(r"\([^()]*\) \(", text), "a label with two brackets in a row"
+
+
+def test_lab_bundle_carries_the_static_figure_beside_the_widget():
+    lab = Lab()
+    lab.buttons["damped"].click()
+    bundle = lab._repr_mimebundle_()
+    assert "application/vnd.jupyter.widget-view+json" in bundle     # live front ends draw this
+    assert base64.b64decode(bundle["image/png"]) == lab.figure().png()   # GitHub/nbviewer: this
+    assert bundle["text/plain"] == repr(lab) == (
+        "Lab(k=8, c=0.2, twist=0.1, u=0, load=0, theta_dot0=0, q_dot0=0, time=0.1)")
+
+
+def test_static_view_is_the_report_in_a_block_the_live_lab_hides():
+    state = LabState()
+    bundle = state.static_view()._repr_mimebundle_()
+    assert bundle["text/plain"] == f"{state.description()}\n{state.report()}"
+    html_text = bundle["text/html"]
+    assert html_text.startswith(f'<div class="{STATIC_CLASS}">')
+    assert "Twist (rad)" in html_text and SEED_DEFAULT["twist"] in html_text
+    # The lab's CSS reaches the page only with a live LabChart, and it hides the block.
+    assert re.search(rf"\.{STATIC_CLASS}\s*{{\s*display:\s*none;\s*}}", LabChart._css)
+
+
+def test_saved_lab_notebook_reads_without_a_kernel():
+    import nbformat
+    from pathlib import Path
+
+    nb = nbformat.read(Path(__file__).resolve().parents[1] / "notebooks" / "07_lab.ipynb", 4)
+    outputs = [out for cell in nb.cells if cell.cell_type == "code" for out in cell.outputs]
+    lab_out = next(o for o in outputs if "application/vnd.jupyter.widget-view+json"
+                   in o.get("data", {}))
+    assert "image/png" in lab_out.data                   # what GitHub and nbviewer show
+    assert lab_out.data["text/plain"] == repr(Lab())
+    static = outputs[outputs.index(lab_out) + 1]
+    assert static.data["text/html"].startswith(f'<div class="{STATIC_CLASS}">')
+    assert static.data["text/plain"] == repr(LabState().static_view())

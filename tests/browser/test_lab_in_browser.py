@@ -35,8 +35,22 @@ def _charts_drawn(page) -> dict:
     }""")
 
 
+def _static_copy_hidden(page) -> dict:
+    """The copy saved for readers without a kernel: present in the page, but not shown."""
+    return page.evaluate("""() => {
+        const blocks = [...document.querySelectorAll('.fj-static-view')];
+        const pngs = [...document.querySelectorAll('img')].filter(
+            i => i.src.startsWith('data:image/png') && i.offsetParent !== null);
+        return {blocks: blocks.length, shown: blocks.filter(b => b.offsetParent !== null).length,
+                pngs: pngs.length};
+    }""")
+
+
 def _student_checks(page):
     settle(page)
+    # The live lab replaces its static copy: the PNG in its own output is not drawn,
+    # and the readout block saved after it is hidden by the lab's CSS.
+    assert _static_copy_hidden(page) == {"blocks": 1, "shown": 0, "pngs": 0}
     for key, value in SEED_DEFAULT.items():
         assert readout(page, key) == value, key
     charts = _charts_drawn(page)
