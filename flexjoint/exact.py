@@ -437,6 +437,7 @@ class Response:
 
     @property
     def state(self):
+        """``[theta, q, theta_dot, q_dot]`` (rad, rad/s), shape ``(4,) + t.shape``; a copy."""
         return self._state.copy()
 
     @cached_property
