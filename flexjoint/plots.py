@@ -870,7 +870,7 @@ def energy_ledger_figure(response, cursor=None) -> Chart:
     plot = ledger_plot(response, cursor)
     end = response(float(response.t[-1]))
     desc = (f"Energy ledger over {fmt(end.t, 1)} s for c = {_num(response.joint.c)} N m s/rad, "
-            f"u = {_num(response.u)} N m, load = {_num(response.load)} N m: at the end the joint "
+            f"u = {_num(response.u)} N m, τl = {_num(response.load)} N m: at the end the joint "
             f"stores {fmt(end.stored_energy)} J, the damper has taken {fmt(end.damper_loss)} J, "
             f"the motor has done {fmt(end.motor_work)} J and the signed load work is "
             f"{fmt(end.load_work)} J; the dashed balance stays at the initial "
