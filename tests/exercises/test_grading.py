@@ -16,7 +16,7 @@ from flexjoint.questions import SHEETS, seed_for
 
 pytestmark = pytest.mark.slow
 
-TIMEOUT = 6  # s per notebook: short, so the endless loop costs little
+TIMEOUT = 20  # s per notebook: well above a sheet's ~2 s even on a loaded machine; one endless loop pays it once
 
 
 def answers_cell(sid, seed=0, skip=()):
