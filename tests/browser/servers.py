@@ -54,6 +54,21 @@ def _isolated_env(home: Path) -> dict:
     return env
 
 
+def _die_with_parent():
+    """In the child, before exec: ask Linux to SIGTERM it when pytest dies.
+
+    Teardown stops servers normally; this covers a test run that is itself
+    killed (a CI timeout, Ctrl-C twice), so no server outlives it.
+    """
+    try:
+        import ctypes
+
+        PR_SET_PDEATHSIG = 1
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+    except (OSError, AttributeError):  # not Linux: rely on teardown alone
+        pass
+
+
 class Server:
     """A server process started in its own process group.
 
@@ -77,7 +92,8 @@ class Server:
         self.url, self.token, self.log = url, token, log
         self._log_file = open(log, "wb")
         self.process = subprocess.Popen(argv, env=env, cwd=cwd, stdout=self._log_file,
-                                        stderr=subprocess.STDOUT, start_new_session=True)
+                                        stderr=subprocess.STDOUT, start_new_session=True,
+                                        preexec_fn=_die_with_parent)
         self._wait(ready_path)
 
     def _wait(self, path, timeout=60.0):
