@@ -28,10 +28,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .exact import solve
+from .exact import DEFAULT_QUADRATURE_STEP, solve
 from .model import Joint
 from .presets import DEFAULT_PRESET, PRESETS, RESET_TIME
-from .readouts import fmt, readouts, status
+from .readouts import READOUT_KEYS, fmt, readouts, status
 from .style import COLORS
 
 __all__ = ["Control", "CONTROLS", "DURATION", "GRID", "CHART_STRIDE", "Settings", "LabState",
@@ -458,30 +458,19 @@ class StaticView:
         return {"text/plain": repr(self), "text/html": body}
 
 
-_READOUT_ROWS = (
-    ("theta", "Motor coordinate \N{GREEK SMALL LETTER THETA}, joint side", "rad"),
-    ("q", "Load angle", "rad"),
-    ("theta_dot", "Motor speed, joint side", "rad/s"),
-    ("q_dot", "Load speed", "rad/s"),
-    ("twist", "Twist", "rad"),
-    ("transmitted_torque", "Transmitted torque", "N m"),
-    ("spring_torque", "Spring torque", "N m"),
-    ("damper_torque", "Damper torque", "N m"),
-    ("relative_equilibrium_twist", "Relative equilibrium twist", "rad"),
-    ("common_acceleration", "Common acceleration", "rad/s\N{SUPERSCRIPT TWO}"),
-    ("natural_frequency_hz", "Natural frequency", "Hz"),
-    ("damping_ratio", "Damping ratio", ""),
-    ("stored_energy", "Stored energy", "J"),
-    ("damper_loss", "Damper loss, Simpson 0.002 s", "J"),
-    ("energy_residual", "Energy balance residual", "J"),
-)
-_ENERGY_ROWS = (
-    ("kinetic_energy", "Kinetic energy"),
-    ("spring_energy", "Spring energy"),
-    ("initial_energy", "Initial energy"),
-    ("motor_work", "Motor input work"),
-    ("load_work", "Signed load work"),
-)
+#: Readouts the lab shows: (key, label, unit), labels and units from
+#: :data:`flexjoint.readouts.READOUT_KEYS`; the lab's Simpson step is fixed, so
+#: the damper-loss label names it.
+_READOUT_ROWS = tuple(
+    (key, READOUT_KEYS[key][0] + (f" {fmt(DEFAULT_QUADRATURE_STEP, 3)} s"
+                                  if key == "damper_loss" else ""), READOUT_KEYS[key][1])
+    for key in ("theta", "q", "theta_dot", "q_dot", "twist", "transmitted_torque",
+                "spring_torque", "damper_torque", "relative_equilibrium_twist",
+                "common_acceleration", "natural_frequency_hz", "damping_ratio",
+                "stored_energy", "damper_loss", "energy_residual"))
+#: The energy table (J).
+_ENERGY_ROWS = tuple((key, READOUT_KEYS[key][0]) for key in (
+    "kinetic_energy", "spring_energy", "initial_energy", "motor_work", "load_work"))
 
 
 def readout_html(state: LabState) -> str:

@@ -15,9 +15,9 @@ __all__ = ["READOUT_KEYS", "readouts", "status", "format_readouts", "fmt", "orde
 
 #: Keys of :func:`readouts`, in display order, with (label, unit).
 READOUT_KEYS: dict[str, tuple[str, str]] = {
-    "theta": ("Motor coordinate (joint side)", "rad"),
+    "theta": ("Motor coordinate \N{GREEK SMALL LETTER THETA}, joint side", "rad"),
     "q": ("Load angle", "rad"),
-    "theta_dot": ("Motor speed (joint side)", "rad/s"),
+    "theta_dot": ("Motor speed, joint side", "rad/s"),
     "q_dot": ("Load speed", "rad/s"),
     "twist": ("Twist", "rad"),
     "twist_rate": ("Twist rate", "rad/s"),
@@ -25,7 +25,7 @@ READOUT_KEYS: dict[str, tuple[str, str]] = {
     "spring_torque": ("Spring torque", "N m"),
     "damper_torque": ("Damper torque", "N m"),
     "relative_equilibrium_twist": ("Relative equilibrium twist", "rad"),
-    "common_acceleration": ("Common acceleration", "rad/s^2"),
+    "common_acceleration": ("Common acceleration", "rad/s\N{SUPERSCRIPT TWO}"),
     "mean_angle": ("Inertia-weighted mean angle", "rad"),
     "natural_frequency_rad_s": ("Natural frequency", "rad/s"),
     "natural_frequency_hz": ("Natural frequency", "Hz"),
@@ -38,8 +38,8 @@ READOUT_KEYS: dict[str, tuple[str, str]] = {
     "initial_energy": ("Initial energy", "J"),
     "motor_work": ("Motor input work", "J"),
     "load_work": ("Signed load work", "J"),
-    "damper_loss": ("Damper loss (Simpson)", "J"),
-    "damper_loss_exact": ("Damper loss (exact)", "J"),
+    "damper_loss": ("Damper loss, Simpson", "J"),
+    "damper_loss_exact": ("Damper loss, exact", "J"),
     "energy_residual": ("Energy balance residual", "J"),
     "status": ("Status", ""),
 }
