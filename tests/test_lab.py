@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 
 import flexjoint as fj
+from flexjoint.energy import cumulative_damper_loss
 from flexjoint.lab import (CHART_STRIDE, CONTROLS, GRID, PANELS, STATIC_CLASS, Lab, LabChart,
-                           LabState, Settings, cumulative_damper_loss, lab_figure, readout_html)
+                           LabState, Settings, lab_figure, readout_html)
 
 from seed_figures import DEFAULT_READOUTS as SEED_DEFAULT  # free release at 0.10 s
 
