@@ -6,6 +6,17 @@ plain "not yet") or ``unanswered``. It never raises for a bad answer: a
 string, ``None``, ``...``, an array, a function that raises or returns
 nonsense all get a sentence, not a traceback.
 
+What a question's answer is checked against, for one variant, is a
+:class:`Key` (:func:`make_key`): the expected value, the inputs of a function
+question and its expected outputs, and the wrong answers of the classic
+mistakes with their hints -- all computed once, before any answer is seen.
+The batch grader computes every key of a class before it runs the first
+notebook, so no submission can change how another is scored.
+
+Both the in-notebook check and the grader read an answer the same way
+(:mod:`flexjoint.answers`): a live value is first made plain, exactly as the
+grader receives it from the student's kernel, so the two always agree.
+
 In a notebook a sheet's first cell makes a :class:`Checker`::
 
     from flexjoint.checks import Checker
@@ -30,14 +41,13 @@ import threading
 import time
 import weakref
 from dataclasses import dataclass
-from numbers import Real
 
-import numpy as np
-
+from .answers import MISSING, Function, Opaque, Raised, as_number, as_vector, describe, plain
+from .answers import number_text as _num
 from .questions import Question, sheet as _sheet
 
-__all__ = ["Verdict", "Raised", "Opaque", "MISSING", "CALL_LIMIT", "NEAR", "evaluate",
-           "call_outputs", "time_limit", "CallTimeout", "describe", "Checker"]
+__all__ = ["Verdict", "Key", "make_key", "Raised", "Opaque", "MISSING", "CALL_LIMIT", "NEAR",
+           "evaluate", "call_outputs", "time_limit", "CallTimeout", "describe", "Checker"]
 
 #: States of a verdict.
 CORRECT, WRONG, UNANSWERED = "correct", "wrong", "unanswered"
@@ -48,44 +58,6 @@ CALL_LIMIT = 2.0
 #: A wrong number within this relative distance of the expected one (but outside the
 #: question's tolerance) gets "close — give more digits".
 NEAR = 0.02
-
-
-class _Missing:
-    def __repr__(self):
-        return "MISSING"
-
-
-#: The answer's name is not defined in the notebook at all.
-MISSING = _Missing()
-
-
-@dataclass(frozen=True)
-class Raised:
-    """A call of the student's function raised.
-
-    Parameters
-    ----------
-    text : str
-        What it raised, as ``"Type: message"``.
-    """
-
-    text: str
-
-
-@dataclass(frozen=True)
-class Opaque:
-    """A value the grader could not carry out of the kernel.
-
-    Parameters
-    ----------
-    type : str
-        The name of the value's type.
-    repr : str
-        Its ``repr``, as the kernel printed it.
-    """
-
-    type: str
-    repr: str
 
 
 @dataclass(frozen=True)
@@ -131,109 +103,26 @@ class Verdict:
         return f"✗ {qid}: not yet — {self.message}"
 
 
-def _num(x) -> str:
-    """A number for messages: 6 significant digits, never -0."""
-    if isinstance(x, float) and (math.isnan(x) or math.isinf(x)):
-        return repr(x)
-    s = f"{x:.6g}"
-    return "0" if s in ("-0", "0") else s
-
-
-def describe(value) -> str:
-    """A short, safe description of any answer value (for messages and feedback).
-
-    Parameters
-    ----------
-    value : object
-        Any answer: a number, an array, a function, :data:`MISSING`,
-        :class:`Raised` or :class:`Opaque`.
-
-    Returns
-    -------
-    str
-        A short text (strings and reprs cut to 60 characters); never raises.
-    """
-    try:
-        if value is MISSING:
-            return "not defined"
-        if value is Ellipsis:
-            return "not answered"
-        if value is None:
-            return "None"
-        if isinstance(value, Raised):
-            return f"raised {value.text}"
-        if isinstance(value, Opaque):
-            return f"a {value.type}: {value.repr[:60]}"
-        if isinstance(value, str):
-            return repr(value[:60])
-        if isinstance(value, bool):
-            return repr(value)
-        if isinstance(value, (Real, np.number)) and not isinstance(value, np.bool_):
-            return _num(float(value))
-        if callable(value):
-            return f"a function {getattr(value, '__name__', '?')}"
-        arr = np.asarray(value, dtype=float)
-        if arr.ndim == 1 and arr.size <= 6:
-            return "[" + ", ".join(_num(float(v)) for v in arr) + "]"
-        return f"an array of shape {arr.shape}"
-    except Exception:  # a value whose repr or conversion misbehaves
-        return f"a {type(value).__name__}"
-
-
 def _unit(q: Question) -> str:
     return f" {q.unit}" if q.unit and q.unit != "rad, rad/s" else ""
 
 
-def _as_number(value):
-    """``(float, None)`` or ``(None, reason)`` for a scalar answer."""
-    if isinstance(value, bool) or isinstance(value, np.bool_):
-        return None, f"expected a number, got the boolean {value!r}"
-    if isinstance(value, str):
-        return None, f"expected a number, got the text {value[:40]!r} (drop the quotes)"
-    if isinstance(value, (Raised, Opaque)) or callable(value):
-        return None, f"expected a number, got {describe(value)}"
-    if isinstance(value, (Real, np.integer, np.floating)):
-        x = float(value)
-    else:
-        try:
-            arr = np.asarray(value, dtype=float)
-        except Exception:
-            return None, f"expected a number, got {describe(value)}"
-        if arr.size != 1:
-            return None, f"expected one number, got {describe(value)}"
-        x = float(arr.reshape(()))
-    if not math.isfinite(x):
-        return None, f"your value is {x!r}; expected a finite number"
-    return x, None
-
-
-def _as_vector(value, n):
-    if isinstance(value, (str, bytes, Raised, Opaque)) or callable(value) or value is None:
-        return None, f"expected {n} numbers, got {describe(value)}"
-    try:
-        arr = np.asarray(value, dtype=float).reshape(-1)
-    except Exception:
-        return None, f"expected {n} numbers, got {describe(value)}"
-    if arr.size != n:
-        return None, f"expected {n} numbers, got {arr.size}"
-    if not np.all(np.isfinite(arr)):
-        return None, "the result contains a non-finite number"
-    return arr, None
-
-
 def _close(x, ref, q: Question) -> bool:
-    x, ref = np.asarray(x, dtype=float), np.asarray(ref, dtype=float)
-    return bool(x.shape == ref.shape and np.all(np.abs(x - ref) <= q.atol + q.rtol * np.abs(ref)))
+    """Whether `x` (a float or list of floats) matches `ref` within the question's tolerance."""
+    if isinstance(ref, list) or isinstance(x, list):
+        return (isinstance(x, list) and isinstance(ref, list) and len(x) == len(ref)
+                and all(_close(a, b, q) for a, b in zip(x, ref)))
+    return abs(x - ref) <= q.atol + q.rtol * abs(ref)
 
 
 def _norm_choice(value, choices):
-    """The option a choice answer names, or None."""
+    """The option a (plain) choice answer names, or None."""
     if isinstance(value, str):
         def key(text):  # case, spaces, "-" and "_" do not matter
             return re.sub(r"[^a-z0-9.]", "", text.lower())
 
         return next((c for c in choices if key(c) == key(value)), None)
-    x, _ = _as_number(value)
+    x, _ = as_number(value)
     if x is not None:
         for c in choices:
             try:
@@ -265,6 +154,99 @@ def _auto_hints(q: Question, expected: float):
     out.append((-expected, "The sign is flipped; check the sign conventions "
                            "(docs/conventions.md)."))
     return out
+
+
+def _reference(value):
+    """A model-computed value as a plain float or list of floats."""
+    v = plain(value)
+    if isinstance(v, list):
+        out, problem = as_vector(v, None)
+        if problem:
+            raise ValueError(f"reference output {describe(v)}: {problem}")
+        return out
+    x, problem = as_number(v)
+    if problem:
+        raise ValueError(f"reference value {describe(v)}: {problem}")
+    return x
+
+
+@dataclass(frozen=True)
+class Key:
+    """What one question's answer is checked against, for one variant.
+
+    Made by :func:`make_key` from the model before any answer is seen; the
+    grader makes every key of a class before it runs the first notebook.
+
+    Attributes
+    ----------
+    qid : str
+        The question id.
+    expected : float, str or tuple
+        The answer: a float (number question), one of the options (choice),
+        or the expected output for each input (function question; each a
+        float or a list of floats).
+    inputs : tuple of tuple
+        A function question's argument tuples (empty otherwise).
+    hints : tuple of (wrong, message)
+        The classic mistakes, in the order they are tried: the wrong answer
+        (like `expected`; for a function, one output per input, None where the
+        mistaken formula does not apply) and the sentence the student reads.
+    """
+
+    qid: str
+    expected: object
+    inputs: tuple = ()
+    hints: tuple = ()
+
+
+def make_key(q: Question, params: dict) -> Key:
+    """Compute question `q`'s :class:`Key` for a variant's parameters.
+
+    Parameters
+    ----------
+    q : Question
+    params : dict
+        The variant's parameters (:meth:`flexjoint.questions.Sheet.params`).
+
+    Returns
+    -------
+    Key
+    """
+    def wrong_of(hint):
+        try:
+            return hint.wrong(params)
+        except Exception:  # a mistake that does not apply to these numbers
+            return None
+
+    if q.kind == "number":
+        expected = _reference(q.expected(params))
+        hints = []
+        for h in q.hints:
+            w = wrong_of(h)
+            try:
+                w = _reference(w)
+            except (ValueError, TypeError):
+                continue
+            hints.append((w, _fmt_hint(h.message, params)))
+        hints += _auto_hints(q, expected)
+        return Key(q.id, expected, (), tuple(hints))
+    if q.kind == "choice":
+        hints = tuple((wrong_of(h), _fmt_hint(h.message, params)) for h in q.hints)
+        return Key(q.id, q.expected(params), (), hints)
+    inputs = tuple(q.call_inputs(params))
+    ref = q.expected(params)
+    expected = tuple(_reference(ref(*args)) for args in inputs)
+    hints = []
+    for h in q.hints:
+        f = wrong_of(h)
+        outs = []
+        for args in inputs:
+            try:
+                outs.append(_reference(f(*args)))
+            except Exception:
+                outs.append(None)
+        hints.append((tuple(outs), _fmt_hint(h.message, params)))
+    return Key(q.id, expected, inputs, tuple(hints))
 
 
 def _timeout_text(limit) -> str:
@@ -338,19 +320,18 @@ def time_limit(seconds: float | None):
             signal.setitimer(signal.ITIMER_REAL, max(outer - (time.monotonic() - start), 1e-3))
 
 
-def call_outputs(q: Question, params: dict, func, limit: float | None = CALL_LIMIT) -> list:
-    """Call a student's function on the question's inputs; never raises, never hangs.
+def call_outputs(inputs, func, limit: float | None = CALL_LIMIT) -> list:
+    """Call a student's function on each input; never raises, never hangs.
 
     Each call runs under :func:`time_limit` with its output to stdout thrown
-    away (a ``print`` in the function would show the check's inputs). After
-    a call that runs out of time the remaining inputs are not tried.
+    away (a ``print`` in the function would show the check's inputs), on
+    fresh copies of list arguments. After a call that runs out of time the
+    remaining inputs are not tried.
 
     Parameters
     ----------
-    q : Question
-        A function question.
-    params : dict
-        The sheet's parameters.
+    inputs : sequence of tuple
+        Argument tuples (a :class:`Key`'s ``inputs``).
     func : callable
         The student's function.
     limit : float or None, default :data:`CALL_LIMIT`
@@ -359,14 +340,15 @@ def call_outputs(q: Question, params: dict, func, limit: float | None = CALL_LIM
     Returns
     -------
     list
-        One entry per input: the returned value, or :class:`Raised`.
+        One entry per input: the returned value made plain
+        (:func:`flexjoint.answers.plain`), or :class:`Raised`.
     """
     out = []
-    inputs = q.call_inputs(params)
     for args in inputs:
         try:
             with contextlib.redirect_stdout(io.StringIO()), time_limit(limit):
-                out.append(func(*[list(a) if isinstance(a, (list, tuple)) else a for a in args]))
+                value = func(*[list(a) if isinstance(a, (list, tuple)) else a for a in args])
+            out.append(plain(value))
         except CallTimeout as exc:
             out.append(Raised(f"TimeoutError: {exc}"))
             out += [out[-1]] * (len(inputs) - len(out))
@@ -391,41 +373,52 @@ def _args_text(args) -> str:
                      for a in args)
 
 
-def _evaluate_function(q, params, value, outputs):
+def _evaluate_function(q, key, value, outputs):
     if value is MISSING:
         return UNANSWERED, f"define the function {q.signature}"
-    if not callable(value) and outputs is None:
+    if outputs is None:
         if value is None or value is Ellipsis:
             return UNANSWERED, f"define the function {q.signature}"
+        if isinstance(value, Function):
+            return WRONG, "the grader got no output from this function"
         return WRONG, f"{q.id} should be a function {q.signature}, got {describe(value)}"
-    if outputs is None:
-        outputs = call_outputs(q, params, value)
-    inputs = q.call_inputs(params)
+    if len(outputs) != len(key.inputs):
+        return WRONG, "the grader got no output for some calls of this function"
     if all(o is None or o is Ellipsis for o in outputs):
         return UNANSWERED, "the function returns nothing yet; write its body"
-    ref = q.expected(params)
-    vector = len(np.atleast_1d(ref(*inputs[0]))) > 1 if inputs else False
-    for args, out in zip(inputs, outputs):
-        want = ref(*args)
-        got, problem = (_as_vector(out, len(want)) if vector else _as_number(out))
+    for i, (args, want, out) in enumerate(zip(key.inputs, key.expected, outputs)):
         call = f"{q.id}({_args_text(args)})"
         if isinstance(out, Raised):
             return WRONG, f"{call} raised {out.text}"
+        got, problem = as_vector(out, len(want)) if isinstance(want, list) else as_number(out)
         if problem:
             return WRONG, f"{call}: {problem}"
         if _close(got, want, q):
             continue
-        for h in q.hints:
-            try:
-                if _close(got, h.wrong(params)(*args), q):
-                    return WRONG, f"{call} returned {describe(out)}: {_fmt_hint(h.message, params)}"
-            except Exception:
-                continue
+        for wrong, message in key.hints:
+            if wrong[i] is not None and _close(got, wrong[i], q):
+                return WRONG, f"{call} returned {describe(out)}: {message}"
         return WRONG, f"{call} returned {describe(out)}{_unit(q)}, which is not right"
     return CORRECT, ""
 
 
-def evaluate(q: Question, params: dict, value, outputs=None) -> Verdict:
+def _evaluate_number(q, key, value):
+    x, problem = as_number(value)
+    if problem:
+        return WRONG, problem, describe(value)
+    shown = f"{_num(x)}{_unit(q)}"
+    if _close(x, key.expected, q):
+        return CORRECT, "", shown
+    for wrong, text in key.hints:
+        if not _close(wrong, key.expected, q) and _close(x, wrong, q):
+            return WRONG, f"{shown}: {text}", shown
+    if q.rtol > 0 and abs(x - key.expected) <= q.atol + NEAR * abs(key.expected):
+        return WRONG, (f"{shown}: close — give more digits; this answer is checked "
+                       f"{q.precision}"), shown
+    return WRONG, f"{shown} is not right", shown
+
+
+def evaluate(q: Question, params: dict, value, outputs=None, key: Key | None = None) -> Verdict:
     """Check one answer; never raises for a bad answer.
 
     Parameters
@@ -434,21 +427,31 @@ def evaluate(q: Question, params: dict, value, outputs=None) -> Verdict:
     params : dict
         The sheet's parameters for the student's variant.
     value : object
-        The student's answer: any Python object, :data:`MISSING` when the
-        name is not defined. For a function question, the function itself
+        The student's answer: any Python object (it is read as the grader
+        reads it, see :func:`flexjoint.answers.plain`), :data:`MISSING` when
+        the name is not defined. For a function question, the function itself
         (it is called on the question's inputs) ...
     outputs : list, optional
         ... or, from the grader, what the function returned on each input
         (values or :class:`Raised`), computed inside the student's kernel.
+    key : Key, optional
+        The question's key for these parameters; computed here when omitted.
 
     Returns
     -------
     Verdict
     """
-    shown = describe(value)
     try:
+        key = key if key is not None else make_key(q, params)
+        if q.kind == "function" and outputs is None and callable(value) \
+                and not isinstance(value, Function):
+            outputs = call_outputs(key.inputs, value)
+        value = plain(value)
+        if outputs is not None:
+            outputs = [o if isinstance(o, Raised) else plain(o) for o in outputs]
+        shown = describe(value)
         if q.kind == "function":
-            state, msg = _evaluate_function(q, params, value, outputs)
+            state, msg = _evaluate_function(q, key, value, outputs)
             if outputs is not None and value is not MISSING:
                 shown = _shown_outputs(outputs)
         elif value is MISSING or value is None or value is Ellipsis:
@@ -458,38 +461,19 @@ def evaluate(q: Question, params: dict, value, outputs=None) -> Verdict:
                 f"replace the ... with {what}"
         elif q.kind == "choice":
             choice = _norm_choice(value, q.choices)
-            expected = q.expected(params)
             if choice is None:
                 state, msg = WRONG, (f"{shown} is not one of the options: "
                                      + ", ".join(repr(c) for c in q.choices))
-            elif choice == expected:
+            elif choice == key.expected:
                 state, msg = CORRECT, ""
             else:
                 state = WRONG
-                msg = next((_fmt_hint(h.message, params) for h in q.hints
-                            if h.wrong(params) == choice), f"{choice!r} is not the answer")
+                msg = next((text for wrong, text in key.hints if wrong == choice),
+                           f"{choice!r} is not the answer")
         else:
-            x, problem = _as_number(value)
-            if problem:
-                state, msg = WRONG, problem
-            else:
-                expected = float(q.expected(params))
-                shown = f"{_num(x)}{_unit(q)}"
-                if _close(x, expected, q):
-                    state, msg = CORRECT, ""
-                else:
-                    state, msg = WRONG, f"{_num(x)}{_unit(q)} is not right"
-                    candidates = [(h.wrong(params), _fmt_hint(h.message, params)) for h in q.hints]
-                    for wrong, text in candidates + _auto_hints(q, expected):
-                        if not _close(wrong, expected, q) and _close(x, wrong, q):
-                            msg = f"{_num(x)}{_unit(q)}: {text}"
-                            break
-                    else:
-                        if q.rtol > 0 and abs(x - expected) <= q.atol + NEAR * abs(expected):
-                            msg = (f"{_num(x)}{_unit(q)}: close — give more digits; this answer "
-                                   f"is checked {q.precision}")
+            state, msg, shown = _evaluate_number(q, key, value)
     except Exception as exc:  # a bug or a hostile value: still one line
-        state, msg = WRONG, f"could not check this answer ({type(exc).__name__}: {exc})"
+        state, msg, shown = WRONG, f"could not check this answer ({type(exc).__name__}: {exc})", "?"
     if state == UNANSWERED and value is not MISSING:
         shown = "not answered"
     points = q.points if state == CORRECT else 0
@@ -504,7 +488,7 @@ class Checker:
     sheet_id : str
         A sheet of :data:`flexjoint.questions.SHEETS`.
     seed : int, default 0
-        The variant seed written by ``build-exercises`` (0: the lesson's numbers).
+        The variant seed written by ``build-exercises`` (0: the standard numbers).
     call_limit : float or None, default :data:`CALL_LIMIT`
         Seconds each call of a student's function may take (None: no limit).
 
@@ -521,21 +505,38 @@ class Checker:
         self.seed = seed
         self.params = self.sheet.params(seed)
         self.call_limit = call_limit
+        self._keys = {}
         self._slow = weakref.WeakSet()  # functions that ran out of time: not called again
 
     def __repr__(self):
         return f"Checker({self.sheet.id!r}, seed={self.seed})"
 
-    def _outputs(self, q: Question, func):
-        """What `func` returns on `q`'s inputs; a function that once ran out of time is not
-        called again (so ``summary()`` does not wait for it a second time)."""
+    def key(self, qid: str) -> Key:
+        """Question `qid`'s :class:`Key` for this variant (computed once).
+
+        Parameters
+        ----------
+        qid : str
+            A question id of the sheet.
+
+        Returns
+        -------
+        Key
+        """
+        if qid not in self._keys:
+            self._keys[qid] = make_key(self.sheet.question(qid), self.params)
+        return self._keys[qid]
+
+    def _outputs(self, key: Key, func):
+        """What `func` returns on the key's inputs; a function that once ran out of time is
+        not called again (so ``summary()`` does not wait for it a second time)."""
         try:
             slow = func in self._slow
         except TypeError:  # not weak-referenceable, so never recorded
             slow = False
         if slow:
-            return [Raised(_timeout_text(self.call_limit))] * len(q.call_inputs(self.params))
-        out = call_outputs(q, self.params, func, self.call_limit)
+            return [Raised(_timeout_text(self.call_limit))] * len(key.inputs)
+        out = call_outputs(key.inputs, func, self.call_limit)
         if any(isinstance(o, Raised) and o.text.startswith("TimeoutError") for o in out):
             try:
                 self._slow.add(func)
@@ -564,15 +565,16 @@ class Checker:
         Verdict
         """
         q = self.sheet.question(qid)
+        key = self.key(qid)
         if value:
             v = value[0]
         else:
             ns = namespace if namespace is not None else {}
             v = ns.get(qid, MISSING)
         if q.kind == "function" and callable(v):
-            verdict = evaluate(q, self.params, v, self._outputs(q, v))
+            verdict = evaluate(q, self.params, v, self._outputs(key, v), key=key)
             return dataclasses.replace(verdict, shown=describe(v))
-        return evaluate(q, self.params, v)
+        return evaluate(q, self.params, v, key=key)
 
     def __call__(self, qid: str, *value) -> None:
         """Print one line: correct, not yet (with a hint) or not answered yet.

@@ -36,8 +36,14 @@ from pathlib import Path
 
 from .questions import SHEETS, Question, Sheet, seed_for, sheet as _sheet
 
-__all__ = ["BEGIN", "END", "setup_source", "placeholder", "strip_solution",
-           "make_variant", "build_exercise", "add_arguments", "run"]
+__all__ = ["BEGIN", "END", "setup_source", "placeholder", "strip_solution", "defined_names",
+           "read_roster", "light_imports", "make_variant", "build_exercise", "add_arguments", "run"]
+
+def light_imports():
+    """Skip jsonschema's IRI format checker (1.5-2.5 s to import here, never used
+    for notebooks): nbformat's schema has no "iri" formats."""
+    sys.modules.setdefault("rfc3987_syntax", None)
+
 
 BEGIN = "### BEGIN SOLUTION"
 END = "### END SOLUTION"
@@ -105,7 +111,18 @@ def placeholder(q: Question) -> str:
     return f"{q.id} = ...  # your answer{unit}"
 
 
-def _defined_names(lines) -> list[str]:
+def defined_names(lines) -> list[str]:
+    """Names a cell's top-level lines assign or ``def``ine (the answers it gives).
+
+    Parameters
+    ----------
+    lines : list of str
+        The cell's source lines.
+
+    Returns
+    -------
+    list of str
+    """
     names = []
     for line in lines:
         m = re.match(r"^def\s+([A-Za-z_]\w*)\s*\(", line)
@@ -153,7 +170,7 @@ def strip_solution(source: str, sheet: Sheet, where: str = "cell") -> tuple[str,
             if not inside:
                 raise ValueError(f"{where}: {END} without {BEGIN}")
             inside = False
-            names = [n for n in dict.fromkeys(_defined_names(region)) if n in ids]
+            names = [n for n in dict.fromkeys(defined_names(region)) if n in ids]
             out.extend(placeholder(ids[n]) for n in names)
             if not names:
                 out.append("# your code here")
@@ -261,7 +278,24 @@ def _stale_solution_cells(path, nb) -> list[str]:
             for i, (a, b) in enumerate(zip(nb.cells, fresh.cells)) if a.source != b.source]
 
 
-def _read_roster(path: Path):
+def read_roster(path: Path):
+    """The roster's students and their variant seeds.
+
+    Parameters
+    ----------
+    path : Path
+        A CSV with a ``student`` column (or ``id``/``student_id``) and an
+        optional ``seed`` column.
+
+    Returns
+    -------
+    list of (str, int)
+
+    Raises
+    ------
+    flexjoint.cli.UsageError
+        An unreadable file, no students, a bad id or seed, a repeated student.
+    """
     from .cli import UsageError
 
     try:
@@ -330,9 +364,8 @@ def run(args) -> int:
         options raise :class:`flexjoint.cli.UsageError`.
     """
     from .cli import UsageError
-    from .grading import _light_imports
 
-    _light_imports()
+    light_imports()
 
     sols = _solutions(Path(args.solutions))
     if args.roster:
@@ -340,7 +373,7 @@ def run(args) -> int:
             raise UsageError("--roster needs --out DIR")
         if args.check:
             raise UsageError("--check compares exercises/ with the solutions; do not give --roster")
-        jobs = [(Path(args.out) / sid, seed, sid) for sid, seed in _read_roster(Path(args.roster))]
+        jobs = [(Path(args.out) / sid, seed, sid) for sid, seed in read_roster(Path(args.roster))]
     else:
         jobs = [(Path(args.out or "exercises"), 0, None)]
     problems, written = [], 0

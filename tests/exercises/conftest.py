@@ -15,6 +15,18 @@ SOLUTIONS = ROOT / "solutions"
 EXERCISES = ROOT / "exercises"
 
 
+def need_bwrap():
+    """Skip without bubblewrap, unless FLEXJOINT_REQUIRE_SANDBOX=1 (CI) makes it a failure."""
+    import os
+    import shutil
+
+    if shutil.which("bwrap") is None:
+        if os.environ.get("FLEXJOINT_REQUIRE_SANDBOX") == "1":
+            pytest.fail("bwrap is not on the PATH; FLEXJOINT_REQUIRE_SANDBOX=1 requires the "
+                        "sandboxed grading tests")
+        pytest.skip("bwrap (bubblewrap) is not installed")
+
+
 def read(path):
     return nbformat.read(path, as_version=4)
 
@@ -48,5 +60,5 @@ def fjx():
     import types
 
     return types.SimpleNamespace(read=read, with_cells=with_cells, write=write,
-                                 flexjoint=flexjoint, ROOT=ROOT, SOLUTIONS=SOLUTIONS,
-                                 EXERCISES=EXERCISES)
+                                 flexjoint=flexjoint, need_bwrap=need_bwrap, ROOT=ROOT,
+                                 SOLUTIONS=SOLUTIONS, EXERCISES=EXERCISES)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import copy
 import csv
 import json
+from pathlib import Path
 
 import pytest
 
@@ -217,9 +218,15 @@ def test_unanswered_values_and_broken_files_read_plainly_in_the_feedback(graded)
     assert "broken.ipynb: error: not a notebook (broken JSON) 0\n" in graded[2].stdout
 
 
-def test_a_kernel_that_exits_is_an_error_not_a_pass(graded):
-    row = graded[0]["exit.ipynb"]
-    assert row["status"].startswith("error: the kernel died") and row["score"] == "0"
+def test_a_kernel_that_exits_is_an_error_and_only_the_answers_before_it_count(fjx, graded):
+    rows, d, _ = graded
+    row = rows["exit.ipynb"]
+    nb = fjx.read(d / "subs" / "exit.ipynb")
+    cell = next(i for i, c in enumerate(nb.cells, start=1) if "os._exit" in c.source)
+    assert row["status"] == f"error: the kernel died in cell {cell}; answers before it graded"
+    assert row["hold_u"] == "1" and row["score"] == "1"  # hold_u = 0.5 ran before the exit
+    assert f"**The kernel died (os._exit, a crash or a memory limit) in cell {cell}**" in \
+        feedback(d, "exit")
 
 
 def test_an_exception_mid_notebook_keeps_grading_later_cells(graded):
@@ -316,6 +323,10 @@ def test_rows_survive_and_are_kept_on_restart(fjx, graded, tmp_path):
     (["--jobs", "x"], "--jobs must be a whole number"),
     (["--jobs", "0"], "--jobs must be 1 or more"),
     (["--roster", "nowhere.csv"], "--roster: cannot read nowhere.csv"),
+    (["--jobs", "65"], "--jobs must be at most 64"),
+    (["--sandbox", "docker"], "--sandbox must be one of auto, bwrap, none, got 'docker'"),
+    (["--memory", "lots"], "--memory (MB) must be a whole number, got 'lots'"),
+    (["--memory", "100"], "--memory (MB) must be at least 512"),
 ])
 def test_bad_grade_arguments_are_one_line_exit_2(fjx, tmp_path, args, words):
     sub = fjx.EXERCISES / "01_coupling.ipynb"
@@ -328,3 +339,81 @@ def test_missing_submission_path_is_one_line_exit_2(fjx, tmp_path):
     r = fjx.flexjoint("grade", tmp_path / "nowhere", "--out", tmp_path / "g.csv")
     words = "neither a file nor a folder"
     assert r.returncode == 2 and words in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def _no_bwrap_env(tmp_path):
+    """An environment whose PATH has Python but no bwrap."""
+    import os
+    import sys
+
+    bindir = tmp_path / "bin"
+    bindir.mkdir()
+    (bindir / "python").symlink_to(sys.executable)
+    return dict(os.environ, PATH=str(bindir))
+
+
+def test_sandbox_bwrap_without_bwrap_is_one_line_exit_2(fjx, tmp_path):
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "flexjoint", "grade", fjx.EXERCISES / "01_coupling.ipynb",
+                        "--out", tmp_path / "g.csv", "--sandbox", "bwrap"], cwd=fjx.ROOT,
+                       env=_no_bwrap_env(tmp_path), capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert "--sandbox bwrap: bwrap is not on the PATH" in r.stderr
+    assert not (tmp_path / "g.csv").exists()
+
+
+def test_auto_without_bwrap_grades_with_one_warning_line(fjx, tmp_path):
+    import subprocess
+    import sys
+
+    sub = fjx.write(fjx.read(fjx.SOLUTIONS / "02_twist_under_load.ipynb"), tmp_path / "s.ipynb")
+    r = subprocess.run([sys.executable, "-m", "flexjoint", "grade", sub, "--out", tmp_path / "g.csv"],
+                       cwd=fjx.ROOT, env=_no_bwrap_env(tmp_path), capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(
+        "warning: bwrap (bubblewrap) not found, grading without a sandbox: student code runs as "
+        "you, can read and change your files, use the network and see other processes")
+    row = next(csv.DictReader(open(tmp_path / "g.csv")))
+    assert row["status"] == "ok" and row["score"] == row["max_score"]
+
+
+def test_memory_sets_the_kernels_address_space_limit(fjx, tmp_path):
+    fjx.need_bwrap()
+    ex = fjx.read(fjx.EXERCISES / "02_twist_under_load.ipynb")
+    probe = ("try:\n    block = bytearray(1 << 30)\n    stiff_effect = 'allocated'\n"
+             "except MemoryError:\n    stiff_effect = 'refused'")
+    sub = fjx.write(fjx.with_cells(ex, probe), tmp_path / "subs" / "probe.ipynb")
+    for memory, word in (("768", "refused"), ("2048", "allocated")):
+        r = fjx.flexjoint("grade", sub, "--out", tmp_path / f"g{memory}.csv", "--memory", memory,
+                          "--feedback", tmp_path / f"fb{memory}", "--sandbox", "bwrap")
+        assert r.returncode == 0, r.stderr
+        text = next((tmp_path / f"fb{memory}").glob("*.md")).read_text()
+        assert f"| `stiff_effect` | 0 / 1 | '{word}' |" in text, (memory, text)
+
+
+def test_two_submissions_of_one_student_and_sheet_are_flagged(fjx, tmp_path):
+    roster = tmp_path / "roster.csv"
+    roster.write_text("student\nada\nbob\n")
+    r = fjx.flexjoint("build-exercises", "--roster", roster, "--out", tmp_path / "issued")
+    assert r.returncode == 0, r.stderr
+    ada = fjx.read(tmp_path / "issued" / "ada" / "02_twist_under_load.ipynb")
+    fjx.write(ada, tmp_path / "in" / "ada" / "02_twist_under_load.ipynb")
+    fjx.write(ada, tmp_path / "in" / "ada" / "02 again.IPYNB")
+    fjx.write(fjx.read(tmp_path / "issued" / "bob" / "02_twist_under_load.ipynb"),
+              tmp_path / "in" / "bob" / "02_twist_under_load.ipynb")
+    (tmp_path / "in" / "bob" / "notes.txt").write_text("my notes")
+    r = fjx.flexjoint("grade", tmp_path / "in", "--out", tmp_path / "g.csv", "--jobs", 2)
+    assert r.returncode == 0, r.stderr
+    rows = {x["submission"]: x for x in csv.DictReader(open(tmp_path / "g.csv"))}
+    a1 = str(tmp_path / "in" / "ada" / "02_twist_under_load.ipynb")
+    a2 = str(tmp_path / "in" / "ada" / "02 again.IPYNB")
+    assert len(rows) == 4  # every file gets a row, the stray text file too
+    assert rows[a1]["note"] == f"duplicate: student ada handed in 02_twist_under_load 2 times (also {a2})"
+    assert rows[a2]["note"] == f"duplicate: student ada handed in 02_twist_under_load 2 times (also {a1})"
+    assert rows[str(tmp_path / "in" / "bob" / "02_twist_under_load.ipynb")]["note"] == ""
+    assert rows[str(tmp_path / "in" / "bob" / "notes.txt")]["status"].startswith(
+        "error: not a notebook (a .txt file")

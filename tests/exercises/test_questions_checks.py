@@ -7,6 +7,8 @@ worked examples), with the tolerance of their printed decimals.
 from __future__ import annotations
 
 import math
+from decimal import Decimal
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -115,14 +117,19 @@ def test_unanswered(value):
 @pytest.mark.parametrize("value, words", [
     ("0.0625", "text"), (True, "boolean"), (np.array([0.0625, 1.0]), "one number"),
     (float("nan"), "finite"), (lambda: 1, "expected a number"), (object(), "expected a number"),
-    (1 + 2j, "expected a number"), ([], "one number"),
+    (1 + 2j, "expected a real number, got the complex number 1+2j"), ([], "one number"),
+    ({"twist": 0.0625}, "expected a number, got a dict"), ([[0.0625, 1.0]], "one number"),
 ])
 def test_wrong_types_get_a_sentence(value, words):
     v = verdict("hold_twist", value)
     assert v.state == "wrong" and v.points == 0 and words in v.message
 
 
-@pytest.mark.parametrize("value", [0.0625, np.float32(0.0625), np.array(0.0625), [0.0625], 0.06251])
+@pytest.mark.parametrize("value", [
+    0.0625, np.float32(0.0625), np.array(0.0625), [0.0625], 0.06251, np.longdouble(0.0625),
+    Fraction(1, 16), Decimal("0.0625"), complex(0.0625, 0.0), np.complex128(0.0625),
+    [[[0.0625]]], np.array([[[0.0625]]]), (0.0625,), np.int64(0) + 0.0625,
+])
 def test_correct_numbers_in_several_types(value):
     assert verdict("hold_twist", value).state == "correct"
 

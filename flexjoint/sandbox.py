@@ -1,0 +1,390 @@
+"""The sandbox a student's kernel runs in when the grader runs a submission.
+
+``python -m flexjoint grade --sandbox {auto,bwrap,none}`` resolves to a
+:class:`Sandbox` once per batch (:func:`resolve`); each submission's kernel
+is then started with :meth:`Sandbox.kernel_command`.
+
+``bwrap`` (bubblewrap, the sandbox Flatpak uses; Debian package
+``bubblewrap``) gives every kernel
+
+* a filesystem of read-only system folders, the Python installation, the
+  virtual environment and a frozen copy of ``flexjoint`` -- nothing else of
+  the machine: the instructor's checkout, home folder, other submissions, the
+  grades CSV and the feedback folder are not there at all;
+* a private, size-limited ``/tmp`` and working directory ``/scratch`` (the
+  only writable places) and its own Jupyter runtime directory;
+* no network (its own network namespace: even 127.0.0.1 is its own), its
+  own PID namespace (every process it starts dies with it) and IPC
+  namespace; when run by root, its own unprivileged user id per job slot;
+* a minimal environment (an allow-list, never the grader's ``os.environ``);
+* limits: address space (``--memory``, default 2 GiB), processes, file
+  size, CPU time and open files.
+
+``none`` applies only the limits (``setrlimit``) and the minimal environment;
+``auto`` is ``bwrap`` when it is on the PATH and works here, else ``none``
+with one warning line saying what is not isolated.
+
+The kernel talks to the grader over ZeroMQ **IPC** sockets in a folder only
+its own sandbox can see (TCP cannot cross the network namespace).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pwd
+import shutil
+import site
+import subprocess
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+__all__ = ["MODES", "Limits", "Sandbox", "resolve", "SandboxError", "LIMIT_SHIM"]
+
+#: The values of ``--sandbox``.
+MODES = ("auto", "bwrap", "none")
+
+#: System folders bound read-only into the sandbox (those that exist).
+SYSTEM_DIRS = ("/usr", "/bin", "/sbin", "/lib", "/lib32", "/lib64", "/libx32", "/etc")
+
+#: First user id tried for a job slot when the grader runs as root.
+FIRST_UID = 61000
+
+#: Sets resource limits, then becomes the given command (runs with ``python -I -S``).
+LIMIT_SHIM = (
+    "import json, os, resource, sys\n"
+    "for name, (soft, hard) in json.loads(sys.argv[1]).items():\n"
+    "    resource.setrlimit(getattr(resource, name), (soft, hard))\n"
+    "os.execv(sys.argv[2], sys.argv[2:])\n"
+)
+
+
+class SandboxError(Exception):
+    """The sandbox asked for cannot run here; the message says why in one line."""
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Resource limits of one submission's kernel.
+
+    Attributes
+    ----------
+    memory_mb : int
+        Address space, MiB (``RLIMIT_AS``; ``--memory``).
+    processes : int
+        Processes and threads of the job's user (``RLIMIT_NPROC``).
+    file_size_mb : int
+        Largest file it may write, MiB (``RLIMIT_FSIZE``).
+    cpu_s : int
+        CPU seconds (``RLIMIT_CPU``); the kernel is killed after 5 more.
+    open_files : int
+        Open file descriptors (``RLIMIT_NOFILE``).
+    scratch_mb, tmp_mb : int
+        Sizes of the private ``/scratch`` and ``/tmp`` (``bwrap`` only), MiB.
+    """
+
+    memory_mb: int = 2048
+    processes: int = 512
+    file_size_mb: int = 64
+    cpu_s: int = 300
+    open_files: int = 1024
+    scratch_mb: int = 512
+    tmp_mb: int = 256
+
+    def rlimits(self, processes: int | None = None) -> dict:
+        """The limits as ``{resource name: (soft, hard)}`` for :data:`LIMIT_SHIM`.
+
+        Parameters
+        ----------
+        processes : int, optional
+            The ``RLIMIT_NPROC`` value to use instead of :attr:`processes`.
+
+        Returns
+        -------
+        dict
+        """
+        mib = 1 << 20
+        nproc = self.processes if processes is None else processes
+        return {"RLIMIT_AS": (self.memory_mb * mib,) * 2,
+                "RLIMIT_NPROC": (nproc, nproc),
+                "RLIMIT_FSIZE": (self.file_size_mb * mib,) * 2,
+                "RLIMIT_CPU": (self.cpu_s, self.cpu_s + 5),
+                "RLIMIT_NOFILE": (self.open_files, self.open_files),
+                "RLIMIT_CORE": (0, 0)}
+
+
+def _user_tasks(uid: int) -> int:
+    """Processes and threads the user `uid` runs now (what ``RLIMIT_NPROC`` counts)."""
+    n = 0
+    for status in Path("/proc").glob("[0-9]*/status"):
+        try:
+            text = status.read_text()
+        except OSError:
+            continue
+        fields = dict(line.split(":", 1) for line in text.splitlines() if ":" in line)
+        try:
+            if int(fields.get("Uid", "-1").split()[0]) == uid:
+                n += int(fields.get("Threads", "1"))
+        except ValueError:
+            continue
+    return n
+
+
+def _free_uids(n: int) -> list[int]:
+    """`n` user ids from :data:`FIRST_UID` on that no account uses."""
+    out, uid = [], FIRST_UID
+    while len(out) < n:
+        try:
+            pwd.getpwuid(uid)
+        except KeyError:
+            out.append(uid)
+        uid += 1
+    return out
+
+
+def _python_dirs() -> list[str]:
+    """Folders the kernel's Python needs: installation, virtual environment, site-packages."""
+    dirs = [sys.base_prefix, sys.prefix, sys.exec_prefix,
+            str(Path(sys.executable).resolve().parent.parent)]
+    dirs += [p for p in site.getsitepackages() if os.path.isdir(p)]
+    out = []
+    for d in sorted({os.path.realpath(d) for d in dirs} | {os.path.abspath(d) for d in dirs}):
+        if os.path.isdir(d) and not any(d == o or d.startswith(o + os.sep) for o in out):
+            out.append(d)
+    return out
+
+
+def _parents(path: str) -> list[str]:
+    p, out = Path(path).parent, []
+    while str(p) != p.root:
+        out.insert(0, str(p))
+        p = p.parent
+    return out
+
+
+@dataclass
+class Sandbox:
+    """How this batch's kernels are started.
+
+    Attributes
+    ----------
+    mode : {"bwrap", "none"}
+    limits : Limits
+    bwrap : str or None
+        The ``bwrap`` executable (mode ``bwrap``).
+    warning : str or None
+        One line for the instructor when isolation is missing.
+    uids : list of int
+        One user id per job slot (``bwrap`` run by root), else empty.
+    """
+
+    mode: str
+    limits: Limits
+    bwrap: str | None = None
+    warning: str | None = None
+    uids: list = field(default_factory=list)
+
+    def environment(self, snapshot: Path, home: str, tmp: str) -> dict:
+        """The kernel's whole environment: an allow-list, nothing taken from ``os.environ``.
+
+        Parameters
+        ----------
+        snapshot : Path
+            Folder holding the frozen ``flexjoint`` package (put on ``PYTHONPATH``).
+        home, tmp : str
+            The kernel's home and temporary folders.
+
+        Returns
+        -------
+        dict
+        """
+        bindir = str(Path(sys.executable).parent)
+        return {
+            "PATH": os.pathsep.join([bindir, "/usr/local/bin", "/usr/bin", "/bin"]),
+            "HOME": home, "TMPDIR": tmp, "LANG": "C.UTF-8", "LC_ALL": "C.UTF-8",
+            "PYTHONPATH": str(snapshot), "PYTHONNOUSERSITE": "1", "PYTHONDONTWRITEBYTECODE": "1",
+            "MPLBACKEND": "Agg", "MPLCONFIGDIR": f"{home}/.matplotlib",
+            "IPYTHONDIR": f"{home}/.ipython", "JUPYTER_CONFIG_DIR": f"{home}/.jupyter",
+            "JUPYTER_DATA_DIR": f"{home}/.jupyter-data",
+            "JUPYTER_RUNTIME_DIR": f"{home}/.jupyter-runtime",
+            "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+            "PYDEVD_DISABLE_FILE_VALIDATION": "1",
+        }
+
+    def kernel_command(self, job: Path, snapshot: Path, slot: int = 0,
+                       command: list | None = None) -> tuple[list, dict, str]:
+        """The command, environment and working directory of one job's kernel.
+
+        Parameters
+        ----------
+        job : Path
+            The job's private folder on the grader's side; its ``ipc``
+            subfolder holds the connection file and the kernel's sockets.
+        snapshot : Path
+            Folder holding the frozen ``flexjoint`` package.
+        slot : int
+            The job slot (0 … jobs-1): which user id the kernel runs as.
+        command : list of str, optional
+            What to run in the sandbox; by default the IPython kernel.
+
+        Returns
+        -------
+        (list of str, dict, str)
+            ``argv`` (with ``{connection_file}`` where jupyter_client puts
+            the connection file), ``env`` and ``cwd`` for launching it.
+        """
+        python = sys.executable
+        kernel = command or [python, "-m", "ipykernel_launcher", "-f", "{connection_file}"]
+        if self.mode == "none":
+            scratch = job / "scratch"
+            env = self.environment(snapshot, str(scratch), str(job / "tmp"))
+            rl = self.limits.rlimits(_user_tasks(os.getuid()) + self.limits.processes)
+            return ([python, "-I", "-S", "-c", LIMIT_SHIM, json.dumps(rl), *kernel],
+                    env, str(scratch))
+        mib = 1 << 20
+        args = [self.bwrap, "--unshare-ipc", "--unshare-pid", "--unshare-net", "--unshare-uts",
+                "--unshare-cgroup-try", "--die-with-parent", "--new-session",
+                "--unsetenv", "JPY_PARENT_PID", "--hostname", "grader"]
+        system = []
+        for d in SYSTEM_DIRS:
+            if os.path.islink(d):
+                args += ["--symlink", os.readlink(d), d]
+            elif os.path.isdir(d):
+                args += ["--ro-bind", d, d]
+                system.append(d)
+        args += ["--dev", "/dev", "--proc", "/proc",
+                 "--perms", "1777", "--size", str(self.limits.tmp_mb * mib), "--tmpfs", "/tmp",
+                 "--perms", "1777", "--size", str(self.limits.scratch_mb * mib),
+                 "--tmpfs", "/scratch"]
+        made = {"/", "/tmp", *system}
+        ipc = str(job / "ipc")
+        for d in [*_python_dirs(), str(snapshot), ipc]:
+            if any(d == s or d.startswith(s + os.sep) for s in system):
+                continue  # already there, read-only
+            for parent in _parents(d):
+                if parent not in made:
+                    made.add(parent)
+                    args += ["--perms", "0755", "--dir", parent]
+            args += ["--bind" if d == ipc else "--ro-bind", d, d]
+        args += ["--chdir", "/scratch"]
+        nproc = None
+        if self.uids:
+            uid = self.uids[slot % len(self.uids)]
+            args += ["--cap-add", "CAP_SETUID", "--cap-add", "CAP_SETGID", "--",
+                     "setpriv", f"--reuid={uid}", f"--regid={uid}", "--clear-groups",
+                     "--inh-caps=-all", "--bounding-set=-all", "--no-new-privs", "--"]
+        else:
+            args += ["--"]
+            nproc = _user_tasks(os.getuid()) + self.limits.processes
+        rl = self.limits.rlimits(nproc)
+        argv = [python, "-I", "-S", "-c", LIMIT_SHIM, json.dumps(rl), *args, *kernel]
+        return argv, self.environment(snapshot, "/tmp", "/tmp"), str(job)
+
+    def prepare_job(self, job: Path, slot: int = 0) -> int | None:
+        """Make a job's folders on the grader's side.
+
+        Parameters
+        ----------
+        job : Path
+            An empty folder, private to the grader.
+        slot : int
+            The job slot (which user id the kernel runs as).
+
+        Returns
+        -------
+        int or None
+            The user id the kernel runs as, when it is not the grader's own;
+            the worker hands that user the ``ipc`` folder while the kernel
+            starts, and takes it back once its sockets exist.
+        """
+        (job / "ipc").mkdir(mode=0o700)
+        if self.mode == "none":
+            (job / "scratch").mkdir(mode=0o700)
+            (job / "tmp").mkdir(mode=0o700)
+            return None
+        if not self.uids:
+            return None
+        uid = self.uids[slot % len(self.uids)]
+        os.chmod(job, 0o711)  # the kernel's user may pass through, not list
+        os.chown(job / "ipc", uid, uid)
+        return uid
+
+
+def _probe(box: Sandbox, rundir: Path, snapshot: Path) -> str | None:
+    """Start Python inside the sandbox once; None when it works, else the reason."""
+    job = Path(rundir) / "probe"
+    job.mkdir()
+    box.prepare_job(job)
+    argv, env, cwd = box.kernel_command(
+        job, snapshot, command=[sys.executable, "-c", "import ipykernel_launcher, flexjoint"])
+    try:
+        r = subprocess.run(argv, env=env, cwd=cwd, stdin=subprocess.DEVNULL,
+                           capture_output=True, text=True, timeout=60)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return str(exc)
+    finally:
+        shutil.rmtree(job, ignore_errors=True)
+    if r.returncode:
+        lines = (r.stderr or r.stdout).strip().splitlines()
+        return lines[-1] if lines else f"exit status {r.returncode}"
+    return None
+
+
+def resolve(mode: str, limits: Limits, rundir: Path, snapshot: Path, jobs: int = 1) -> Sandbox:
+    """The sandbox for this batch, checked by starting Python inside it once.
+
+    Parameters
+    ----------
+    mode : {"auto", "bwrap", "none"}
+        ``--sandbox``.
+    limits : Limits
+    rundir : Path
+        The grader's private folder for this batch.
+    snapshot : Path
+        Folder holding the frozen ``flexjoint`` package.
+    jobs : int
+        Job slots (one user id each when run by root).
+
+    Returns
+    -------
+    Sandbox
+
+    Raises
+    ------
+    SandboxError
+        ``bwrap`` was asked for and is missing or does not work here, or the
+        limits cannot be applied.
+    """
+    if mode not in MODES:
+        raise SandboxError(f"--sandbox must be one of {', '.join(MODES)}, got {mode!r}")
+    not_isolated = ("student code runs as you, can read and change your files, use the "
+                    "network and see other processes")
+    if mode in ("auto", "bwrap"):
+        path = shutil.which("bwrap")
+        if path is None:
+            if mode == "bwrap":
+                raise SandboxError("--sandbox bwrap: bwrap is not on the PATH (Debian/Ubuntu: "
+                                   "apt-get install bubblewrap)")
+            box = Sandbox("none", limits, warning=(
+                "warning: bwrap (bubblewrap) not found, grading without a sandbox: "
+                f"{not_isolated}; only memory, process, file-size and CPU limits apply"))
+        else:
+            root = os.geteuid() == 0 and shutil.which("setpriv") is not None
+            box = Sandbox("bwrap", limits, bwrap=path, uids=_free_uids(jobs) if root else [])
+            problem = _probe(box, rundir, snapshot)
+            if problem is None:
+                return box
+            if mode == "bwrap":
+                raise SandboxError(f"--sandbox bwrap: bwrap does not work here ({problem[:160]})")
+            box = Sandbox("none", limits, warning=(
+                f"warning: bwrap does not work here ({problem[:120]}), grading without a "
+                f"sandbox: {not_isolated}; only memory, process, file-size and CPU limits apply"))
+    else:
+        box = Sandbox("none", limits, warning=(
+            f"warning: --sandbox none: {not_isolated}; only memory, process, file-size and "
+            "CPU limits apply"))
+    problem = _probe(box, rundir, snapshot)
+    if problem is not None:
+        raise SandboxError(f"cannot start a kernel with the limits ({problem[:160]})")
+    return box
