@@ -1,15 +1,17 @@
-"""Benchmark: grade 100 submissions with ``--jobs 2``; target under 3 minutes.
+"""Benchmark: grade 100 submissions with ``--jobs 2``, sandboxed and not, in the same run.
 
 Run from the repository root::
 
-    .venv/bin/python bench/grading.py [--n 100] [--jobs 2] [--peer 10]
+    .venv/bin/python bench/grading.py [--n 100] [--jobs 2] [--rounds 2] [--peer 10]
 
 The class is made from the real sheets (solutions and blank copies, in
-turn). The peer, measured in the same run, is bare nbclient execution of the
-same notebooks, one fresh kernel each, in one process with nothing graded:
-the ratio says what the grader's isolation (a worker process per
-submission, the grader's own cells, scoring, the CSV after each row) costs
-on top of running the notebooks at all.
+turn). It is graded with ``--sandbox bwrap`` and with ``--sandbox none``,
+alternating, ``--rounds`` times each (the machine is shared: the best time
+of each is compared). The last lines print the overhead of the sandbox
+(target: at most 1.3x) and whether 100 sandboxed submissions finish in under
+3 minutes. A peer measured in the same run, bare nbclient execution of the
+same notebooks (one fresh kernel each, nothing graded), says what grading
+costs on top of running the notebooks at all.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_S = 180.0
+TARGET_RATIO = 1.3
 
 
 def make_class(folder: Path, n: int) -> list[Path]:
@@ -37,6 +40,19 @@ def make_class(folder: Path, n: int) -> list[Path]:
         shutil.copy(src, dst)
         out.append(dst)
     return out
+
+
+def grade(paths, out: Path, jobs: int, sandbox: str) -> tuple[float, list]:
+    out.unlink(missing_ok=True)
+    start = time.perf_counter()
+    r = subprocess.run([sys.executable, "-m", "flexjoint", "grade", *map(str, paths),
+                        "--out", str(out), "--jobs", str(jobs), "--timeout", "60",
+                        "--sandbox", sandbox], cwd=ROOT, capture_output=True, text=True)
+    wall = time.perf_counter() - start
+    if r.returncode:
+        raise SystemExit(f"grade --sandbox {sandbox} failed:\n{r.stderr}")
+    with open(out, newline="") as fh:
+        return wall, list(csv.DictReader(fh))
 
 
 def peer(paths) -> float:
@@ -57,33 +73,38 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=100)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--rounds", type=int, default=2, help="runs of each mode (best is kept)")
     ap.add_argument("--peer", type=int, default=10, help="notebooks in the peer measurement")
     args = ap.parse_args()
+    if shutil.which("bwrap") is None:
+        print("bwrap is not installed (apt-get install bubblewrap)", file=sys.stderr)
+        return 1
+    times = {"bwrap": [], "none": []}
     with tempfile.TemporaryDirectory(prefix="fj-bench-") as tmp:
         tmp = Path(tmp)
         paths = make_class(tmp / "class", args.n)
-        out = tmp / "grades.csv"
-        start = time.perf_counter()
-        r = subprocess.run([sys.executable, "-m", "flexjoint", "grade", *map(str, paths),
-                            "--out", str(out), "--jobs", str(args.jobs), "--timeout", "60"],
-                           cwd=ROOT, capture_output=True, text=True)
-        wall = time.perf_counter() - start
-        if r.returncode:
-            print(r.stderr, file=sys.stderr)
-            return 1
-        with open(out, newline="") as fh:
-            rows = list(csv.DictReader(fh))
-        ok = sum(row["status"] == "ok" for row in rows)
-        full = sum(row["status"] == "ok" and row["score"] == row["max_score"] for row in rows)
+        for _ in range(args.rounds):
+            for mode in ("bwrap", "none"):
+                wall, rows = grade(paths, tmp / f"grades-{mode}.csv", args.jobs, mode)
+                ok = sum(row["status"] == "ok" for row in rows)
+                full = sum(row["status"] == "ok" and row["score"] == row["max_score"] for row in rows)
+                times[mode].append(wall)
+                print(f"--sandbox {mode}: {len(rows)} submissions ({ok} ok, {full} full marks) in "
+                      f"{wall:.1f} s", flush=True)
+                if ok != args.n:
+                    print(f"FAIL: only {ok} of {args.n} graded ok", file=sys.stderr)
+                    return 1
         per_peer = peer(paths[: args.peer])
-    per_job = wall * args.jobs / args.n
-    print(f"graded {len(rows)} submissions ({ok} ok, {full} full marks) with --jobs {args.jobs} "
-          f"in {wall:.1f} s: {args.n / wall:.2f} submissions/s")
-    print(f"per submission per job: {per_job:.2f} s; bare nbclient execution (peer, "
+    best = {m: min(t) for m, t in times.items()}
+    ratio = best["bwrap"] / best["none"]
+    per_job = best["bwrap"] * args.jobs / args.n
+    print(f"per submission per job (sandboxed): {per_job:.2f} s; bare nbclient execution (peer, "
           f"{args.peer} notebooks): {per_peer:.2f} s; ratio grader/peer = {per_job / per_peer:.2f}")
-    passed = wall < TARGET_S * args.n / 100 and ok == args.n
-    print(f"{'PASS' if passed else 'FAIL'}: target {args.n} submissions in under "
-          f"{TARGET_S * args.n / 100:.0f} s")
+    limit = TARGET_S * args.n / 100
+    passed = ratio <= TARGET_RATIO and best["bwrap"] < limit
+    print(f"{'PASS' if passed else 'FAIL'}: sandbox overhead bwrap/none = {ratio:.2f}x (target "
+          f"<= {TARGET_RATIO}x); {args.n} sandboxed submissions in {best['bwrap']:.1f} s (target "
+          f"< {limit:.0f} s), --jobs {args.jobs}")
     return 0 if passed else 1
 
 
