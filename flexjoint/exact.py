@@ -496,7 +496,7 @@ class Response:
     @cached_property
     def damper_loss(self):
         """Damper loss by composite Simpson (intervals <= ``quadrature_step``), J."""
-        from .energy import simpson_damper_loss
+        from .quadrature import simpson_damper_loss
 
         return simpson_damper_loss(self._x.joint.c, self._x.twist_rate_at, self.t,
                                    self._x.quadrature_step)
@@ -504,7 +504,7 @@ class Response:
     @cached_property
     def damper_loss_exact(self):
         """Damper loss by composite Gauss-Legendre of the exact twist rate, J, shape of ``t``."""
-        from .energy import exact_damper_loss
+        from .quadrature import exact_damper_loss
 
         return exact_damper_loss(self._x.joint.c, self._x.twist_rate_at, self.t,
                                  self._x.mode.rates)

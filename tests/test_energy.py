@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import flexjoint as fj
-from flexjoint.energy import exact_damper_loss, simpson_damper_loss, simpson_intervals
+from flexjoint.quadrature import exact_damper_loss, simpson_damper_loss, simpson_intervals
 
 X0 = {"theta0": 0.1, "q0": -0.02, "theta_dot0": 1.5, "q_dot0": -0.7}
 TORQUES = {"u": 0.3, "load": -0.2}
