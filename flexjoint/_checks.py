@@ -13,7 +13,15 @@ from numbers import Real
 
 import numpy as np
 
-__all__ = ["real", "positive", "nonnegative", "times", "values"]
+__all__ = ["real", "positive", "nonnegative", "times", "values", "UsageError"]
+
+
+class UsageError(Exception):
+    """Bad command-line input; the message is printed as one line (exit status 2).
+
+    Raised by the subcommands' ``run(args)`` functions and printed by
+    :func:`flexjoint.cli.main` (also importable as ``flexjoint.cli.UsageError``).
+    """
 
 
 def _fmt(value) -> str:

@@ -20,6 +20,7 @@ import re
 import sys
 
 from . import _checks
+from ._checks import UsageError
 
 __all__ = ["main", "COMMANDS", "UsageError"]
 
@@ -29,10 +30,6 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "build-exercises": ("flexjoint.sheets", "write the student sheets (exercises/) from solutions/"),
     "grade": ("flexjoint.grading", "grade submitted sheets in fresh kernels and write a CSV"),
 }
-
-
-class UsageError(Exception):
-    """Bad command-line input; the message is printed as one line, exit 2."""
 
 
 class _Parser(argparse.ArgumentParser):

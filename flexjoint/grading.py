@@ -59,12 +59,12 @@ import subprocess
 import sys
 import tempfile
 import threading
-import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from . import _encode, answers, sandbox
+from . import answers, sandbox
+from ._checks import UsageError
 from .checks import CALL_LIMIT, Raised, Verdict, evaluate, make_key
 from .questions import SHEETS
 from .sheets import defined_names, light_imports, read_roster
@@ -683,8 +683,6 @@ def _feedback(sub: _Submission, graded: dict, result: dict, folder: Path):
 
 
 def _read_rows(path: Path) -> dict:
-    from .cli import UsageError
-
     if not path.exists():
         return {}
     try:
@@ -735,8 +733,6 @@ def _columns(rows: dict) -> list[str]:
 
 def _expand(items) -> list[Path]:
     """Submitted files: each file named, and every file (not hidden) in each folder named."""
-    from .cli import UsageError
-
     out = []
     for item in items:
         p = Path(item)
@@ -944,10 +940,8 @@ def run(args) -> int:
     int
         0; how each submission went is in its row's ``status``. 3 when the
         batch stopped (the package changed under it). Bad options raise
-        :class:`flexjoint.cli.UsageError`.
+        :class:`flexjoint._checks.UsageError`.
     """
-    from .cli import UsageError
-
     try:
         timeout = float(args.timeout)
     except ValueError:

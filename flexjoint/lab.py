@@ -23,7 +23,7 @@ symbols follow ``docs/conventions.md``.
 from __future__ import annotations
 
 import html
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 import numpy as np

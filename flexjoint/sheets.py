@@ -34,6 +34,7 @@ import re
 import sys
 from pathlib import Path
 
+from ._checks import UsageError
 from .questions import SHEETS, Question, Sheet, seed_for, sheet as _sheet
 
 __all__ = ["BEGIN", "END", "setup_source", "placeholder", "strip_solution", "defined_names",
@@ -256,8 +257,6 @@ def _dumps(nb) -> str:
 def _solutions(folder: Path):
     import nbformat
 
-    from .cli import UsageError
-
     paths = sorted(folder.glob("*.ipynb"))
     if not paths:
         raise UsageError(f"--solutions: no notebooks in {folder}")
@@ -293,11 +292,9 @@ def read_roster(path: Path):
 
     Raises
     ------
-    flexjoint.cli.UsageError
+    flexjoint._checks.UsageError
         An unreadable file, no students, a bad id or seed, a repeated student.
     """
-    from .cli import UsageError
-
     try:
         with open(path, newline="", encoding="utf-8") as fh:
             rows = list(csv.DictReader(fh))
@@ -361,10 +358,8 @@ def run(args) -> int:
     int
         0 when every sheet was written (or, with ``--check``, is up to date);
         1 when a sheet is stale or missing, or a solution cell is stale. Bad
-        options raise :class:`flexjoint.cli.UsageError`.
+        options raise :class:`flexjoint._checks.UsageError`.
     """
-    from .cli import UsageError
-
     light_imports()
 
     sols = _solutions(Path(args.solutions))

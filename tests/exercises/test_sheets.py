@@ -6,11 +6,10 @@ import shutil
 import subprocess
 import sys
 
-import nbformat
 import pytest
 
 from flexjoint.questions import SHEETS, seed_for
-from flexjoint.sheets import BEGIN, END, build_exercise, strip_solution
+from flexjoint.sheets import BEGIN, END, strip_solution
 
 
 def test_exercises_are_up_to_date(fjx):
