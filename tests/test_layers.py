@@ -1,0 +1,40 @@
+"""The package's layers hold: core <- view <- exercises <- grading <- cli, no import circles.
+
+The contract lives in ``pyproject.toml`` ([tool.importlinter]); import-linter
+reads every import statement, the lazy ones inside functions included.
+"""
+
+from __future__ import annotations
+
+import pkgutil
+import re
+import shutil
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import flexjoint
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _contracts():
+    return tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]["contracts"]
+
+
+def test_the_import_contracts_are_kept():
+    exe = shutil.which("lint-imports", path=str(Path(sys.executable).parent))
+    assert exe, "import-linter is not installed (it is in environment.txt)"
+    r = subprocess.run([exe, "--no-cache"], cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "0 broken" in r.stdout
+
+
+def test_every_module_has_its_place_in_the_layers():
+    layers = next(c for c in _contracts() if c["type"] == "layers")["layers"]
+    placed = {m.strip() for layer in layers for m in re.split(r"[|:]", layer)}
+    standalone = {m for c in _contracts() if c["type"] == "forbidden" for m in c["source_modules"]}
+    modules = {info.name for info in pkgutil.walk_packages(flexjoint.__path__, "flexjoint.")}
+    assert modules - placed - standalone == set(), "add these modules to a layer in pyproject.toml"
+    assert placed - modules == set(), "these layers name modules that do not exist"
