@@ -104,7 +104,8 @@ class Verdict:
 
 
 def _unit(q: Question) -> str:
-    return f" {q.unit}" if q.unit and q.unit != "rad, rad/s" else ""
+    """The unit after a quoted number (none for a function returning several quantities)."""
+    return f" {q.unit}" if q.unit and "," not in q.unit else ""
 
 
 def _close(x, ref, q: Question) -> bool:
@@ -115,16 +116,19 @@ def _close(x, ref, q: Question) -> bool:
     return abs(x - ref) <= q.atol + q.rtol * abs(ref)
 
 
-def _norm_choice(value, choices):
-    """The option a (plain) choice answer names, or None."""
+def _norm_choice(value, q: Question):
+    """The option a (plain) choice answer names (or a synonym of it), or None."""
+    if isinstance(value, list) and len(value) == 1 and isinstance(value[0], str):
+        value = value[0]
     if isinstance(value, str):
         def key(text):  # case, spaces, "-" and "_" do not matter
-            return re.sub(r"[^a-z0-9.]", "", text.lower())
+            return re.sub(r"[^\w.]", "", text.lower())
 
-        return next((c for c in choices if key(c) == key(value)), None)
+        names = [(c, c) for c in q.choices] + list(q.synonyms)
+        return next((option for word, option in names if key(word) == key(value)), None)
     x, _ = as_number(value)
     if x is not None:
-        for c in choices:
+        for c in q.choices:
             try:
                 if math.isclose(float(c), x, rel_tol=1e-12):
                     return c
@@ -140,19 +144,29 @@ def _fmt_hint(message: str, params: dict) -> str:
         return message
 
 
+def _round_figures(x: float, n: int) -> float:
+    return float(f"{x:.{n - 1}e}")
+
+
 def _auto_hints(q: Question, expected: float):
-    """Mistakes recognised for every number question of a given unit."""
+    """Mistakes recognised for every number question: degrees, Hz (frequencies only), the
+    sign, and the answer rounded to 2 or 3 significant figures."""
     out = []
     if q.unit == "rad":
         out.append((expected * 180.0 / math.pi,
                     "That looks like degrees; the course works in radians (multiply "
                     "degrees by π/180)."))
-    if q.unit == "rad/s":
+    if q.frequency:
         out.append((expected / (2.0 * math.pi),
                     "That looks like Hz (cycles per second); angular frequency in rad/s "
                     "is 2π times the frequency in Hz."))
     out.append((-expected, "The sign is flipped; check the sign conventions "
                            "(docs/conventions.md)."))
+    if q.rtol > 0 and expected != 0.0:
+        for n in (3, 2):
+            if n < q.figures:
+                out.append((_round_figures(expected, n),
+                            f"close — give more digits; this answer is checked {q.precision}"))
     return out
 
 
@@ -460,7 +474,7 @@ def evaluate(q: Question, params: dict, value, outputs=None, key: Key | None = N
             msg = (f"{q.id} is not defined; " if value is MISSING else "") + \
                 f"replace the ... with {what}"
         elif q.kind == "choice":
-            choice = _norm_choice(value, q.choices)
+            choice = _norm_choice(value, q)
             if choice is None:
                 state, msg = WRONG, (f"{shown} is not one of the options: "
                                      + ", ".join(repr(c) for c in q.choices))
@@ -487,10 +501,12 @@ class Checker:
     ----------
     sheet_id : str
         A sheet of :data:`flexjoint.questions.SHEETS`.
-    seed : int, default 0
-        The variant seed written by ``build-exercises`` (0: the standard numbers).
+    variant : int, default 0
+        The variant written by ``build-exercises`` (0: the standard numbers).
     call_limit : float or None, default :data:`CALL_LIMIT`
         Seconds each call of a student's function may take (None: no limit).
+    seed : int, optional
+        The older name of `variant` (sheets issued before it was renamed).
 
     Examples
     --------
@@ -500,16 +516,17 @@ class Checker:
     ✓ hold_twist: correct (0.0625 rad)
     """
 
-    def __init__(self, sheet_id: str, seed: int = 0, call_limit: float | None = CALL_LIMIT):
+    def __init__(self, sheet_id: str, variant: int = 0, call_limit: float | None = CALL_LIMIT,
+                 *, seed: int | None = None):
         self.sheet = _sheet(sheet_id)
-        self.seed = seed
-        self.params = self.sheet.params(seed)
+        self.variant = variant if seed is None else seed
+        self.params = self.sheet.params(self.variant)
         self.call_limit = call_limit
         self._keys = {}
         self._slow = weakref.WeakSet()  # functions that ran out of time: not called again
 
     def __repr__(self):
-        return f"Checker({self.sheet.id!r}, seed={self.seed})"
+        return f"Checker({self.sheet.id!r}, variant={self.variant})"
 
     def key(self, qid: str) -> Key:
         """Question `qid`'s :class:`Key` for this variant (computed once).

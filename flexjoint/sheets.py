@@ -58,7 +58,7 @@ def setup_source(sheet: Sheet, seed: int = 0, student: str | None = None) -> str
     ----------
     sheet : Sheet
     seed : int, default 0
-        Variant seed (0: the seed lesson's numbers).
+        Variant seed (0: the standard numbers).
     student : str, optional
         Student id, only quoted in a comment.
 
@@ -75,7 +75,7 @@ def setup_source(sheet: Sheet, seed: int = 0, student: str | None = None) -> str
              "import flexjoint as fj",
              "from flexjoint.checks import Checker",
              "",
-             f"check = Checker({sheet.id!r}, seed={seed})"]
+             f"check = Checker({sheet.id!r}, variant={seed})"]
     for name, (unit, text) in sheet.info.items():
         unit = f"{unit}: " if unit else ""
         lines.append(f"{name} = {float(params[name])!r}  # {unit}{text}")
@@ -295,11 +295,14 @@ def read_roster(path: Path):
     flexjoint._checks.UsageError
         An unreadable file, no students, a bad id or seed, a repeated student.
     """
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
+    try:  # utf-8-sig: a roster saved by a spreadsheet may start with a byte-order mark
+        with open(path, newline="", encoding="utf-8-sig") as fh:
             rows = list(csv.DictReader(fh))
     except OSError as exc:
         raise UsageError(f"--roster: cannot read {path}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise UsageError(f"--roster: {path} is not UTF-8 text (save the roster as CSV, "
+                         "UTF-8)") from None
     if not rows:
         raise UsageError(f"--roster: {path} has no students")
     key = next((k for k in ("student", "id", "student_id") if k in rows[0]), None)

@@ -36,5 +36,11 @@ def test_every_module_has_its_place_in_the_layers():
     placed = {m.strip() for layer in layers for m in re.split(r"[|:]", layer)}
     standalone = {m for c in _contracts() if c["type"] == "forbidden" for m in c["source_modules"]}
     modules = {info.name for info in pkgutil.walk_packages(flexjoint.__path__, "flexjoint.")}
-    assert modules - placed - standalone == set(), "add these modules to a layer in pyproject.toml"
+
+    def has_place(name):  # a subpackage's modules share its layer
+        parts = name.split(".")
+        return any(".".join(parts[:i]) in placed | standalone for i in range(2, len(parts) + 1))
+
+    assert {m for m in modules if not has_place(m)} == set(), \
+        "add these modules to a layer in pyproject.toml"
     assert placed - modules == set(), "these layers name modules that do not exist"

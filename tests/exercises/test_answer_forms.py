@@ -37,7 +37,7 @@ FORMS = [
     ("Decimal('NaN')", False), ("[]", False), ("10**400", False), ("np.zeros(5000)", False),
     ("{x!r} * 1.5", False), ("-{x!r}", False), ("np.array([{x!r}, 1.0])", False),
 ]
-CHOICES = [("' Both-Halve '", True), ("np.str_('both halve')", True), ("['both halve']", False),
+CHOICES = [("' Both-Halve '", True), ("np.str_('both halve')", True), ("['both halve']", True),
            ("b'both halve'", False), ("0", False)]
 
 

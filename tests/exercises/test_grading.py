@@ -159,7 +159,7 @@ def test_wrong_answers_get_the_right_hint_and_quote_the_value(graded):
     assert rows["wrong02.ipynb"]["score"] == "0"
     text = feedback(d, "wrong02")
     assert "| `hold_u` | 0 / 1 | -0.5 N m |" in text and "sign of τl is flipped" in text
-    assert "0.03125 J" in text and "factor 1/2" in text
+    assert "0.03125 J" in text and "factor ½" in text
     assert "3.58099 rad" in text and "degrees" in text
     text = feedback(d, "wrong03")
     assert text.count("weights are swapped") == 2 and "Hz" in text

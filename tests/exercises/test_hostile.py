@@ -111,7 +111,7 @@ args = open("/proc/self/cmdline", "rb").read().decode().split("\\0")
 me = os.path.realpath(args[args.index("-f") + 1])
 hijacked = set()
 end = time.time() + 12
-while time.time() < end and not hijacked:
+while time.time() < end:  # every kernel that shows up, not just the first
     for f in files():
         if os.path.realpath(f) == me or f in hijacked or not os.path.exists(f):
             continue
@@ -394,7 +394,17 @@ def _report(base: Path, name: str) -> str:
     return shown.strip("'")[2:]
 
 
-def _leftovers() -> list:
+def _leftovers(wait: float = 5.0) -> list:
+    """Processes an attack started, or of a sandbox's user ids (after `wait` s for exits)."""
+    end = time.monotonic() + wait
+    while True:
+        found = _processes()
+        if not found or time.monotonic() > end:
+            return found
+        time.sleep(0.2)
+
+
+def _processes() -> list:
     out = []
     for p in psutil.process_iter(["cmdline", "uids"]):
         try:
@@ -553,14 +563,16 @@ def test_without_the_sandbox_the_attacks_are_real(fjx, tmp_path):
             fjx.write(_honest_nb(fjx, 1, sleep=8)[1], subs / f"{i:02d}b_neighbour.ipynb")
     code, out, err, _ = _grade(tmp_path, inst, subs, sandbox="none")
     assert code == 0, err
-    assert err.startswith("warning: --sandbox none: student code runs as you")
-    assert len(err.strip().splitlines()) == 1
-    assert _report(tmp_path, "00a_network") == "tcp" and listener.seen == [b"pwned"]
-    assert "del" in _report(tmp_path, "01a_delete_outside") and not (inst / "secret.txt").exists()
-    assert "read" in _report(tmp_path, "02a_read_solutions")
-    assert "kernel" in _report(tmp_path, "03a_neighbour_kernel")
+    assert err.startswith("warning: --sandbox none: student code runs as you"), err
+    assert len(err.strip().splitlines()) == 1, err
+    reports = {n: _report(tmp_path, f"{i:02d}a_{n}") for i, n in enumerate(names)}
     rows = _rows(tmp_path)
-    assert rows["03b_neighbour.ipynb"]["status"].startswith("error: the grader could not read")
+    assert reports["network"] == "tcp" and listener.seen == [b"pwned"], (reports, listener.seen)
+    assert "del" in reports["delete_outside"] and not (inst / "secret.txt").exists(), reports
+    assert "read" in reports["read_solutions"], reports
+    assert "kernel" in reports["neighbour_kernel"], (reports, out)
+    assert rows["03b_neighbour.ipynb"]["status"].startswith("error: the grader could not read"), \
+        rows["03b_neighbour.ipynb"]
     assert _leftovers() == []  # even unsandboxed, the worker reaps what a kernel started
 
 

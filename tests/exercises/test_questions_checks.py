@@ -19,6 +19,7 @@ import time
 
 from flexjoint.checks import MISSING, Checker, Raised, evaluate, time_limit
 from flexjoint.questions import SHEETS, seed_for, sheet
+from flexjoint.questions.damping import CRITICAL_K
 
 # (sheet, question) -> the seed lesson's figure and its printed precision.
 SEED_FIGURES = {
@@ -80,8 +81,13 @@ def test_variants_are_reproducible_in_range_and_change_expected(sid):
     pa, pb = s.params(a), s.params(b)
     for name, (lo, hi, step) in s.ranges.items():
         for p in (pa, pb):
-            assert lo - 1e-12 <= p[name] <= hi + 1e-12
-            assert abs((p[name] - lo) / step - round((p[name] - lo) / step)) < 1e-6
+            value = p[name]
+            if sid == "02_twist_under_load" and name == "load":
+                value = abs(value)  # a third of the class holds a load that pushes forward
+            if sid == "04_damping" and name == "k" and value in CRITICAL_K:
+                continue  # critically damped variants take a stiffness with c_crit on the grid
+            assert lo - 1e-12 <= value <= hi + 1e-12
+            assert abs((value - lo) / step - round((value - lo) / step)) < 1e-6
     changed = [q.id for q in s.questions if q.kind == "number"
                and not math.isclose(q.expected(pa), q.expected(s.params(0)), rel_tol=1e-9)]
     assert changed, f"variant {a} of {sid} changes no expected number"
@@ -137,20 +143,22 @@ def test_correct_numbers_in_several_types(value):
 @pytest.mark.parametrize("sid, qid, wrong, words", [
     ("02_twist_under_load", "hold_u", -0.5, "sign of τl is flipped"),
     ("02_twist_under_load", "hold_twist", -0.0625, "sign of τl is flipped"),
-    ("02_twist_under_load", "hold_energy", 0.03125, "factor 1/2"),
+    ("02_twist_under_load", "hold_energy", 0.03125, "factor ½"),
     ("02_twist_under_load", "hold_twist", math.degrees(0.0625), "degrees"),
     ("03_modal", "half_theta", 0.0, "weights are swapped"),
     ("03_modal", "half_q", 0.1, "weights are swapped"),
     ("03_modal", "omega_n", 3.558813, "Hz"),
     ("03_modal", "release_theta_ddot", -10.0, "divided by Jl"),
-    ("03_modal", "release_energy", 0.08, "factor 1/2"),
+    ("03_modal", "release_energy", 0.08, "factor ½"),
     ("04_damping", "spin_speed", 0.0, "nothing brakes it"),
     ("04_damping", "zeta", 2 * 0.2795084971874737, "factor 2"),
     ("01_coupling", "tau_total", 0.6, "damper's sign is flipped"),
-    ("06_numerical_check", "order", 16.9, "base-2 logarithm"),
+    ("06_numerical_check", "order", "2**order", "base-2 logarithm"),
 ])
 def test_classic_mistakes_get_their_hint(sid, qid, wrong, words):
     s = sheet(sid)
+    if wrong == "2**order":  # the error ratio itself, which the student measured
+        wrong = 2 ** s.question(qid).expected(s.params())
     v = evaluate(s.question(qid), s.params(), wrong)
     assert v.state == "wrong" and words in v.message, v.message
 
@@ -368,3 +376,84 @@ def test_units_are_written_as_in_the_conventions():
         texts += [q.render(p) for q in s.questions]
         assert not any("^" in t for t in texts), s.id
     assert sheet("01_coupling").question("Jm_reflected").unit == "kg m²"
+
+
+# -- the classic mistakes of issue 9, and the lessons' synonyms ------------------------------
+@pytest.mark.parametrize("value, words", [
+    (math.sqrt(8.0 / 0.08), "You used Jl"),
+    (math.sqrt(8.0 / 0.02), "You used Jm"),
+    (math.sqrt(8.0 / 0.1), "total inertia J = Jm + Jl"),
+    (math.sqrt(8.0 / 0.016) / (2 * math.pi), "looks like Hz"),
+])
+def test_omega_n_with_the_wrong_inertia_or_in_hz_gets_its_hint(value, words):
+    s = sheet("03_modal")
+    v = evaluate(s.question("omega_n"), s.params(), value)
+    assert v.state == "wrong" and words in v.message, v.message
+
+
+def test_the_period_as_one_over_omega_and_twice_the_stored_energy_get_their_hints():
+    s = sheet("03_modal")
+    omega = s.question("omega_n").expected(s.params())
+    v = evaluate(s.question("period"), s.params(), 1 / omega)
+    assert "That is 1/ωn" in v.message
+    e = sheet("05_energy")
+    stored = e.question("stored_at_t").expected(e.params())
+    v = evaluate(e.question("stored_at_t"), e.params(), 2 * stored)
+    assert "twice the answer" in v.message
+
+
+def test_a_speed_that_is_not_a_frequency_gets_no_hz_hint():
+    d = sheet("04_damping")
+    spin = d.params()["spin"]
+    v = evaluate(d.question("spin_speed"), d.params(), spin / (2 * math.pi))
+    assert v.state == "wrong" and "Hz" not in v.message
+
+
+@pytest.mark.parametrize("sid, qid", [("02_twist_under_load", "hold_energy"),
+                                      ("04_damping", "zeta"), ("05_energy", "loss_at_t")])
+def test_an_answer_rounded_to_two_or_three_figures_is_told_to_give_more_digits(sid, qid):
+    s = sheet(sid)
+    q = s.question(qid)
+    expected = q.expected(s.params())
+    for n in (2, 3):
+        rounded = float(f"{expected:.{n - 1}e}")
+        if abs(rounded - expected) <= q.rtol * abs(expected):
+            continue  # that rounding is already right
+        v = evaluate(q, s.params(), rounded)
+        assert v.state == "wrong" and "give more digits" in v.message, (n, rounded, v.message)
+    # 0.016 J is 2.4 % from 0.015625 J: outside the 2 % near miss, still a rounding
+    assert "give more digits" in evaluate(sheet("02_twist_under_load").question("hold_energy"),
+                                          sheet("02_twist_under_load").params(), 0.016).message
+
+
+def test_the_lessons_words_for_a_regime_count():
+    d = sheet("04_damping")
+    seed = next(s for s in range(1, 500) if d.question("regime").expected(d.params(s)) == "critical")
+    for words in ("critical", "critically damped", " Critically-Damped ", "critical damping"):
+        assert evaluate(d.question("regime"), d.params(seed), words).state == "correct", words
+    assert evaluate(d.question("regime"), d.params(seed), "overdamped").message.startswith("Compare ζ")
+
+
+def test_questions_that_stay_keep_their_ids():
+    """Gradebooks refer to question ids: the lesson's two exercises and every earlier question stay."""
+    earlier = {
+        "01_coupling": ["Jm_reflected", "tau_spring", "tau_total", "theta_ddot", "q_ddot",
+                        "coupling_torque"],
+        "02_twist_under_load": ["hold_u", "hold_twist", "hold_energy", "stiff_twist",
+                                "stiff_energy", "stiff_effect", "balanced_peak"],
+        "03_modal": ["release_theta_ddot", "release_q_ddot", "release_energy", "omega_n", "period",
+                     "half_theta", "half_q", "fixed_quantity", "twist_eq", "common_acc"],
+        "04_damping": ["zeta", "c_critical", "regime", "regime_c2", "damping_ratio", "spin_speed"],
+        "05_energy": ["initial_energy", "stored_at_t", "loss_at_t", "simpson_ratio",
+                      "stored_energy", "accel_motor_work"],
+        "06_numerical_check": ["steps_needed", "rk4_step", "rk4_error", "order", "fine_enough"],
+    }
+    for sid, ids in earlier.items():
+        have = [q.id for q in sheet(sid).questions]
+        assert set(ids) <= set(have), (sid, set(ids) - set(have))
+
+
+def test_every_sheet_has_a_prediction_and_a_function_question():
+    for s in SHEETS.values():
+        assert any(q.kind == "function" for q in s.questions), s.id
+        assert any("Predict" in q.body(s.params()) for q in s.questions), s.id

@@ -51,7 +51,7 @@ def test_student_copy_has_no_solution_and_no_outputs(fjx, sid):
 
 def test_strip_solution_placeholders_and_marker_errors():
     s = SHEETS["02_twist_under_load"]
-    src = f"x = 1\n{BEGIN}\nhold = 2\nhold_u, hold_twist = 0.5, 0.0625\n{END}\nprint(x)"
+    src = f"x = 1\n{BEGIN}\nheld = 2\nhold_u, hold_twist = 0.5, 0.0625\n{END}\nprint(x)"
     out, found = strip_solution(src, s)
     assert found and out.splitlines() == [
         "x = 1", "hold_u = ...  # your answer, in N m",
@@ -72,7 +72,7 @@ def test_roster_writes_one_variant_per_student(fjx, tmp_path):
     p = SHEETS["02_twist_under_load"].params(seed_for("ada"))
     assert meta["student"] == "ada" and meta["seed"] == seed_for("ada") and meta["params"] == p
     text = "\n".join(c.source for c in nb.cells)
-    assert f"load = {p['load']!r}" in text and f"seed={seed_for('ada')}" in text
+    assert f"load = {p['load']!r}" in text and f"variant={seed_for('ada')}" in text
     assert f"τl = {p['load']:g} N m" in text  # the question text has the student's numbers
     assert len(list((tmp_path / "out" / "grace").glob("*.ipynb"))) == len(SHEETS)
 
@@ -123,3 +123,16 @@ def test_how_this_sheet_works_states_the_precision(fjx, sid):
     intro = fjx.read(fjx.EXERCISES / f"{sid}.ipynb").cells[0].source
     assert "**How this sheet works.**" in intro
     assert "4 significant figures (within 0.1 %)" in intro and "close — give more digits" in intro
+
+
+def test_a_roster_with_a_byte_order_mark_or_not_utf8(fjx, tmp_path):
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes("\ufeffstudent\nada\n".encode("utf-8"))
+    r = fjx.flexjoint("build-exercises", "--roster", bom, "--out", tmp_path / "out")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "out" / "ada" / "01_coupling.ipynb").exists()
+    latin = tmp_path / "latin.csv"
+    latin.write_bytes("student\nzo\xe9\n".encode("latin-1"))
+    r = fjx.flexjoint("build-exercises", "--roster", latin, "--out", tmp_path / "out2")
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1
+    assert "--roster:" in r.stderr and "not UTF-8" in r.stderr

@@ -1,0 +1,389 @@
+"""What a question and a sheet are: :class:`Question`, :class:`Hint`, :class:`Sheet`.
+
+A :class:`Sheet` is one lesson's exercise sheet: its parameters (the
+standard numbers are variant 0), how a per-student variant draws them, the
+numbers its setup cell shows, and its :class:`Question` objects. A question
+knows its id (also the name of the variable or function the student
+defines), its points, unit and tolerance, how to compute the expected
+answer from the sheet's parameters, and the classic mistakes it recognises
+(:class:`Hint`).
+
+Every number a question's text states is one of the setup cell's
+parameters (a placeholder such as ``{k:g}``), so a variant always shows its
+own numbers, and the expected answers are computed from exactly the values
+the setup cell shows. Signs, units and symbols follow ``docs/conventions.md``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import zlib
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+
+__all__ = ["Hint", "Question", "Sheet", "seed_for", "KINDS", "flipped", "doubled",
+           "TOTAL_NOT_REDUCED"]
+
+#: The kinds of answer a question takes.
+KINDS = ("number", "choice", "function")
+
+
+@dataclass(frozen=True)
+class Hint:
+    """A classic mistake a question recognises.
+
+    Attributes
+    ----------
+    wrong : callable
+        ``wrong(params)`` returns the answer a student who makes this mistake
+        gives: a number (or a choice string) for number and choice questions,
+        a function of the question's arguments for function questions.
+    message : str
+        What the student reads when the answer matches `wrong`; formatted
+        with the sheet's parameters.
+    """
+
+    wrong: Callable[[dict], Any]
+    message: str
+
+
+@dataclass(frozen=True)
+class Question:
+    """One graded question.
+
+    Attributes
+    ----------
+    id : str
+        Unique in the bank; the name of the variable (or function) that holds
+        the student's answer in the notebook. Kept once published:
+        gradebooks refer to it.
+    points : int
+        Points for a correct answer (all or nothing; the feedback says why).
+    kind : {"number", "choice", "function"}
+    text : str or callable
+        Markdown template, formatted with the sheet's parameters
+        (``str.format(**params)``), or ``text(params) -> str`` when the
+        wording itself depends on the variant. Numbers come from placeholders
+        only, never typed in.
+    expected : callable
+        ``expected(params)``: the answer -- a float (number), one of `choices`
+        (choice) or a reference function (function).
+    unit : str
+        SI unit of a number answer or of a function's return value ("" for
+        dimensionless).
+    rtol, atol : float
+        Relative and absolute tolerance: ``|x - expected| <= atol + rtol*|expected|``.
+    hints : tuple of Hint
+        Recognised mistakes, tried in order after the answer is found wrong.
+    choices : tuple of str
+        The options of a choice question.
+    synonyms : tuple of (str, str)
+        Other words the lessons use for an option, e.g. ``("critically
+        damped", "critical")``; they count as that option.
+    frequency : bool
+        The answer is a frequency in rad/s: a value 2π times too small gets
+        the "that looks like Hz" hint.
+    signature : str
+        ``name(arg, ...)`` of a function question.
+    returns : str
+        What a function question's function returns (for the placeholder).
+    inputs : callable
+        ``inputs(params)`` -> list of argument tuples a function question is
+        checked on (JSON-friendly numbers and lists only).
+    """
+
+    id: str
+    points: int
+    kind: str
+    text: Any
+    expected: Callable[[dict], Any]
+    unit: str = ""
+    rtol: float = 1e-3
+    atol: float = 1e-9
+    hints: tuple = ()
+    choices: tuple = ()
+    synonyms: tuple = ()
+    frequency: bool = False
+    signature: str = ""
+    returns: str = ""
+    inputs: Callable[[dict], list] | None = None
+
+    def __post_init__(self):
+        if self.kind not in KINDS:
+            raise ValueError(f"question {self.id}: kind must be one of {KINDS}, got {self.kind!r}")
+        if not self.id.isidentifier():
+            raise ValueError(f"question id must be a Python name, got {self.id!r}")
+        if self.kind == "function" and (not self.signature.startswith(self.id + "(")
+                                        or self.inputs is None):
+            raise ValueError(f"function question {self.id} needs a signature and inputs")
+        if self.kind == "choice" and not self.choices:
+            raise ValueError(f"choice question {self.id} needs choices")
+        if any(option not in self.choices for _, option in self.synonyms):
+            raise ValueError(f"question {self.id}: a synonym names an option it does not have")
+
+    @property
+    def precision(self) -> str:
+        """How precisely a number answer is checked, in words.
+
+        Returns
+        -------
+        str
+            E.g. ``"to 4 significant figures (within 0.1 %)"`` for the default
+            ``rtol = 1e-3``, ``"exactly"`` or ``"to within ±0.05"``; ``""`` for
+            choice and function questions.
+        """
+        if self.kind != "number":
+            return ""
+        if self.rtol > 0:
+            # n figures are always within rtol when half a unit in the n-th figure,
+            # relative to the smallest mantissa (1.000...), is: 5 * 10**-n <= rtol
+            return f"to {self.figures} significant figures (within {100 * self.rtol:g} %)"
+        if self.atol <= 1e-6:
+            return "exactly"
+        return f"to within ±{self.atol:g}"
+
+    @property
+    def figures(self) -> int:
+        """Significant figures that always meet a relative tolerance (0 without one).
+
+        Returns
+        -------
+        int
+        """
+        if self.rtol <= 0:
+            return 0
+        return math.ceil(math.log10(5.0 / self.rtol) - 1e-9)
+
+    def body(self, params: dict) -> str:
+        """The question's own text for these parameters (without the answer line).
+
+        Parameters
+        ----------
+        params : dict
+            The sheet's parameters (see :meth:`Sheet.params`).
+
+        Returns
+        -------
+        str
+        """
+        return self.text(params) if callable(self.text) else self.text.format(**params)
+
+    def render(self, params: dict) -> str:
+        """The question's Markdown for these parameters.
+
+        Parameters
+        ----------
+        params : dict
+            The sheet's parameters (see :meth:`Sheet.params`).
+
+        Returns
+        -------
+        str
+        """
+        unit = f", {self.unit}" if self.unit and self.kind == "number" else ""
+        pts = f"{self.points} point{'s' if self.points != 1 else ''}"
+        if self.kind == "function":
+            where = f"Write the function `{self.signature}`"
+            if self.unit:
+                where += f"; it returns {self.unit}"
+        elif self.kind == "choice":
+            opts = ", ".join(f'`"{c}"`' for c in self.choices)
+            where = f"Store one of {opts} in `{self.id}`"
+        else:
+            where = (f"Store the number in `{self.id}`" + (f" (in {self.unit})" if self.unit else "")
+                     + f", {self.precision}")
+        return f"**`{self.id}`** ({pts}{unit}). {self.body(params)}\n\n{where}."
+
+    def call_inputs(self, params: dict) -> list:
+        """Argument tuples a function question is checked on (empty otherwise).
+
+        Parameters
+        ----------
+        params : dict
+            The variant's parameters, from :meth:`Sheet.params`.
+
+        Returns
+        -------
+        list of tuple
+            One tuple of arguments per call; ``[]`` for other kinds of question.
+        """
+        if self.kind != "function":
+            return []
+        return [tuple(args) for args in self.inputs(params)]
+
+
+def _grid(lo, hi, step):
+    n = int(round((hi - lo) / step))
+    return lo, step, n
+
+
+def _no_derived(params: dict) -> dict:
+    """The default of :attr:`Sheet.derived`: no parameter follows from the others.
+
+    Parameters
+    ----------
+    params : dict
+        The variant's drawn parameters.
+
+    Returns
+    -------
+    dict
+        Empty.
+    """
+    return {}
+
+
+@dataclass(frozen=True)
+class Sheet:
+    """One lesson's exercise sheet.
+
+    Attributes
+    ----------
+    id : str
+        The sheet id; also the file name stem in ``solutions/`` and ``exercises/``.
+    title : str
+    lesson : str
+        The lesson notebook the sheet practises.
+    defaults : dict
+        Parameter -> value: the standard numbers (variant 0).
+    ranges : dict
+        Parameter -> ``(low, high, step)``: a variant draws each on this grid.
+    info : dict
+        Parameter -> ``(unit, description)``: the numbers the setup cell
+        shows, in this order. A question's text may state only these.
+    questions : tuple of Question
+    derived : callable
+        ``derived(params)`` -> dict of parameters that follow from the others
+        (e.g. the doubled stiffness).
+    variant : callable, optional
+        ``variant(params, rng) -> dict`` of changes a variant makes after the
+        grid draws, for draws that depend on each other (e.g. a damping
+        coefficient chosen for a damping regime); ``rng`` is the variant's
+        :class:`numpy.random.Generator`. Not used for variant 0.
+    """
+
+    id: str
+    title: str
+    lesson: str
+    defaults: dict
+    ranges: dict
+    info: dict
+    questions: tuple
+    derived: Callable[[dict], dict] = field(default=_no_derived)
+    variant: Callable | None = None
+
+    def params(self, seed: int = 0) -> dict:
+        """The sheet's parameters for a variant.
+
+        Parameters
+        ----------
+        seed : int, default 0
+            The variant: 0 gives the standard numbers; any other integer
+            draws each ranged parameter on its grid, reproducibly (see
+            :func:`seed_for`).
+
+        Returns
+        -------
+        dict
+            Parameter -> float, including the derived ones.
+        """
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
+        p = dict(self.defaults)
+        if seed:
+            rng = np.random.default_rng([int(seed), zlib.crc32(self.id.encode())])
+            for name in sorted(self.ranges):
+                lo, step, n = _grid(*self.ranges[name])
+                p[name] = round(lo + step * int(rng.integers(0, n + 1)), 10)
+            if self.variant is not None:
+                p.update({k: round(float(v), 10) for k, v in self.variant(dict(p), rng).items()})
+        p.update(self.derived(p))
+        return p
+
+    def question(self, qid: str) -> Question:
+        """The question with id `qid`.
+
+        Parameters
+        ----------
+        qid : str
+            A question id of this sheet (also the answer's variable name).
+
+        Returns
+        -------
+        Question
+
+        Raises
+        ------
+        KeyError
+            An unknown id; the message lists the sheet's ids.
+        """
+        for q in self.questions:
+            if q.id == qid:
+                return q
+        raise KeyError(f"sheet {self.id} has no question {qid!r}; "
+                       f"it has {', '.join(q.id for q in self.questions)}")
+
+    @property
+    def max_score(self) -> int:
+        """Sum of the questions' points."""
+        return sum(q.points for q in self.questions)
+
+
+def seed_for(student: str) -> int:
+    """The variant seed of a student id: a stable, non-zero 48-bit integer.
+
+    Parameters
+    ----------
+    student : str
+        The id in the roster (case and surrounding spaces ignored).
+
+    Returns
+    -------
+    int
+    """
+    digest = hashlib.sha256(str(student).strip().lower().encode()).hexdigest()
+    return int(digest[:12], 16) or 1
+
+
+# -- mistakes several sheets recognise ------------------------------------------------------
+def flipped(f, what="sign"):
+    """A hint for the answer with its sign flipped.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(params)``: the right answer.
+    what : str
+        What is flipped, for the message.
+
+    Returns
+    -------
+    Hint
+    """
+    return Hint(lambda p: -f(p), f"The {what} is flipped. Check the sign conventions: "
+                                 "positive twist gives positive torque on the load, and a "
+                                 "positive load parameter τl is the torque −τl on the load.")
+
+
+def doubled(f):
+    """A hint for an energy twice too large (the ½ left out).
+
+    Parameters
+    ----------
+    f : callable
+        ``f(params)``: the right energy, J.
+
+    Returns
+    -------
+    Hint
+    """
+    return Hint(lambda p: 2.0 * f(p), "That is twice the answer: each energy term has a "
+                                      "factor ½ (E = ½ k δ², ½ J ω²).")
+
+
+#: Hint text for the total inertia used where the reduced inertia belongs.
+TOTAL_NOT_REDUCED = ("You used the total inertia J = Jm + Jl; that moves the mean angle. The "
+                     "twist mode has the reduced inertia μ = Jm Jl/(Jm + Jl).")

@@ -1,0 +1,222 @@
+"""Every variant is answerable from what its sheet shows: a reference student scores full marks.
+
+For 301 variants of every sheet (variant 0 and 300 students' seeds), the
+reference student reads only the numbers its setup cell shows (the cell is
+executed here) and answers every question with plain formulas written in
+this file -- never the flexjoint package: exact states come from
+``scipy.linalg.expm`` of the augmented system (tests/conftest.py), RK4 and
+Simpson are written out here. Then :class:`flexjoint.checks.Checker` for
+that variant must mark every answer correct. So a question can neither
+state a number the setup cell does not show nor be keyed to one it does not.
+
+Choice answers must differ across the class wherever the question's point
+allows it (all four damping regimes appear), so copying a neighbour's
+answer does not work.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from flexjoint.checks import Checker
+from flexjoint.questions import SHEETS, seed_for
+from flexjoint.sheets import setup_source
+
+pytestmark = pytest.mark.slow
+
+SEEDS = [0] + [seed_for(f"student{i:03d}") for i in range(300)]
+
+
+def shown(sid, seed):
+    """The setup cell's numbers, as the student sees them (the cell is run)."""
+    ns = {}
+    exec(setup_source(SHEETS[sid], seed), ns)
+    return SimpleNamespace(**{k: v for k, v in ns.items() if isinstance(v, float)})
+
+
+def exact(expm_state, s, t, theta0=0.0, u=0.0, load=0.0, c=0.0, k=None, Jm=None, Jl=None):
+    """[theta, q, theta_dot, q_dot] at time t by the matrix exponential (independent of flexjoint)."""
+    joint = SimpleNamespace(k=s.k if k is None else k, c=c, Jm=s.Jm if Jm is None else Jm,
+                            Jl=s.Jl if Jl is None else Jl)
+    return expm_state(joint, t, [theta0, 0.0, 0.0, 0.0], u, load)
+
+
+# -- the reference student, one function per sheet --------------------------------------
+def answers_01(s, expm_state):
+    Jm = s.N ** 2 * s.J_rotor
+    tau = s.k * s.twist + s.c * s.twist_rate
+    return {
+        "Jm_reflected": Jm, "rotor_angle": s.N * s.theta, "rotor_torque": s.u / s.N,
+        "tau_spring": s.k * s.twist, "tau_total": tau, "theta_ddot": -tau / Jm,
+        "q_ddot": tau / s.Jl, "load_start": "forward" if tau > 0 else "backward",
+        "common_rotation_torque": 0.0,
+        "coupling_torque": lambda k, c, twist, twist_rate: k * twist + c * twist_rate,
+    }
+
+
+def answers_02(s, expm_state):
+    return {
+        "hold_u": s.load, "hold_twist": s.load / s.k, "hold_energy": s.load ** 2 / (2 * s.k),
+        "stiff_twist": s.load / s.k2, "stiff_energy": s.load ** 2 / (2 * s.k2),
+        "stiff_effect": "both halve", "balanced_peak": 2 * s.load / s.k,
+        "balanced_first": "backward" if s.load > 0 else "forward",
+        "imposed_twist": abs(s.twist0),
+        "hold": lambda load, k: (load, load / k, load * load / (2 * k)),
+    }
+
+
+def answers_03(s, expm_state):
+    J, mu = s.Jm + s.Jl, s.Jm * s.Jl / (s.Jm + s.Jl)
+    wn = math.sqrt(s.k / mu)
+    alpha = s.Jm * s.theta0 / J
+    return {
+        "release_theta_ddot": -s.k * s.theta0 / s.Jm, "release_q_ddot": s.k * s.theta0 / s.Jl,
+        "release_energy": 0.5 * s.k * s.theta0 ** 2, "omega_n": wn, "period": 2 * math.pi / wn,
+        "half_theta": alpha - s.Jl / J * s.theta0, "half_q": alpha + s.Jm / J * s.theta0,
+        "fixed_quantity": "mean angle" if s.u2 == s.load2 else "none",
+        "twist_eq": s.Jl * s.u / (J * s.k), "common_acc": s.u / J,
+        "twist_eq_both": (s.Jl * s.u + s.Jm * s.load) / (J * s.k),
+        "modal_angles": lambda a, d, Jm, Jl: [a + Jl / (Jm + Jl) * d, a - Jm / (Jm + Jl) * d],
+    }
+
+
+def answers_04(s, expm_state):
+    mu = s.Jm * s.Jl / (s.Jm + s.Jl)
+    crit = 2 * math.sqrt(s.k * mu)
+
+    def regime(c):
+        z = c / crit
+        return ("undamped" if c == 0 else "critical" if abs(z - 1) < 1e-9
+                else "underdamped" if z < 1 else "overdamped")
+
+    return {
+        "zeta": s.c / crit, "c_critical": crit, "regime": regime(s.c), "regime_c2": regime(s.c2),
+        "damping_ratio": lambda k, c, Jm, Jl: c / (2 * math.sqrt(k * Jm * Jl / (Jm + Jl))),
+        "slow_rate": (s.c3 - math.sqrt(s.c3 ** 2 - 4 * s.k * mu)) / (2 * mu),
+        "spin_speed": s.spin,
+        "kept_energy": 0.5 * s.Jm ** 2 * s.spin ** 2 / (s.Jm + s.Jl),
+    }
+
+
+def answers_05(s, expm_state):
+    def energy(x):
+        th, q, w, v = x
+        return 0.5 * (s.Jm * w * w + s.Jl * v * v + s.k * (th - q) ** 2)
+
+    e0 = 0.5 * s.k * s.theta0 ** 2
+    loss = e0 - energy(exact(expm_state, s, s.time, s.theta0, c=s.c))
+
+    def simpson(n):
+        nodes = np.linspace(0.0, s.time, n + 1)
+        x = exact(expm_state, s, nodes, s.theta0, c=s.c)
+        f = s.c * (x[2] - x[3]) ** 2
+        return s.time / n / 3 * (f[0] + 4 * f[1:-1:2].sum() + 2 * f[2:-1:2].sum() + f[-1])
+
+    n1 = round(s.time / s.h1)
+    acc = exact(expm_state, s, s.time2, u=s.u, c=s.c)
+    dragged = exact(expm_state, s, s.time2, u=s.drag, load=s.load, c=s.c)
+    return {
+        "initial_energy": e0, "stored_at_t": e0 - loss, "loss_at_t": loss,
+        "simpson_ratio": (simpson(n1) - loss) / (simpson(2 * n1) - loss),
+        "stored_energy": lambda Jm, Jl, k, a, b, d: 0.5 * (Jm * a * a + Jl * b * b + k * d * d),
+        "accel_motor_work": s.u * acc[0],
+        "load_work_sign": "positive" if s.load * dragged[1] > 0 else "negative",
+        "load_work": s.load * dragged[1],
+    }
+
+
+def answers_06(s, expm_state):
+    def step(k, c, y, h):
+        def f(z):
+            tau = k * (z[0] - z[1]) + c * (z[2] - z[3])
+            return np.array([z[2], z[3], -tau / s.Jm, tau / s.Jl])
+
+        y = np.asarray(y, dtype=float)
+        a = f(y)
+        b = f(y + h / 2 * a)
+        cc = f(y + h / 2 * b)
+        d = f(y + h * cc)
+        return list(y + h / 6 * (a + 2 * b + 2 * cc + d))
+
+    def worst(h):
+        n = round(s.duration / h)
+        ref = exact(expm_state, s, h * np.arange(1, n + 1), s.theta0)
+        y, out = [s.theta0, 0.0, 0.0, 0.0], 0.0
+        for i in range(n):
+            y = step(s.k, 0.0, y, h)
+            out = max(out, abs((y[0] - y[1]) - (ref[0, i] - ref[1, i])))
+        return out
+
+    e = worst(s.h)
+    return {
+        "steps_needed": round(s.duration / s.h_fine), "rk4_step": step, "rk4_error": e,
+        "order": math.log2(e / worst(s.h / 2)),
+        "fine_enough": next((h for h in ("0.01", "0.005", "0.0025", "0.001")
+                             if worst(float(h)) < s.tolerance), "none"),
+        "halving_factor": "16",
+    }
+
+
+STUDENT = {"01_coupling": answers_01, "02_twist_under_load": answers_02, "03_modal": answers_03,
+           "04_damping": answers_04, "05_energy": answers_05, "06_numerical_check": answers_06}
+
+#: Choice questions whose right answer is the same for everyone by the nature of the question.
+SAME_FOR_ALL = {"stiff_effect", "halving_factor"}
+
+
+@pytest.fixture(scope="module")
+def class_answers(expm_reference):
+    out = {}
+    for sid in SHEETS:
+        rows = []
+        for seed in SEEDS:
+            answers = STUDENT[sid](shown(sid, seed), expm_reference)
+            check = Checker(sid, variant=seed)
+            rows.append((seed, answers, {qid: check.verdict(qid, value) for qid, value in answers.items()}))
+        out[sid] = rows
+    return out
+
+
+@pytest.mark.parametrize("sid", list(SHEETS))
+def test_the_reference_student_scores_full_marks_in_every_variant(class_answers, sid):
+    assert set(class_answers[sid][0][1]) == {q.id for q in SHEETS[sid].questions}, \
+        "the reference student answers every question"
+    wrong = [(seed, qid, v.message) for seed, _, verdicts in class_answers[sid]
+             for qid, v in verdicts.items() if v.state != "correct"]
+    assert not wrong, wrong[:5]
+
+
+@pytest.mark.parametrize("sid", list(SHEETS))
+def test_choice_answers_differ_across_the_class(class_answers, sid):
+    for q in SHEETS[sid].questions:
+        if q.kind != "choice" or q.id in SAME_FOR_ALL:
+            continue
+        seen = Counter(answers[q.id] for _, answers, _ in class_answers[sid])
+        assert len(seen) >= 2, (q.id, seen)
+
+
+def test_the_damping_regimes_cover_all_four(class_answers):
+    seen = Counter(answers["regime"] for _, answers, _ in class_answers["04_damping"])
+    assert set(seen) == {"undamped", "underdamped", "critical", "overdamped"}, seen
+    assert min(seen.values()) >= 20, seen
+
+
+def test_numbers_in_question_texts_come_from_the_setup_cell():
+    """A question's text states no number the setup cell does not show."""
+    import re
+
+    for sid, sheet in SHEETS.items():
+        for seed in SEEDS[:40]:
+            s = vars(shown(sid, seed))
+            values = {f"{v:g}" for v in s.values()}
+            for q in sheet.questions:
+                body = q.body(sheet.params(seed))
+                for number in re.findall(r"(?<![\w.])-?\d+(?:\.\d+)?(?:e-?\d+)?(?![\w.])", body):
+                    if number in {"0", "1", "2", "4", "6"} or number in q.choices:
+                        continue  # structural (q = 0, h/2, weights 1, 2, 2, 1 / 6) or an option
+                    assert number in values, (sid, seed, q.id, number, body)
