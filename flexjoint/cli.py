@@ -2,7 +2,9 @@
 
 Subcommands are registered in :data:`COMMANDS` as ``name -> module``; each
 module provides ``add_arguments(parser)`` and ``run(args) -> int`` and is
-imported only when its subcommand is used, so ``readouts`` stays fast.
+imported only when its subcommand is used, so ``readouts`` stays fast. A
+``module:NAME`` entry names an object of the module that has the two (so one
+module can serve several subcommands).
 
 Every input error prints one line on stderr that names the parameter and
 exits with status 2; no traceback reaches the user. Output piped into a
@@ -29,6 +31,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "readouts": ("flexjoint.cli", "print the lab's readouts for one experiment"),
     "build-exercises": ("flexjoint.sheets", "write the student sheets (exercises/) from solutions/"),
     "grade": ("flexjoint.grading", "grade submitted sheets in fresh kernels and write a CSV"),
+    "key": ("flexjoint.gradebook:KEY", "write the instructor's answer key of each student's variant"),
+    "export": ("flexjoint.gradebook:EXPORT", "turn a grades CSV into a gradebook (Canvas or plain)"),
 }
 
 
@@ -173,6 +177,13 @@ def _stdout_to_devnull() -> None:
     os.close(devnull)
 
 
+def _command(spec: str):
+    """What implements a subcommand: the module ``spec`` names, or ``module:NAME`` in it."""
+    module, _, name = spec.partition(":")
+    found = importlib.import_module(module)
+    return getattr(found, name) if name else found
+
+
 def _main(argv) -> int:
     parser = _Parser(prog="python -m flexjoint",
                      description="Tools for the flexjoint course.")
@@ -184,7 +195,7 @@ def _main(argv) -> int:
         p.error = parser.error  # keep one-line errors in subcommands too
         # Import a subcommand's module only when it is the one being run.
         if argv[:1] == [name]:
-            modules[name] = importlib.import_module(module)
+            modules[name] = _command(module)
             modules[name].add_arguments(p)
     try:
         args = parser.parse_args(argv)
