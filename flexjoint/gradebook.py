@@ -54,7 +54,7 @@ from .sheets import read_roster
 
 __all__ = ["KEY_COLUMNS", "CANVAS_COLUMNS", "ROSTER_COLUMNS", "GRADES_COLUMNS", "FORMATS",
            "KeyEntry", "Grade", "Subcommand", "answer_key", "key_row", "key_table",
-           "read_class", "read_grades", "gradebook", "canvas_table", "plain_table",
+           "read_class", "read_grades", "gradebook", "gradebook_table",
            "write_csv", "add_key_arguments", "run_key", "add_export_arguments", "run_export",
            "KEY", "EXPORT"]
 
@@ -604,62 +604,54 @@ def _score(x) -> str:
     return str(int(x)) if float(x).is_integer() else repr(float(x))
 
 
-def canvas_table(book, students, sheets) -> list[list]:
-    """The Canvas gradebook import file, row by row.
+def gradebook_table(book, students, sheets, fmt: str = "canvas") -> list[list]:
+    """The gradebook file, row by row.
 
     Parameters
     ----------
     book : dict
         From :func:`gradebook`.
     students : list of dict
-        From :func:`read_class`; the rows follow its order.
+        From :func:`read_class`; one row each, in its order.
     sheets : list of str
         One column per sheet, headed by its id.
+    fmt : {"canvas", "plain"}, default "canvas"
+        ``canvas``: the header (:data:`CANVAS_COLUMNS`, then the sheets), a
+        ``Points Possible`` row (each sheet's maximum score), then the students;
+        ``Student`` is the roster's ``name`` (the student id when the roster
+        has no names). ``plain``: ``student``, the sheets and ``total`` (the
+        sum of the scores, 0 when nothing was handed in).
 
     Returns
     -------
     list of list
-        The header (:data:`CANVAS_COLUMNS`, then the sheet ids), the ``Points
-        Possible`` row (each sheet's maximum score) and one row per student;
-        ``Student`` is the roster's ``name`` (the student id when the roster has
-        no names), a sheet's cell is blank where nothing was handed in.
+        A sheet's cell is blank where the student handed nothing in.
+
+    Raises
+    ------
+    ValueError
+        An unknown `fmt`.
     """
+    if fmt not in FORMATS:
+        raise ValueError(f"format must be one of {', '.join(FORMATS)}, got {fmt!r}")
     named = any(s["name"] for s in students)
-    rows = [list(CANVAS_COLUMNS) + list(sheets),
-            [POINTS_POSSIBLE] + [""] * (len(CANVAS_COLUMNS) - 1) + [_max_score(s) for s in sheets]]
-    for s in students:
-        who = [s[col] for col in CANVAS_COLUMNS.values()]
-        if not named:
-            who[0] = s["student"]
-        rows.append(who + [_score(book[s["student"]].get(sheet)) for sheet in sheets])
-    return rows
-
-
-def plain_table(book, students, sheets) -> list[list]:
-    """The plain gradebook, row by row: ``student``, one column per sheet, ``total``.
-
-    Parameters
-    ----------
-    book : dict
-        From :func:`gradebook`.
-    students : list of dict
-        From :func:`read_class`; the rows follow its order.
-    sheets : list of str
-        One column per sheet, headed by its id.
-
-    Returns
-    -------
-    list of list
-        The header and one row per student; a sheet's cell is blank where
-        nothing was handed in, and ``total`` is the sum of the scores (0 when
-        nothing was).
-    """
-    rows = [["student"] + list(sheets) + ["total"]]
+    if fmt == "canvas":
+        rows = [list(CANVAS_COLUMNS) + list(sheets),
+                [POINTS_POSSIBLE] + [""] * (len(CANVAS_COLUMNS) - 1)
+                + [_max_score(s) for s in sheets]]
+    else:
+        rows = [["student"] + list(sheets) + ["total"]]
     for s in students:
         scores = book[s["student"]]
-        total = sum(scores.get(sheet, 0.0) for sheet in sheets)
-        rows.append([s["student"]] + [_score(scores.get(sheet)) for sheet in sheets]
-                    + [_score(total)])
+        cells = [_score(scores.get(sheet)) for sheet in sheets]
+        if fmt == "canvas":
+            who = [s[col] for col in CANVAS_COLUMNS.values()]
+            if not named:
+                who[0] = s["student"]
+            rows.append(who + cells)
+        else:
+            rows.append([s["student"]] + cells
+                        + [_score(sum(scores.get(sheet, 0.0) for sheet in sheets))])
     return rows
 
 
@@ -710,8 +702,7 @@ def run_export(args) -> int:
                          warn=lambda line: print(line, file=sys.stderr, flush=True))
     except ValueError as exc:
         raise UsageError(f"GRADES: {args.grades}: {exc} ({args.roster})") from None
-    table = canvas_table if args.format == "canvas" else plain_table
-    write_csv(out, table(book, students, sheets))
+    write_csv(out, gradebook_table(book, students, sheets, args.format))
     print(f"wrote the {args.format} gradebook of {len(students)} students and {len(sheets)} "
           f"sheet(s) to {out}")
     return 0
