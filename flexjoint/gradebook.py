@@ -701,7 +701,7 @@ def run_export(args) -> int:
         book = gradebook(grades, students, sheets,
                          warn=lambda line: print(line, file=sys.stderr, flush=True))
     except ValueError as exc:
-        raise UsageError(f"GRADES: {args.grades}: {exc} ({args.roster})") from None
+        raise UsageError(f"GRADES: {args.grades}: {exc} (--roster {args.roster})") from None
     write_csv(out, gradebook_table(book, students, sheets, args.format))
     print(f"wrote the {args.format} gradebook of {len(students)} students and {len(sheets)} "
           f"sheet(s) to {out}")
