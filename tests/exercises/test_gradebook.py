@@ -265,6 +265,16 @@ def test_a_row_graded_as_another_variant_is_warned_about(fjx, roster, tmp_path):
     assert "ada" in r.stderr and "03_modal" in r.stderr and "--roster" in r.stderr
 
 
+def test_a_max_score_the_bank_no_longer_has_is_warned_about(fjx, roster, tmp_path):
+    stale = {**row("bob", "05_energy", 3), "max_score": max_score("05_energy") + 1}
+    g = grades_file(tmp_path / "g.csv", [stale])
+    out = tmp_path / "c.csv"
+    r = fjx.flexjoint("export", g, "--roster", roster, "--out", out)
+    assert r.returncode == 0, r.stderr
+    assert len(r.stderr.splitlines()) == 1 and "05_energy" in r.stderr and "max_score" in r.stderr
+    assert read_csv(out)[1][5] == str(max_score("05_energy"))  # Points Possible: the bank's
+
+
 # -- errors: one line, exit 2, nothing written --------------------------------------------------
 def test_unknown_roster_columns_are_named_with_the_known_ones(fjx, grades, tmp_path):
     bad = write_csv(tmp_path / "r.csv", [["student", "email", "name", "grade"], ["ada", "a@b", "A", "1"]])
@@ -309,6 +319,9 @@ def test_unreadable_files_are_named(fjx, canvas_roster, grades, tmp_path):
     one_line_error(fjx.flexjoint("export", grades, "--roster", latin, "--out", out),
                    "--roster", "UTF-8")
     one_line_error(fjx.flexjoint("key", "--roster", latin), "--roster", "UTF-8")
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes("student,name\nada,Ó\n".encode("utf-8-sig"))
+    one_line_error(fjx.flexjoint("key", "--roster", bom), "--roster", "byte-order mark")
     assert not out.exists()
 
 
