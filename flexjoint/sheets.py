@@ -271,10 +271,31 @@ def _solutions(folder: Path):
 
 
 def _stale_solution_cells(path, nb) -> list[str]:
-    """Setup/question cells of a solution that differ from the bank's rendering."""
+    """Setup/question cells of a solution that differ from the bank's rendering, and questions
+    of the bank without a question cell."""
+    sheet = _sheet(nb.metadata["flexjoint"]["sheet"])
+    asked = [_role(c).get("question") for c in nb.cells if _role(c).get("role") == "question"]
+    out = [f"{path}: the bank has no question {qid!r} (a question cell names it)"
+           for qid in asked if qid not in {q.id for q in sheet.questions}]
+    if out:
+        return out
+    out += [f"{path}: question {q.id!r} of the bank has no question cell (metadata "
+            f'{{"flexjoint": {{"role": "question", "question": "{q.id}"}}}})'
+            for q in sheet.questions if q.id not in asked]
     fresh = make_variant(nb, 0)
-    return [f"{path}: cell {i} ({_role(a).get('role')}) differs from the question bank"
+    out += [f"{path}: cell {i} ({_role(a).get('role')}) differs from the question bank"
             for i, (a, b) in enumerate(zip(nb.cells, fresh.cells)) if a.source != b.source]
+    return out
+
+
+def _update_solution(path, nb) -> bool:
+    """Render a solution's setup and question cells from the bank, in place (outputs kept)."""
+    fresh = make_variant(nb, 0)
+    if [c.source for c in fresh.cells] == [c.source for c in nb.cells] and \
+            fresh.metadata == nb.metadata:
+        return False
+    path.write_text(_dumps(fresh), encoding="utf-8")
+    return True
 
 
 def read_roster(path: Path):
@@ -335,7 +356,7 @@ def add_arguments(parser):
     ----------
     parser : argparse.ArgumentParser
         The ``build-exercises`` subparser; gets ``--solutions``, ``--out``,
-        ``--check`` and ``--roster``.
+        ``--check``, ``--roster`` and ``--update-solutions``.
     """
     parser.add_argument("--solutions", default="solutions", metavar="DIR",
                         help="folder of solution notebooks (default solutions)")
@@ -346,6 +367,9 @@ def add_arguments(parser):
     parser.add_argument("--roster", default=None, metavar="CSV",
                         help="CSV with a 'student' column (optional 'seed'): one variant per student, "
                              "written to OUT/<student>/")
+    parser.add_argument("--update-solutions", action="store_true",
+                        help="first render the solutions' setup and question cells from the question "
+                             "bank (after you add or change a question); outputs are kept")
 
 
 def run(args) -> int:
@@ -375,6 +399,16 @@ def run(args) -> int:
     else:
         jobs = [(Path(args.out or "exercises"), 0, None)]
     problems, written = [], 0
+    if getattr(args, "update_solutions", False):
+        if args.check:
+            raise UsageError("--check writes nothing; do not give --update-solutions")
+        for path, nb in sols:
+            unknown = [p for p in _stale_solution_cells(path, nb) if "the bank has no question" in p]
+            if unknown:
+                raise UsageError(unknown[0])
+            if _update_solution(path, nb):
+                print(f"updated {path} (setup and question cells from the bank)")
+        sols = _solutions(Path(args.solutions))
     for path, nb in sols:
         problems += _stale_solution_cells(path, nb)
     for folder, seed, student in jobs:
@@ -401,6 +435,10 @@ def run(args) -> int:
                      for p in sorted(folder.glob("*.ipynb")) if p.name not in names]
     for line in problems:
         print(line, file=sys.stderr)
+    if problems and any("question bank" in p or "bank has no" in p or "no question cell" in p
+                        for p in problems):
+        print("run: python -m flexjoint build-exercises --update-solutions (after adding the "
+              "missing question cells)", file=sys.stderr)
     if args.check:
         if problems:
             print("run: python -m flexjoint build-exercises", file=sys.stderr)
