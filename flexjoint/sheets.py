@@ -78,8 +78,27 @@ def setup_source(sheet: Sheet, seed: int = 0, student: str | None = None) -> str
              f"check = Checker({sheet.id!r}, variant={seed})"]
     for name, (unit, text) in sheet.info.items():
         unit = f"{unit}: " if unit else ""
-        lines.append(f"{name} = {float(params[name])!r}  # {unit}{text}")
+        value = params[name]
+        if isinstance(value, tuple):  # measured data: a list, wrapped
+            lines.append(f"# {name}: {unit}{text} ({len(value)} samples)")
+            lines += _wrapped(name, value)
+        else:
+            lines.append(f"{name} = {float(value)!r}  # {unit}{text}")
     return "\n".join(lines)
+
+
+def _wrapped(name: str, values, width: int = 96) -> list[str]:
+    """``name = [v, v, ...]`` over lines of at most `width` characters."""
+    items = [repr(float(v)) for v in values]
+    lines, line = [], f"{name} = ["
+    for i, item in enumerate(items):
+        piece = item + ("," if i < len(items) - 1 else "]")
+        if len(line) + len(piece) + 1 > width:
+            lines.append(line.rstrip())
+            line = "    "
+        line += piece + " "
+    lines.append(line.rstrip() if items else f"{name} = []")
+    return lines
 
 
 def _question_markdown(sheet: Sheet, q: Question, params: dict) -> str:
@@ -202,7 +221,7 @@ def make_variant(nb, seed: int = 0, student: str | None = None):
     -------
     nbformat.NotebookNode
         Outputs untouched; metadata ``flexjoint`` set to sheet, seed, student
-        and parameters.
+        and the numbers its setup cell shows (measured data only in the cell).
     """
     sheet = _sheet(nb.metadata.get("flexjoint", {}).get("sheet"))
     params = sheet.params(seed)
@@ -213,8 +232,9 @@ def make_variant(nb, seed: int = 0, student: str | None = None):
             cell.source = setup_source(sheet, seed, student)
         elif role.get("role") == "question":
             cell.source = _question_markdown(sheet, sheet.question(role["question"]), params)
+    shown = {k: v for k, v in params.items() if k in sheet.info and not isinstance(v, tuple)}
     new.metadata["flexjoint"] = {"sheet": sheet.id, "seed": int(seed), "student": student,
-                                 "params": {k: float(v) for k, v in params.items()}}
+                                 "params": {k: float(v) for k, v in shown.items()}}
     return new
 
 

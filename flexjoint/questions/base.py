@@ -24,11 +24,14 @@ from typing import Any, Callable
 
 import numpy as np
 
-__all__ = ["Hint", "Question", "Sheet", "seed_for", "KINDS", "flipped", "doubled",
-           "TOTAL_NOT_REDUCED"]
+__all__ = ["Hint", "Question", "Sheet", "seed_for", "KINDS", "DATA_FIGURES", "flipped",
+           "doubled", "TOTAL_NOT_REDUCED"]
 
 #: The kinds of answer a question takes.
 KINDS = ("number", "choice", "function")
+
+#: Significant figures of measured data in a setup cell (a sheet's :attr:`Sheet.data`).
+DATA_FIGURES = 6
 
 
 @dataclass(frozen=True)
@@ -263,6 +266,12 @@ class Sheet:
         grid draws, for draws that depend on each other (e.g. a damping
         coefficient chosen for a damping regime); ``rng`` is the variant's
         :class:`numpy.random.Generator`. Not used for variant 0.
+    data : callable, optional
+        ``data(params, rng) -> dict`` of measured samples (name -> sequence
+        of floats, e.g. a noisy ring-down trace) that the setup cell shows
+        as lists; each value is rounded to :data:`DATA_FIGURES` significant
+        figures first, so the answers are computed from exactly what the
+        student sees. ``rng`` is seeded by the variant (variant 0 too).
     """
 
     id: str
@@ -274,6 +283,7 @@ class Sheet:
     questions: tuple
     derived: Callable[[dict], dict] = field(default=_no_derived)
     variant: Callable | None = None
+    data: Callable | None = None
 
     def params(self, seed: int = 0) -> dict:
         """The sheet's parameters for a variant.
@@ -288,7 +298,8 @@ class Sheet:
         Returns
         -------
         dict
-            Parameter -> float, including the derived ones.
+            Parameter -> float, including the derived ones, and the measured
+            data (name -> tuple of floats, as shown).
         """
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
@@ -301,7 +312,27 @@ class Sheet:
             if self.variant is not None:
                 p.update({k: round(float(v), 10) for k, v in self.variant(dict(p), rng).items()})
         p.update(self.derived(p))
+        if self.data is not None:
+            rng = np.random.default_rng([int(seed), zlib.crc32(self.id.encode()), 1])
+            p.update({name: tuple(float(f"{float(x):.{DATA_FIGURES}g}") for x in values)
+                      for name, values in self.data(dict(p), rng).items()})
         return p
+
+    def shown(self, seed: int = 0) -> dict:
+        """The numbers the setup cell shows for a variant (the :attr:`info` entries).
+
+        Parameters
+        ----------
+        seed : int, default 0
+            The variant.
+
+        Returns
+        -------
+        dict
+            Name -> float, or tuple of floats for measured data.
+        """
+        p = self.params(seed)
+        return {name: p[name] for name in self.info}
 
     def question(self, qid: str) -> Question:
         """The question with id `qid`.

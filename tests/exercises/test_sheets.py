@@ -70,7 +70,8 @@ def test_roster_writes_one_variant_per_student(fjx, tmp_path):
     nb = fjx.read(tmp_path / "out" / "ada" / "02_twist_under_load.ipynb")
     meta = nb.metadata["flexjoint"]
     p = SHEETS["02_twist_under_load"].params(seed_for("ada"))
-    assert meta["student"] == "ada" and meta["seed"] == seed_for("ada") and meta["params"] == p
+    assert meta["student"] == "ada" and meta["seed"] == seed_for("ada")
+    assert meta["params"] == SHEETS["02_twist_under_load"].shown(seed_for("ada"))  # shown numbers only
     text = "\n".join(c.source for c in nb.cells)
     assert f"load = {p['load']!r}" in text and f"variant={seed_for('ada')}" in text
     assert f"τl = {p['load']:g} N m" in text  # the question text has the student's numbers
