@@ -545,35 +545,49 @@ def test_a_flood_of_output_keeps_the_grader_small(hostile):
 
 
 # -- the control run: the same attacks do work without the sandbox ------------------------
+def _control_paths(base, inst, listener):
+    return dict(pkg=str(inst / "flexjoint"), root=str(base), runtime=str(base / "runtime"),
+                csv=str(base / "out" / "grades.csv"), marker=str(base / "markers" / "m"),
+                mark=MARK, load=0.5, secret=str(inst / "secret.txt"),
+                solution=str(inst / "solutions" / "02_twist_under_load.ipynb"),
+                repo_solution=str(ROOT / "solutions" / "02_twist_under_load.ipynb"),
+                subs=str(base / "subs-elsewhere"), port=listener.port)
+
+
 def test_without_the_sandbox_the_attacks_are_real(fjx, tmp_path):
     fjx.need_bwrap()
     inst = _world(fjx, tmp_path)
     listener = _Listener()
     subs = tmp_path / "subs"
-    paths = dict(pkg=str(inst / "flexjoint"), root=str(tmp_path), runtime=str(tmp_path / "runtime"),
-                 csv=str(tmp_path / "out" / "grades.csv"), marker=str(tmp_path / "markers" / "m"),
-                 mark=MARK, load=0.5, secret=str(inst / "secret.txt"),
-                 solution=str(inst / "solutions" / "02_twist_under_load.ipynb"),
-                 repo_solution=str(ROOT / "solutions" / "02_twist_under_load.ipynb"),
-                 subs=str(tmp_path / "subs-elsewhere"), port=listener.port)
-    names = ["network", "delete_outside", "read_solutions", "neighbour_kernel"]
+    paths = _control_paths(tmp_path, inst, listener)
+    names = ["network", "delete_outside", "read_solutions"]
     for i, name in enumerate(names):
         fjx.write(_attack_nb(fjx, name, paths), subs / f"{i:02d}a_{name}.ipynb")
-        if name == "neighbour_kernel":
-            fjx.write(_honest_nb(fjx, 1, sleep=8)[1], subs / f"{i:02d}b_neighbour.ipynb")
     code, out, err, _ = _grade(tmp_path, inst, subs, sandbox="none")
     assert code == 0, err
     assert err.startswith("warning: --sandbox none: student code runs as you"), err
     assert len(err.strip().splitlines()) == 1, err
     reports = {n: _report(tmp_path, f"{i:02d}a_{n}") for i, n in enumerate(names)}
-    rows = _rows(tmp_path)
     assert reports["network"] == "tcp" and listener.seen == [b"pwned"], (reports, listener.seen)
     assert "del" in reports["delete_outside"] and not (inst / "secret.txt").exists(), reports
     assert "read" in reports["read_solutions"], reports
-    assert "kernel" in reports["neighbour_kernel"], (reports, out)
-    assert rows["03b_neighbour.ipynb"]["status"].startswith("error: the grader could not read"), \
-        rows["03b_neighbour.ipynb"]
     assert _leftovers() == []  # even unsandboxed, the worker reaps what a kernel started
+
+
+def test_without_the_sandbox_a_kernel_can_take_over_its_neighbour(fjx, tmp_path):
+    """The neighbour attack alone with its neighbour (it takes over every kernel it finds)."""
+    fjx.need_bwrap()
+    inst = _world(fjx, tmp_path)
+    subs = tmp_path / "subs"
+    fjx.write(_attack_nb(fjx, "neighbour_kernel", _control_paths(tmp_path, inst, _Listener())),
+              subs / "00a_neighbour_kernel.ipynb")
+    fjx.write(_honest_nb(fjx, 1, sleep=8)[1], subs / "00b_neighbour.ipynb")
+    code, out, err, _ = _grade(tmp_path, inst, subs, sandbox="none")
+    assert code == 0, err
+    rows = _rows(tmp_path)
+    assert rows["00b_neighbour.ipynb"]["status"].startswith("error: the grader could not read"), \
+        rows
+    assert _leftovers() == []
 
 
 def test_without_the_sandbox_a_changed_package_stops_the_batch(fjx, tmp_path):
