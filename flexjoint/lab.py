@@ -6,9 +6,9 @@ Two layers, so the logic can be tested without a browser:
   (stiffness, damping, initial twist and speeds, torques, replay time),
   solves the experiment exactly on a one-second grid and returns the chart
   series, the readouts at the replay time and the static figure.
-* :class:`Lab` -- an ``ipywidgets.VBox`` of sliders, preset buttons, a
-  :class:`LabChart` (an anywidget that draws the three charts on a canvas in
-  the browser) and HTML readouts, all driven by one :class:`LabState`.
+* :class:`Lab` -- the sliders, preset buttons, three charts and readouts in
+  one :class:`flexjoint.live.LiveView` (drawn in the browser with uPlot, the
+  view the lessons' panels use too), all driven by one :class:`LabState`.
 
 A parameter change starts a new experiment: the kernel solves 1001 instants
 exactly and sends the curves as float32 bytes in one message. Moving the
@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import html
 from dataclasses import dataclass, fields, replace
-from pathlib import Path
 
 import numpy as np
 
@@ -36,8 +35,7 @@ from .readouts import READOUT_KEYS, fmt, readouts, status
 from .style import COLORS
 
 __all__ = ["Control", "CONTROLS", "DURATION", "GRID", "CHART_STRIDE", "Settings", "LabState",
-           "readout_html", "lab_chart", "lab_figure", "StaticView",
-           "STATIC_CLASS", "LabChart", "Lab"]
+           "readout_html", "lab_chart", "lab_figure", "STATIC_NOTE", "INTRO", "Lab"]
 
 #: Length of every lab experiment, s.
 DURATION = 1.0
@@ -302,12 +300,30 @@ class LabState:
             }
         return self._series
 
-    def chart_bytes(self) -> bytes:
-        """The curves of :meth:`series` at ``GRID[::CHART_STRIDE]``, in :data:`PANELS`
-        order, as little-endian float32 bytes."""
+    def plots(self, stride: int = 1) -> list:
+        """The three charts' curves as :class:`flexjoint.plots.Plot` declarations.
+
+        Parameters
+        ----------
+        stride : int, default 1
+            Take every `stride`-th instant of :data:`GRID` (the live lab sends
+            every :data:`CHART_STRIDE`-th).
+
+        Returns
+        -------
+        list of flexjoint.plots.Plot
+            Twist (rad), angles (rad) and energy (J) against time (s), in
+            :data:`PANELS` order, each with the replay-time cursor.
+        """
+        from .plots import Curve, Plot
+
         s = self.series()
-        order = [key for _, _, _, ser in PANELS for key, *_ in ser]
-        return np.concatenate([s[key][::CHART_STRIDE] for key in order]).astype("<f4").tobytes()
+        t = GRID[::stride]
+        t0 = self.settings.time
+        return [Plot([Curve(skey, label, t, s[skey][::stride], colour, dashed=dashed)
+                      for skey, label, colour, dashed in series], "Time (s)", ylabel,
+                     cursor=t0, cursor_label=f"Replay time {fmt(t0, 2)} s")
+                for _key, _title, ylabel, series in PANELS]
 
     def at_cursor(self):
         """The experiment evaluated at the replay time (a scalar-time Response)."""
@@ -368,53 +384,25 @@ class LabState:
         """
         return lab_chart(self)
 
-    def static_view(self) -> "StaticView":
+    def static_view(self):
         """The figure's description and :meth:`report` as static output.
 
         Returns
         -------
-        StaticView
+        flexjoint.live.StaticView
             Displays as HTML in an element of class ``fj-static-view``, which
-            the lab's CSS hides wherever the live lab is running (Voila,
+            the live view's CSS hides wherever the live lab is running (Voila,
             JupyterLab with a kernel); on GitHub and nbviewer it shows.
         """
-        return StaticView(self.description(), self.report())
+        from .live import StaticView
+
+        return StaticView(STATIC_NOTE, self.description(), self.report())
 
 
-#: Class of the static copy's HTML; ``lab.css`` hides it once the live lab runs.
-STATIC_CLASS = "fj-static-view"
-
-
-class StaticView:
-    """The lab's description and readouts for reading without a kernel.
-
-    Parameters
-    ----------
-    description : str
-        One sentence on what the lab's static figure shows.
-    report : str
-        The readouts as plain text (:meth:`LabState.report`).
-
-    Notes
-    -----
-    Its ``text/plain`` and ``text/html`` are deterministic (strict nbval
-    compares both). The HTML sits in a ``<div class="fj-static-view">``:
-    ``lab.css``, which the page loads only when a live :class:`LabChart`
-    exists, hides it, so a running lab is not followed by a stale copy.
-    """
-
-    def __init__(self, description: str, report: str):
-        self.description = description
-        self.report = report
-
-    def __repr__(self) -> str:
-        return f"{self.description}\n{self.report}"
-
-    def _repr_mimebundle_(self, include=None, exclude=None):
-        body = (f'<div class="{STATIC_CLASS}"><p><b>Without a kernel</b> the figure above '
-                f'stands in for the live lab. {html.escape(self.description)}</p>'
-                f'<pre>{html.escape(self.report)}</pre></div>')
-        return {"text/plain": repr(self), "text/html": body}
+#: The friendly line shown with the lab's static copy (GitHub, nbviewer, nbconvert).
+STATIC_NOTE = ("The lab's controls work when this notebook runs in Jupyter or as a Voila "
+               "page; without a running notebook, the figure above and these readouts show "
+               "its starting state.")
 
 
 #: Readouts the lab shows: (key, label, unit), labels and units from
@@ -486,15 +474,9 @@ def lab_chart(state: LabState):
         Three stacked plots (twist in rad, angles in rad, energy in J) over
         0-1 s, described by :meth:`LabState.description`.
     """
-    from .plots import Curve, Plot, chart
+    from .plots import chart
 
-    s = state.series()
-    t0 = state.settings.time
-    plots = [Plot([Curve(skey, label, GRID, s[skey], colour, dashed=dashed)
-                   for skey, label, colour, dashed in series], "Time (s)", ylabel,
-                  cursor=t0, cursor_label=f"Replay time {fmt(t0, 2)} s")
-             for _key, _title, ylabel, series in PANELS]
-    return chart(plots, state.description())
+    return chart(state.plots(), state.description())
 
 
 def lab_figure(state: LabState):
@@ -513,76 +495,70 @@ def lab_figure(state: LabState):
     return lab_chart(state).figure
 
 
-# -- widgets -----------------------------------------------------------------------
-import anywidget  # noqa: E402  (widget layer: heavy imports only below this line)
-import ipywidgets as w  # noqa: E402
-import traitlets  # noqa: E402
+# -- the live lab ------------------------------------------------------------------
 
-_HERE = Path(__file__).parent
+#: The lab's heading and introduction (the Voila page's first words: no cells or kernels).
+INTRO = (
+    "<p>Let a twisted spring go, or switch on constant torques, then follow the two angles "
+    "and the torque that the spring and damper pass to the load. The motor side "
+    "(0.02 kg m\N{SUPERSCRIPT TWO}, seen through the gear) and the load "
+    "(0.08 kg m\N{SUPERSCRIPT TWO}) share one positive sense and one zero; every run starts "
+    "with the load at 0 and the motor coordinate at the initial twist. Any slider but the "
+    "replay time solves a fresh one-second run; the replay time moves only the cursor and "
+    "the readouts. Move a slider with the mouse or, once it has focus, with the arrow keys; "
+    "hover over a chart to read its curves at one instant.</p>")
+#: Slider order on the page, row by row: experiment on the left, torques and speeds right.
+_LAYOUT = ("k", "u", "c", "load", "twist", "theta_dot0", "time", "q_dot0")
 
 
-def _chart_spec() -> dict:
+def _slider(ctl: Control):
+    from .live import Slider
+
+    return Slider(name=ctl.name, label=f"{ctl.label} ({ctl.unit})", unit=ctl.unit,
+                  value=0.0, min=ctl.low, max=ctl.high, step=ctl.step, decimals=ctl.decimals)
+
+
+def _lab_spec() -> dict:
+    from .live import plot_spec
+
+    plots = LabState().plots(CHART_STRIDE)
     return {
-        "n": int(GRID[::CHART_STRIDE].size), "t_end": DURATION, "xlabel": "Time (s)",
-        "cursor_color": COLORS["cursor"],
-        "panels": [
-            {"key": key, "title": title, "ylabel": ylabel, "description": DESCRIPTIONS[key],
-             "series": [{"key": sk, "label": label, "color": COLORS[col], "dashed": dashed}
-                        for sk, label, col, dashed in series]}
-            for key, title, ylabel, series in PANELS],
+        "layout": "lab", "title": "Flexible-joint lab", "intro": INTRO, "columns": 2,
+        "controls": [_slider(_CONTROL[name]).spec() for name in _LAYOUT],
+        "buttons": [{"name": name, "label": p.title, "title": f"Preset: {p.title}"}
+                    for name, p in PRESETS.items()]
+                   + [{"name": "reset", "label": "Reset", "title": "Free release at 0.10 s"}],
+        "buttons_label": "Preset experiments",
+        "plots": [plot_spec(plot, key, title=title, description=DESCRIPTIONS[key],
+                            cursor_label="Replay time")
+                  for plot, (key, title, _ylabel, _series) in zip(plots, PANELS)],
+        "chart_width": 600, "plot_height": 170, "cursor_color": COLORS["cursor"],
+        "readouts_label": "Lab readouts",
     }
 
 
-class LabChart(anywidget.AnyWidget):
-    """The lab's three charts, drawn on canvases in the browser.
-
-    The curves arrive as one float32 buffer (series in :data:`PANELS` order,
-    each of ``spec["n"]`` points over ``[0, spec["t_end"]]`` s); each chart
-    picks its own vertical scale. Its text repr is stable (no address), so a
-    saved notebook passes strict nbval.
-
-    Attributes
-    ----------
-    spec : dict
-        Titles, axis labels, legend entries, colours and descriptions.
-    data : bytes
-        Little-endian float32 curves, SI units.
-    cursor : float
-        Replay time, s.
-    """
-
-    _esm = (_HERE / "lab.js").read_text(encoding="utf-8")
-    _css = (_HERE / "lab.css").read_text(encoding="utf-8")
-    spec = traitlets.Dict().tag(sync=True)
-    data = traitlets.Bytes(b"").tag(sync=True)
-    cursor = traitlets.Float(RESET_TIME).tag(sync=True)
-
-    def __repr__(self):
-        return f"LabChart(panels={[p['key'] for p in self.spec.get('panels', [])]})"
-
-
-class Lab(w.VBox):
+class Lab:
     """The interactive flexible-joint lab (sliders, presets, charts, readouts).
+
+    One :class:`flexjoint.live.LiveView`, the browser-drawn view the lessons'
+    panels use too, driven by one :class:`LabState`.
 
     Parameters
     ----------
     settings : Settings, optional
         Starting controls; defaults to the free release at 0.10 s.
-    **kwargs
-        Passed on to :class:`ipywidgets.VBox` (e.g. ``layout``).
 
     Attributes
     ----------
     state : LabState
-        The model behind the widgets; always matches the sliders.
-    sliders : dict of str to ipywidgets.FloatSlider
-        One per :data:`CONTROLS` entry, keyed by its name.
-    buttons : dict of str to ipywidgets.Button
+        The model behind the view; always matches the sliders.
+    widget : flexjoint.live.LiveView
+        What the browser shows (``values``, ``readouts``, ``status``, ``frame``).
+    sliders : dict of str to flexjoint.live.ControlHandle
+        One per :data:`CONTROLS` entry, keyed by its name; setting
+        ``.value`` does what a drag does.
+    buttons : dict of str to flexjoint.live.ButtonHandle
         The preset buttons keyed by preset name, plus ``reset``.
-    chart : LabChart
-    readout : ipywidgets.HTML
-    regime : ipywidgets.HTML
-        The live damping-regime line.
 
     Examples
     --------
@@ -592,60 +568,22 @@ class Lab(w.VBox):
     -0.016094
     """
 
-    def __init__(self, settings: Settings | None = None, **kwargs):
+    def __init__(self, settings: Settings | None = None):
+        from .live import ButtonHandle, ControlHandle, LiveView
+
         self.state = LabState(settings)
+        self.widget = LiveView(spec=_lab_spec(), values=self._values())
+        self.widget.add_class("fj-lab")
+        self.sliders = {ctl.name: ControlHandle(self.widget, _slider(ctl)) for ctl in CONTROLS}
         self._quiet = False
+        self.buttons = {name: ButtonHandle(self.widget, name) for name in (*PRESETS, "reset")}
+        self.widget.on_button(self._on_button)
+        self.widget.observe(self._on_values, names="values")
+        self._push()
+
+    def _values(self) -> dict:
         s = self.state.settings
-        self.sliders = {}
-        for ctl in CONTROLS:
-            slider = w.FloatSlider(
-                value=getattr(s, ctl.name), min=ctl.low, max=ctl.high, step=ctl.step,
-                description=f"{ctl.label} ({ctl.unit})", readout_format=f".{ctl.decimals}f",
-                continuous_update=True, style={"description_width": "17em"},
-                layout=w.Layout(width="100%"))
-            slider.add_class(f"fj-slider-{ctl.name}")
-            slider.observe(self._on_slider, names="value")
-            self.sliders[ctl.name] = slider
-        self.buttons = {}
-        for name, p in PRESETS.items():
-            b = w.Button(description=p.title, tooltip=f"Preset: {p.title}",
-                         layout=w.Layout(width="auto"))
-            b.add_class(f"fj-preset-{name}")
-            b.on_click(lambda _b, name=name: self.apply_preset(name))
-            self.buttons[name] = b
-        reset = w.Button(description="Reset", tooltip="Free release at 0.10 s",
-                         layout=w.Layout(width="auto"))
-        reset.add_class("fj-reset")
-        reset.on_click(lambda _b: self.reset())
-        self.buttons["reset"] = reset
-        self.chart = LabChart(spec=_chart_spec(), data=self.state.chart_bytes(),
-                              cursor=s.time)
-        self.readout = w.HTML()
-        self.readout.add_class("fj-readout-box")
-        self.regime = w.HTML()
-        self.regime.add_class("fj-regime")
-        self._refresh_text()
-        header = w.HTML(
-            "<h3>Flexible-joint lab</h3><p>Let a twisted spring go, or switch on constant "
-            "torques, then follow the two angles and the torque that the spring and damper "
-            "pass to the load. The motor side (0.02 kg m\N{SUPERSCRIPT TWO}, seen through "
-            "the gear) and the load (0.08 kg m\N{SUPERSCRIPT TWO}) share one positive sense "
-            "and one zero; every run starts with the load at 0 and the motor coordinate at "
-            "the initial twist. Any slider but the replay time solves a fresh one-second "
-            "run; the replay time moves only the cursor and the readouts.</p>")
-        # Row by row: experiment settings on the left, torques and speeds on the right.
-        names = ["k", "u", "c", "load", "twist", "theta_dot0", "time", "q_dot0"]
-        controls = w.GridBox(
-            [self.sliders[n] for n in names],
-            layout=w.Layout(grid_template_columns="repeat(2, minmax(28em, 1fr))",
-                            grid_gap="2px 16px", width="100%"))
-        presets = w.HBox(list(self.buttons.values()), layout=w.Layout(flex_flow="row wrap"))
-        self.chart.layout = w.Layout(flex="0 1 600px", min_width="300px")
-        self.readout.layout = w.Layout(flex="1 1 22em", min_width="20em")
-        body = w.HBox([self.chart, self.readout],
-                      layout=w.Layout(flex_flow="row wrap", align_items="flex-start"))
-        super().__init__([header, controls, self.regime, presets, body], **kwargs)
-        self.add_class("fj-lab")
+        return {name: getattr(s, name) for name in _LAYOUT}
 
     def __repr__(self):
         s = self.state.settings
@@ -653,43 +591,42 @@ class Lab(w.VBox):
                 f"theta_dot0={s.theta_dot0:g}, q_dot0={s.q_dot0:g}, time={s.time:g})")
 
     # -- reacting to the controls -----------------------------------------------------
-    def _on_slider(self, change):
+    def _on_values(self, change):
         if self._quiet:
             return
-        name = next(n for n, sl in self.sliders.items() if sl is change["owner"])
-        self.state.update(**{name: change["new"]})
+        if change["new"] == self._values():
+            self.widget.acknowledge()
+            return
+        try:
+            self.state.update(**change["new"])
+        except (ValueError, TypeError) as err:
+            self.widget.readouts = f"<p><b>Cannot compute:</b> {html.escape(str(err))}</p>"
+            self.widget.acknowledge()
+            return
         self._push()
+
+    def _on_button(self, name: str):
+        if name == "reset":
+            self.reset()
+        elif name in PRESETS:
+            self.apply_preset(name)
 
     def _push(self):
-        """Send the state to the browser: readouts first (small), then the chart
-        data and cursor together in one message, then the regime line."""
-        self.readout.value = readout_html(self.state)
-        with self.chart.hold_sync():
-            self.chart.cursor = self.state.settings.time
-            data = self.state.chart_bytes()
-            if data != self.chart.data:
-                self.chart.data = data
-        self._refresh_regime()
-
-    def _refresh_text(self):
-        self.readout.value = readout_html(self.state)
-        self._refresh_regime()
-
-    def _refresh_regime(self):
+        """Send the state to the browser: readouts and regime line first (small),
+        then the curves, cursor and acknowledgement together in one message."""
+        self.widget.readouts = readout_html(self.state)
         regime = self.state.joint.regime
-        self.regime.value = (f'<p class="fj-regime-line" data-regime="{regime}" '
-                             f'style="border-left:6px solid {COLORS[regime]};padding-left:6px">'
-                             f'{html.escape(self.state.regime_text())}</p>')
-
-    def _sync_sliders(self):
-        self._quiet = True
-        try:
-            s = self.state.settings
-            for name, slider in self.sliders.items():
-                slider.value = getattr(s, name)
-        finally:
-            self._quiet = False
-        self._push()
+        self.widget.status = (f'<p class="fj-regime-line" data-regime="{regime}" '
+                              f'style="border-left:6px solid {COLORS[regime]};padding-left:6px">'
+                              f'{html.escape(self.state.regime_text())}</p>')
+        values = self._values()
+        if self.widget.values != values:      # a preset or Reset moved the sliders
+            self._quiet = True
+            try:
+                self.widget.values = values
+            finally:
+                self._quiet = False
+        self.widget.show(self.state.plots(CHART_STRIDE), self.state.description())
 
     def apply_preset(self, name: str) -> None:
         """Load a preset (keeping the replay time) and update every view.
@@ -701,12 +638,12 @@ class Lab(w.VBox):
             ``balanced``, ``held``, ``accelerate``).
         """
         self.state.apply_preset(name)
-        self._sync_sliders()
+        self._push()
 
     def reset(self) -> None:
         """Restore the free release at 0.10 s and update every view."""
         self.state.reset()
-        self._sync_sliders()
+        self._push()
 
     def report(self) -> str:
         """Plain-text readouts of the current state (see :meth:`LabState.report`)."""
@@ -716,7 +653,7 @@ class Lab(w.VBox):
         """Static figure of the current charts (see :meth:`LabState.figure`)."""
         return self.state.figure()
 
-    def static_view(self) -> StaticView:
+    def static_view(self):
         """Description and readouts of the current state (see :meth:`LabState.static_view`)."""
         return self.state.static_view()
 
@@ -724,12 +661,17 @@ class Lab(w.VBox):
         """The widget view, plus the static figure as ``image/png`` for pages without a kernel.
 
         A front end with a widget manager (JupyterLab, Voila) draws the live
-        widget; GitHub, nbviewer and ``nbconvert --to html`` show the PNG.
-        The ``text/plain`` is :func:`repr`, stable for strict nbval.
+        lab; GitHub, nbviewer and ``nbconvert --to html`` show the PNG (with
+        its description as ``alt`` text). The ``text/plain`` is :func:`repr`,
+        stable for strict nbval.
         """
-        import base64
+        from .live import static_bundle
 
-        bundle = super()._repr_mimebundle_(include=include, exclude=exclude) or {}
-        bundle["image/png"] = base64.b64encode(self.state.figure().png()).decode("ascii")
-        bundle["text/plain"] = repr(self)
-        return bundle
+        return static_bundle(self.widget, self.state.figure(), repr(self))
+
+    def _ipython_display_(self):
+        from IPython.display import display
+
+        data, metadata = self._repr_mimebundle_()
+        display(data, metadata=metadata, raw=True)
+        display(self.static_view())

@@ -35,7 +35,7 @@ from .model import Joint
 from .numeric import RK4_STEP_COUNTS, fitted_order, rk4_study, simulate, solve_ivp_state
 from .presets import preset
 from .readouts import fmt, order_bound
-from .style import COLORS, DASHED, OKABE_ITO, REGIME_LINESTYLES
+from .style import COLORS, DASHED, REGIME_LINESTYLES, hex_color
 
 __all__ = [
     "DPI", "WIDTH", "PANEL_HEIGHT", "Curve", "Plot", "Chart", "chart",
@@ -121,17 +121,6 @@ class Plot(NamedTuple):
     cursor: float | None = None
     ylim: tuple[float, float] | None = None
     cursor_label: str | None = None
-
-
-def _color(name: str) -> str:
-    if name in COLORS:
-        return COLORS[name]
-    if name in OKABE_ITO:
-        return OKABE_ITO[name]
-    if isinstance(name, str) and name.startswith("#"):
-        return name
-    raise ValueError(f"color must be a key of flexjoint.style.COLORS or OKABE_ITO "
-                     f"or a hex colour, got {name!r}")
 
 
 def _one_line(description) -> str:
@@ -270,7 +259,8 @@ class Chart:
     Notes
     -----
     In IPython a chart displays as two outputs: the PNG (whose
-    ``text/plain`` is the description) and the description as text.
+    ``text/plain`` and ``alt`` text, in the output's metadata, are the
+    description) and the description as text.
     :meth:`_repr_mimebundle_` gives the first of them to other front ends.
     """
 
@@ -361,13 +351,16 @@ class Chart:
         return f"Chart: {self.description}"
 
     def _repr_mimebundle_(self, include=None, exclude=None):
-        return {"image/png": base64.b64encode(self.png()).decode("ascii"),
-                "text/plain": self.description}
+        """The PNG and its description: ``(data, metadata)``, the description also as ``alt``."""
+        return ({"image/png": base64.b64encode(self.png()).decode("ascii"),
+                 "text/plain": self.description},
+                {"image/png": {"alt": self.description}})
 
     def _ipython_display_(self):
         from IPython.display import display
 
-        display(self._repr_mimebundle_(), raw=True)
+        data, metadata = self._repr_mimebundle_()
+        display(data, metadata=metadata, raw=True)
         display({"text/markdown": self.description, "text/plain": self.description},
                 raw=True)
 
@@ -423,7 +416,7 @@ def chart(plots: Sequence[Plot], description: str, *, height: float | None = Non
             if curve.key in lines:
                 raise ValueError(f"curve key {curve.key!r} appears twice in one chart")
             x, y = _xy(curve)
-            style = dict(color=_color(curve.color), label=curve.label)
+            style = dict(color=hex_color(curve.color), label=curve.label)
             if curve.marker:
                 style.update(marker=curve.marker, linestyle="none", markersize=7)
             else:
@@ -543,7 +536,11 @@ def torque_plot(r, *, cursor: float | None = None) -> Plot:
 
 
 def modal_plots(r, *, cursor: float | None = None) -> list[Plot]:
-    """The two coordinates (top) and the two modal coordinates (bottom).
+    """The two coordinates with their mean (top) and the twist about its centre (bottom).
+
+    The mean angle shares the angles' axis and the twist has its own, so a
+    running-away alpha never squeezes the twist's oscillation or hides a shift
+    of its centre.
 
     Parameters
     ----------
@@ -555,14 +552,14 @@ def modal_plots(r, *, cursor: float | None = None) -> list[Plot]:
     Returns
     -------
     list of Plot
-        Top: keys ``theta``, ``q`` (rad). Bottom: keys ``mean`` (alpha),
-        ``twist`` and ``equilibrium`` (rad).
+        Top: keys ``theta``, ``q`` and ``mean`` (alpha, dashed), in rad.
+        Bottom: keys ``twist`` and ``equilibrium`` (delta_eq, dashed), in rad.
     """
-    return [angle_plot(r, cursor=cursor, mean=False),
-            _over_time(r, "Modal coordinate (rad)", cursor, [
-                ("mean", "Mean angle α", "mean_angle", "mean", False),
+    return [angle_plot(r, cursor=cursor, mean=True),
+            _over_time(r, "Twist (rad)", cursor, [
                 ("twist", "Twist δ", "twist", "twist", False),
-                ("equilibrium", "δ_eq", "relative_equilibrium_twist", "reference", True)])]
+                ("equilibrium", "Centre of the twist δ_eq", "relative_equilibrium_twist",
+                 "reference", True)])]
 
 
 def release_chart(twist: float = 0.1, k: float = 8.0, *, time: float = 0.1,

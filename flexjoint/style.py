@@ -9,7 +9,7 @@ same figure.
 
 from __future__ import annotations
 
-__all__ = ["OKABE_ITO", "COLORS", "DASHED", "REGIME_LINESTYLES"]
+__all__ = ["OKABE_ITO", "COLORS", "DASHED", "REGIME_LINESTYLES", "hex_color"]
 
 #: The eight Okabe-Ito colours, by name.
 OKABE_ITO = {
@@ -53,3 +53,32 @@ REGIME_LINESTYLES = {
     "critical": (0, (7, 2.5)),
     "overdamped": (0, (7, 2, 1.5, 2)),
 }
+
+
+def hex_color(name: str) -> str:
+    """The hex colour a figure or live chart draws for `name`.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`COLORS` (a quantity, e.g. ``"twist"``), a key of
+        :data:`OKABE_ITO` (``"vermillion"``), or a hex colour (``"#0072B2"``).
+
+    Returns
+    -------
+    str
+        ``"#RRGGBB"``.
+
+    Raises
+    ------
+    ValueError
+        Any other name.
+    """
+    if name in COLORS:
+        return COLORS[name]
+    if name in OKABE_ITO:
+        return OKABE_ITO[name]
+    if isinstance(name, str) and name.startswith("#"):
+        return name
+    raise ValueError(f"color must be a key of flexjoint.style.COLORS or OKABE_ITO "
+                     f"or a hex colour, got {name!r}")

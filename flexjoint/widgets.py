@@ -1,27 +1,30 @@
-"""Live slider panels for the lessons: sliders, a chart updated in place, readouts.
+"""Live slider panels for the lessons: sliders, charts drawn in the browser, readouts.
 
 A lesson's panel is one *view function* ``view(**values) -> View``: it takes
 the slider values (keyword arguments named like the lesson's symbols) and
 returns what to draw (a list of :class:`flexjoint.plots.Plot`), a one-line
 description, and the readouts as ``(label with unit, formatted value)``
 pairs, all computed by :mod:`flexjoint`. :class:`LivePanel` wires it to
-ipywidgets 8 sliders:
+sliders (:func:`slider`, :func:`choice`) in one
+:class:`flexjoint.live.LiveView`, the browser-drawn view the lab uses too:
 
-- on a slider move it calls the view function, changes the chart's line data
-  in place (:meth:`flexjoint.plots.Chart.update`), re-renders the same
-  figure to PNG into an :class:`ipywidgets.Image`, and rewrites the readouts
-  (an :class:`ipywidgets.HTML`) as text;
+- on a slider move the browser sends the values; the kernel calls the view
+  function and sends the readouts, then every curve as float32 bytes in one
+  message, which the browser draws with uPlot (no PNG is rendered per move);
 - :meth:`LivePanel.set` does the same from code, so tests need no browser;
-- :meth:`LivePanel.snapshot` is the deterministic static output for a
-  separate notebook cell (chart + readout text), which strict nbval compares.
+- displayed, a panel leaves its static figure (PNG with ``alt`` text) beside
+  the widget view and, after it, its description and readouts in a block
+  the live view hides: GitHub, nbviewer and nbconvert show the starting
+  state, JupyterLab and Voila the live panel alone. Strict nbval compares
+  the words.
 
-Notebook pattern::
+Notebook pattern (one cell)::
 
     panel = widgets.twist_panel()
-    panel                  # this cell shows only the widget
-    panel.snapshot()       # next cell: the default state as figure + text
+    panel
 
-Imports ipywidgets only when a panel is built; ``import flexjoint`` imports
+``docs/lab-internals.md`` shows how to build a new panel. Imports anywidget
+and matplotlib only when a panel is built; ``import flexjoint`` imports
 neither this module nor matplotlib.
 """
 
@@ -29,8 +32,8 @@ from __future__ import annotations
 
 import html
 import math
-import numbers
 import re
+from dataclasses import replace
 from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
@@ -42,11 +45,16 @@ from .numeric import simulate
 from .plots import Chart, Plot
 from .presets import preset
 from .readouts import fmt, order_bound, status
+from .style import REGIME_LINESTYLES
 
-__all__ = ["View", "LivePanel", "Snapshot", "Table", "table", "slider", "readout_text",
-           "readout_html",
+__all__ = ["View", "LivePanel", "Snapshot", "Table", "table", "slider", "choice",
+           "readout_text", "readout_html", "STATIC_NOTE",
            "release_view", "release_panel", "GEAR_ROTOR_INERTIA", "gear_view", "gear_panel",
            "hold_view", "hold_panel", "modal_view", "modal_panel"]
+
+#: The friendly line shown with a panel's static copy (GitHub, nbviewer, nbconvert).
+STATIC_NOTE = ("The sliders move when this notebook runs in Jupyter; without a running "
+               "notebook, the figure above and these readouts show the panel's starting state.")
 
 
 class View(NamedTuple):
@@ -104,14 +112,14 @@ def readout_html(view: View) -> str:
     Returns
     -------
     str
-        A ``<table>`` of label and value cells, then the note as a ``<p>``.
+        A ``<table class="fj-readout-table">`` of row headers (labels) and
+        value cells, then the note as a ``<p>``.
     """
     rows = "".join(
-        f"<tr><td style='padding:0 1em 0 0'>{html.escape(label)}</td>"
-        f"<td style='text-align:right;font-family:monospace'>{html.escape(value)}</td></tr>"
+        f'<tr><th scope="row">{html.escape(label)}</th><td>{html.escape(value)}</td></tr>'
         for label, value in view.readouts)
-    note = f"<p>{html.escape(view.note)}</p>" if view.note else ""
-    return f"<table>{rows}</table>{note}"
+    note = f'<p class="fj-readout-note">{html.escape(view.note)}</p>' if view.note else ""
+    return f'<table class="fj-readout-table">{rows}</table>{note}'
 
 
 class Snapshot:
@@ -227,133 +235,170 @@ def table(columns) -> Table:
     return Table([head for head, _, _ in columns], rows)
 
 
+def _decimals(step: float) -> int:
+    return len(f"{step:.10f}".rstrip("0").split(".")[1])
+
+
 def slider(name: str, value: float, min: float, max: float, step: float, unit: str = "",
-           *, decimals: int | None = None):
-    """A labelled ipywidgets ``FloatSlider`` for one parameter.
+           *, decimals: int | None = None, box: bool = False):
+    """A labelled slider for one parameter of a panel.
 
     Parameters
     ----------
     name : str
-        The symbol shown, e.g. ``"k"``.
+        The symbol shown, e.g. ``"k"``; the label is ``"k (N m/rad)"``.
     value, min, max, step : float
         In the parameter's unit.
     unit : str, default ""
-        Unit shown after the name, e.g. ``"N m/rad"``.
+        Unit shown after the name, e.g. ``"N m/rad"``; also read out by a
+        screen reader with the value (``aria-valuetext``).
     decimals : int, optional
-        Decimals shown in the slider's readout (default: from `step`).
+        Decimals shown (default: from `step`).
+    box : bool, default False
+        Also show a box to type the value in (a second Tab stop).
 
     Returns
     -------
-    ipywidgets.FloatSlider
+    flexjoint.live.Slider
+
+    Raises
+    ------
+    ValueError
+        `value` outside ``[min, max]``.
     """
-    import ipywidgets
+    from .live import Slider
 
     if not min <= value <= max:
         raise ValueError(f"{name} ({unit}) slider value must lie in [{min}, {max}], got {value}")
-    if decimals is None:
-        decimals = len(f"{step:.10f}".rstrip("0").split(".")[1])
     label = f"{name} ({unit})" if unit else name
-    return ipywidgets.FloatSlider(
-        value=value, min=min, max=max, step=step, description=label,
-        readout_format=f".{decimals}f", continuous_update=True,
-        style={"description_width": "9em"}, layout={"width": "26em"})
+    return Slider(name=name, label=label, unit=unit, value=float(value), min=float(min),
+                  max=float(max), step=float(step),
+                  decimals=_decimals(step) if decimals is None else int(decimals), box=box)
 
 
-def _check_value(control, value) -> None:
-    """Raise the constructor's error if `control` would not take `value` as it is."""
-    label = control.description
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{label} slider value must be a real number, got {value!r}")
-    options = getattr(control, "options", None)
-    if options is not None:
-        allowed = [v for _, v in options] if options and isinstance(options[0], tuple) \
-            else list(options)
-        if value not in allowed:
-            raise ValueError(f"{label} slider value must be one of {allowed}, got {value!r}")
-    elif not control.min <= value <= control.max:
-        raise ValueError(f"{label} slider value must lie in [{control.min}, {control.max}], "
-                         f"got {value}")
+def choice(name: str, value: float, options: Sequence[float], unit: str = ""):
+    """A slider over a few values, each read out as its label (e.g. ``0.005 s``).
+
+    Parameters
+    ----------
+    name : str
+        The symbol shown, e.g. ``"h"``.
+    value : float
+        Starting value, one of `options`, in `unit`.
+    options : sequence of float
+        The values offered, in slider order, in `unit`.
+    unit : str, default ""
+        Their unit.
+
+    Returns
+    -------
+    flexjoint.live.Slider
+
+    Raises
+    ------
+    ValueError
+        `value` not among `options`.
+    """
+    from .live import Slider
+
+    label = f"{name} ({unit})" if unit else name
+    values = [float(v) for v in options]
+    if value not in values:
+        raise ValueError(f"{label} must be one of {tuple(options)}, got {value!r}")
+    return Slider(name=name, label=label, unit=unit, value=float(value), min=min(values),
+                  max=max(values), step=0.0, decimals=0,
+                  options=tuple((f"{v:g}", v) for v in values))
+
+
+#: Height of one stacked plot in a panel, px, by the number of plots.
+_PLOT_HEIGHT = {1: 230, 2: 160, 3: 130}
 
 
 class LivePanel:
-    """Sliders, a chart whose lines update in place, and text readouts.
+    """Sliders, charts drawn in the browser, and readouts: one lesson panel.
 
     Parameters
     ----------
     view : callable
         ``view(**values) -> View``; called with one keyword per control.
-    controls : dict of str to ipywidgets.ValueWidget
-        The sliders (or other value widgets) by keyword name.
+    controls : dict of str to flexjoint.live.Slider
+        The sliders by keyword name (from :func:`slider` or :func:`choice`).
     title : str, optional
         Heading shown above the sliders.
+    chart_width : int, default 540
+        Width of the charts, px.
+    plot_height : int, optional
+        Height of each stacked plot, px (default: from the number of plots,
+        so the panel fits a laptop screen).
 
     Attributes
     ----------
-    controls : dict
-    chart : flexjoint.plots.Chart
-        The one figure, updated in place on every change.
-    image : ipywidgets.Image
-        Shows ``chart.png()``.
-    readouts : ipywidgets.HTML
-        The readout table, rewritten on every change.
-    caption : ipywidgets.HTML
-        The chart's current description.
-    widget : ipywidgets.VBox
-        Everything, for display.
+    controls : dict of str to flexjoint.live.ControlHandle
+        Read ``controls["k"].value``; setting it does what a drag does.
+    widget : flexjoint.live.LiveView
+        The browser view (its ``values``, ``readouts`` and ``frame`` are what
+        the student sees).
     current : View
         The view of the current values.
 
     Notes
     -----
-    Each change costs one call of `view`, one ``set_data`` per line and one
-    PNG render of a fixed-size figure with a fixed layout (no constrained
-    layout). A burst of slider events is not queued by the front end, so the
-    panel ends at the final value.
+    Each change costs one call of `view` and one message of float32 curves;
+    the browser keeps one change in flight, so a burst of key presses ends
+    on the final value.
     """
 
-    def __init__(self, view: Callable[..., View], controls: dict, *, title: str = ""):
-        import ipywidgets
+    def __init__(self, view: Callable[..., View], controls: dict, *, title: str = "",
+                 chart_width: int = 540, plot_height: int | None = None):
+        from .live import ControlHandle, LiveView
 
         self._view = view
-        self.controls = dict(controls)
-        self.current = view(**self.values)
-        self.chart = plots.chart(self.current.plots, self.current.description)
-        self.image = ipywidgets.Image(value=self.chart.png(fast=True), format="png",
-                                      layout={"width": f"{int(plots.WIDTH * plots.DPI)}px"})
-        self.caption = ipywidgets.HTML(self._caption_html())
-        self.readouts = ipywidgets.HTML(readout_html(self.current))
-        head = [ipywidgets.HTML(f"<b>{html.escape(title)}</b>")] if title else []
-        self.widget = ipywidgets.VBox(
-            head + [ipywidgets.VBox(list(self.controls.values())), self.image,
-                    self.caption, self.readouts])
-        self._muted = False
-        for control in self.controls.values():
-            control.observe(self._on_change, names="value")
+        self._title = title
+        self._width = int(chart_width)
+        self._height = plot_height
+        self.sliders = {key: replace(s, name=key) for key, s in controls.items()}
+        values = {key: s.value for key, s in self.sliders.items()}
+        self.current = view(**values)
+        self.widget = LiveView(spec=self._spec(self.current), values=values,
+                               readouts=readout_html(self.current))
+        self.controls = {key: ControlHandle(self.widget, s) for key, s in self.sliders.items()}
+        self.widget.show(self.current.plots, self.current.description)
+        self.widget.observe(self._on_values, names="values")
+
+    def _spec(self, view: View) -> dict:
+        from .live import plot_spec
+
+        n = len(view.plots)
+        return {"layout": "panel", "title": self._title,
+                "controls": [s.spec() for s in self.sliders.values()],
+                "columns": 2 if len(self.sliders) > 1 else 1,
+                "plots": [plot_spec(p, f"plot{i}") for i, p in enumerate(view.plots)],
+                "chart_width": self._width,
+                "plot_height": self._height or _PLOT_HEIGHT.get(n, 120),
+                "readouts_label": f"Readouts: {self._title}" if self._title else "Readouts"}
 
     @property
     def values(self) -> dict:
         """Current control values by keyword name."""
-        return {name: control.value for name, control in self.controls.items()}
+        return dict(self.widget.values)
 
-    def _caption_html(self) -> str:
-        return f"<i>{html.escape(self.chart.description)}</i>"
-
-    def _on_change(self, change=None):
-        if not self._muted:
-            self.refresh()
+    def _on_values(self, change=None):
+        self.refresh()
 
     def refresh(self) -> None:
-        """Recompute the view for the current values and update chart and text."""
+        """Recompute the view for the current values and send readouts, then curves."""
         try:
             view = self._view(**self.values)
         except (ValueError, TypeError) as err:   # out-of-range input: say so, keep the chart
-            self.readouts.value = f"<p><b>Cannot compute:</b> {html.escape(str(err))}</p>"
+            self.widget.readouts = f"<p><b>Cannot compute:</b> {html.escape(str(err))}</p>"
+            self.widget.acknowledge()
             return
         self.current = view
-        self.chart.update(view.plots, view.description)
-        self.image.value = self.chart.png(fast=True)
-        self.caption.value = self._caption_html()
-        self.readouts.value = readout_html(view)
+        self.widget.readouts = readout_html(view)
+        spec = self._spec(view)
+        if spec != self.widget.spec:          # e.g. the regime's colour and line style
+            self.widget.spec = spec
+        self.widget.show(view.plots, view.description)
 
     def set(self, **values) -> None:
         """Move controls to `values` (by keyword) and update once.
@@ -376,37 +421,52 @@ class LivePanel:
         TypeError
             A value that is not a real number.
         """
-        unknown = set(values) - set(self.controls)
+        unknown = set(values) - set(self.sliders)
         if unknown:
             raise ValueError(f"unknown control(s) {', '.join(sorted(unknown))}; "
-                             f"this panel has {', '.join(self.controls)}")
-        for name, value in values.items():
-            _check_value(self.controls[name], value)
-        self._muted = True
-        try:
-            for name, value in values.items():
-                self.controls[name].value = value
-        finally:
-            self._muted = False
-        self.refresh()
+                             f"this panel has {', '.join(self.sliders)}")
+        checked = {name: self.sliders[name].check(value) for name, value in values.items()}
+        self.widget.values = {**self.widget.values, **checked}
 
     def readout_values(self) -> dict:
         """The current readouts as ``{label: formatted value}``."""
         return dict(self.current.readouts)
 
-    def snapshot(self) -> Snapshot:
+    def figure(self) -> Chart:
+        """The current state as a static figure (matplotlib), described."""
+        return plots.chart(self.current.plots, self.current.description)
+
+    def snapshot(self) -> "Snapshot":
         """The current state as deterministic static output (chart + readouts)."""
-        return Snapshot(plots.chart(self.current.plots, self.current.description),
-                        self.current)
+        return Snapshot(self.figure(), self.current)
+
+    def static_view(self):
+        """The friendly note, description and readouts, hidden while the panel runs.
+
+        Returns
+        -------
+        flexjoint.live.StaticView
+        """
+        from .live import StaticView
+
+        return StaticView(STATIC_NOTE, self.current.description, readout_text(self.current),
+                          readout_html(self.current))
 
     def __repr__(self) -> str:
-        names = ", ".join(f"{n} = {v}" for n, v in self.values.items())
+        names = ", ".join(f"{n} = {v:g}" for n, v in self.values.items())
         return f"LivePanel({names})"
 
     def _repr_mimebundle_(self, include=None, exclude=None):
-        bundle = self.widget._repr_mimebundle_(include=include, exclude=exclude) or {}
-        bundle["text/plain"] = repr(self)
-        return bundle
+        from .live import static_bundle
+
+        return static_bundle(self.widget, self.figure(), self.current.description)
+
+    def _ipython_display_(self):
+        from IPython.display import display
+
+        data, metadata = self._repr_mimebundle_()
+        display(data, metadata=metadata, raw=True)
+        display(self.static_view())
 
 
 # --- lessons 0-3 ------------------------------------------------------------------
@@ -495,13 +555,15 @@ def gear_view(N: float = 10.0, *, J_rotor: float = GEAR_ROTOR_INERTIA, u: float 
         f"At N = {fmt(N, 1)} the reflected motor inertia is {fmt(Jm)} kg m² (top); the "
         f"heavier the motor side, the less it moves in the release below.",
         [("Reflected motor inertia Jm (kg m²)", fmt(Jm)),
-         (f"Rotor torque for u = {fmt(u, 2)} N m (N m)", fmt(tau)),
-         (f"Rotor speed at a motor speed of {fmt(theta_dot, 2)} rad/s (rad/s)", fmt(phi_dot)),
+         ("Rotor torque τ_motor = u/N (N m)", fmt(tau)),
+         ("Rotor speed φ̇ = N θ̇ (rad/s)", fmt(phi_dot)),
          ("Rotor kinetic energy (J)", fmt(0.5 * J_rotor * phi_dot ** 2)),
          ("Joint-side kinetic energy (J)", fmt(0.5 * Jm * theta_dot ** 2)),
          ("Rotor power (W)", fmt(tau * phi_dot)),
          ("Joint-side power (W)", fmt(u * theta_dot)),
-         ("Twist natural frequency (Hz)", fmt(joint.natural_frequency_hz))])
+         ("Twist natural frequency (Hz)", fmt(joint.natural_frequency_hz))],
+        f"Torque, speed, energy and power for a reflected motor torque u = {fmt(u, 2)} N m "
+        f"and a motor speed θ̇ = {fmt(theta_dot, 2)} rad/s on the joint side.")
 
 
 def gear_panel() -> LivePanel:
@@ -573,17 +635,19 @@ def modal_view(k: float = 8.0, u: float = 0.0, load: float = 0.0, *,
     Returns
     -------
     View
-        Top: theta and q. Bottom: alpha, delta and delta_eq. Readouts of the
-        modal quantities.
+        Top: theta, q and their mean angle alpha (rad). Bottom: the twist delta
+        and its centre delta_eq on their own axis, so a shift of delta_eq shows.
+        Readouts of the modal quantities.
     """
     joint = Joint(k=k)
     r = solve(joint, plots.time_grid(), theta0=twist, u=u, load=load)
     half = r(joint.period / 2)
     return View(
         plots.modal_plots(r),
-        f"θ and q (top) mix two simple motions (bottom): the mean angle α moves with "
-        f"acceleration {fmt(r.common_acceleration, 3)} rad/s² and the twist δ oscillates "
-        f"at {fmt(joint.natural_frequency_hz, 3)} Hz about {fmt(r.relative_equilibrium_twist, 4)} rad.",
+        f"Top: θ and q with their mean angle α, which moves with acceleration "
+        f"{fmt(r.common_acceleration, 3)} rad/s²; bottom: the twist δ oscillates at "
+        f"{fmt(joint.natural_frequency_hz, 3)} Hz about its centre δ_eq = "
+        f"{fmt(r.relative_equilibrium_twist, 4)} rad.",
         [("Reduced inertia μ (kg m²)", fmt(joint.reduced_inertia)),
          ("Natural frequency ωn (rad/s)", fmt(joint.natural_frequency)),
          ("Natural frequency (Hz)", fmt(joint.natural_frequency_hz)),
@@ -625,8 +689,9 @@ def damping_view(k=8.0, c=0.2, twist=0.1) -> View:
     Returns
     -------
     View
-        Twist (rad) against time (s) with the undamped release dashed behind
-        it; readouts of zeta, the critical damping, the natural frequency and
+        Twist (rad) against time (s) in its regime's colour and line style
+        (those of lesson 4's four-regime figure), with the undamped release
+        dotted in the undamped colour behind it; readouts of zeta, the critical damping, the natural frequency and
         the twist at 0.1 s; the note is :func:`flexjoint.status`.
     """
     joint = Joint(k=k, c=c)
@@ -634,14 +699,17 @@ def damping_view(k=8.0, c=0.2, twist=0.1) -> View:
     r = solve(joint, t, theta0=twist)
     free = solve(joint.replace(c=0.0), t, theta0=twist)
     reach = 1.05 * abs(twist)
+    regime = joint.regime
     chart_plots = [plots.Plot(
-        [plots.Curve("twist", "twist", t, r.twist, "twist"),
-         plots.Curve("undamped", "undamped, same k", t, free.twist, "reference", dashed=True)],
+        [plots.Curve("twist", f"twist, {regime}", t, r.twist, regime,
+                     linestyle=REGIME_LINESTYLES[regime]),
+         plots.Curve("undamped", "undamped, same k", t, free.twist, "undamped",
+                     linestyle=REGIME_LINESTYLES["undamped"])],
         "Time (s)", "Twist (rad)", cursor=0.1, ylim=(-reach, reach))]
     at = r(0.1)
     description = (f"Twist released from {twist:g} rad with k = {k:g} N m/rad and "
                    f"c = {c:g} N m s/rad: {joint.regime} (ζ = "
-                   f"{fmt(joint.damping_ratio, 3)}), with the undamped swing dashed.")
+                   f"{fmt(joint.damping_ratio, 3)}), with the undamped swing dotted behind it.")
     readouts = [
         ("Damping ratio ζ", fmt(joint.damping_ratio)),
         ("Critical damping c_crit (N m s/rad)", fmt(joint.critical_damping)),
@@ -744,6 +812,17 @@ def energy_panel(c=0.2, time=0.1) -> LivePanel:
     return LivePanel(energy_view, controls, title="Energy ledger of the free release")
 
 
+def _decades(values) -> tuple[float, float]:
+    """Whole decades around the positive `values` (log-axis limits that never clip them)."""
+    positive = np.asarray(values, dtype=float)
+    positive = positive[positive > 0]
+    if positive.size == 0:
+        return (1e-16, 1.0)
+    lo = 10.0 ** math.floor(math.log10(positive.min()))
+    hi = 10.0 ** math.ceil(math.log10(positive.max()))
+    return (lo, hi if hi > lo else 10 * lo)
+
+
 #: RK4 steps offered by lesson 6's slider, s (whole divisions of 0.1 s and 0.5 s).
 RK4_PANEL_STEPS = (0.02, 0.01, 0.005, 0.0025, 0.002, 0.001, 0.0005, 0.00025, 0.0001)
 
@@ -779,7 +858,8 @@ def rk4_step_view(h=0.005, duration=0.5) -> View:
     later = t > 0.0
     chart_plots = [plots.Plot(
         [plots.Curve("error", "|RK4 − exact| twist", t[later], error[later], "twist")],
-        "Time (s)", "Twist error (rad)", yscale="log", cursor=0.1, ylim=(1e-16, 1e-1))]
+        "Time (s)", "Twist error (rad)", yscale="log", cursor=0.1,
+        ylim=_decades(error[later]))]
     description = (f"Twist error of RK4 with h = {h:g} s ({run.t.size - 1} steps) on the free "
                    f"release: the largest over {duration:g} s is {worst:.2e} rad.")
     readouts = [
@@ -804,13 +884,10 @@ def rk4_step_panel(h=0.005) -> LivePanel:
     Returns
     -------
     LivePanel
-        Control ``h`` (an ipywidgets ``SelectionSlider``); view :func:`rk4_step_view`.
+        Control ``h`` (a :func:`choice` slider read out as ``0.005 s``); view
+        :func:`rk4_step_view`.
     """
-    import ipywidgets
-
     if h not in RK4_PANEL_STEPS:
         raise ValueError(f"h (s) must be one of {RK4_PANEL_STEPS}, got {h!r}")
-    control = ipywidgets.SelectionSlider(
-        options=[(f"{s:g}", s) for s in RK4_PANEL_STEPS], value=h, description="h (s)",
-        continuous_update=True, style={"description_width": "9em"}, layout={"width": "26em"})
-    return LivePanel(rk4_step_view, {"h": control}, title="RK4 step and its error")
+    return LivePanel(rk4_step_view, {"h": choice("h", h, RK4_PANEL_STEPS, "s")},
+                     title="RK4 step and its error")
