@@ -1,23 +1,26 @@
-"""How fast the lab answers a slider, measured in a real browser.
+"""How fast the lab and a lesson panel answer a slider, measured in one real browser run.
 
 Starts JupyterLab on 127.0.0.1 (random port and token, temporary config),
-opens a notebook holding the lab and a peer -- a bare ipywidgets slider whose
-kernel callback writes its value into an HTML label, the round-trip floor --
-runs it in headless Chromium (Playwright) and, for each of N key presses on
-a focused slider handle, times from the ``keydown`` event to
+opens a notebook holding the lab, lesson 03's panel (``widgets.modal_panel``,
+the slowest panel before it moved to the browser) and a peer -- a bare
+ipywidgets slider whose kernel callback writes its value into an HTML label,
+the round-trip floor -- runs it in headless Chromium (Playwright) and, for
+each of N key presses on a focused slider, times from the ``keydown`` event to
 
-* the chart: the lab's canvases redrawn (their ``data-frame`` counter moves);
+* the chart: the live view's canvases redrawn (its ``data-frame`` counter moves);
 * the readout: the readout HTML replaced by the kernel's answer.
 
-The stiffness slider starts a new experiment on every step (solve, float32
-curves, readouts); the replay-time slider only moves the cursor and the
-readouts. Then 20 fast presses check that the final view matches the final
-value. The last line is::
+The lab's and the panel's stiffness sliders are measured in alternation, so
+both see the same machine load. The stiffness starts a new experiment on
+every step (solve, float32 curves, readouts); the lab's replay-time slider
+only moves the cursor and the readouts. Then 20 fast presses check that the
+final view matches the final value. The last line is::
 
-    slider-to-chart median N ms, slider-to-readout median M ms
+    lesson-panel median N ms, lab median M ms
 
-(for the stiffness slider). Run: ``python bench/lab_latency.py [--samples 20]``.
-Needs /usr/bin/chromium.
+(key press to changed chart, stiffness sliders). Targets: the panel at most
+60 ms and at most 1.3x the lab; readouts at most 30 ms.
+Run: ``python bench/lab_latency.py [--samples 20]``. Needs /usr/bin/chromium.
 """
 
 from __future__ import annotations
@@ -71,36 +74,55 @@ ARM = """([handle, chartSel, textSel]) => {
 def _notebook() -> str:
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell("from flexjoint.lab import Lab\nlab = Lab()\nlab"),
+                nbformat.v4.new_code_cell("from flexjoint import widgets\n"
+                                          "panel = widgets.modal_panel()\npanel"),
                 nbformat.v4.new_code_cell(PEER)]
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
                                  "language": "python"}
     return nbformat.writes(nb)
 
 
+def _press(page, handle, chart_sel, text_sel, key):
+    """One key press on a focused slider: (key -> chart ms or None, key -> readout ms)."""
+    page.evaluate(ARM, [handle, chart_sel, text_sel])
+    page.keyboard.press(key)
+    done = ("() => window.__fj.key !== null && window.__fj.text !== null && "
+            + ("window.__fj.chart !== null" if chart_sel else "true"))
+    page.wait_for_function(done, timeout=10_000)
+    r = page.evaluate("() => { window.__fj.stop(); return window.__fj; }")
+    page.wait_for_timeout(150)
+    return (r["chart"] - r["key"] if chart_sel else None), r["text"] - r["key"]
+
+
 def _measure(page, handle, chart_sel, text_sel, samples, keys=("ArrowRight", "ArrowLeft")):
     charts, texts = [], []
     for i in range(samples):
-        page.evaluate(ARM, [handle, chart_sel, text_sel])
-        page.keyboard.press(keys[i % len(keys)])
-        done = ("() => window.__fj.key !== null && window.__fj.text !== null && "
-                + ("window.__fj.chart !== null" if chart_sel else "true"))
-        page.wait_for_function(done, timeout=10_000)
-        r = page.evaluate("() => { window.__fj.stop(); return window.__fj; }")
-        texts.append(r["text"] - r["key"])
+        chart, text = _press(page, handle, chart_sel, text_sel, keys[i % len(keys)])
+        texts.append(text)
         if chart_sel:
-            charts.append(r["chart"] - r["key"])
-        page.wait_for_timeout(150)
+            charts.append(chart)
     return charts, texts
+
+
+def _alternate(page, targets, samples, keys=("ArrowRight", "ArrowLeft")):
+    """Measure several sliders press by press in turn: {name: (charts, texts)}."""
+    out = {name: ([], []) for name in targets}
+    for i in range(samples):
+        for name, (handle, chart_sel, text_sel) in targets.items():
+            chart, text = _press(page, handle, chart_sel, text_sel, keys[i % len(keys)])
+            out[name][0].append(chart)
+            out[name][1].append(text)
+    return out
 
 
 def _burst(page):
     """20 fast presses on the stiffness slider; does the view end on the final value?"""
-    k0 = float(page.locator(".fj-lab .fj-slider-k .widget-readout").first.inner_text())
-    page.locator(".fj-lab .fj-slider-k .noUi-handle").first.focus()
+    k0 = float(page.locator(".fj-lab .fj-slider-k .fj-shown").first.inner_text())
+    page.locator(".fj-lab .fj-slider-k input").first.focus()
     for _ in range(20):
         page.keyboard.press("ArrowRight")
     servers.settle(page, quiet_ms=600)
-    shown = float(page.locator(".fj-lab .fj-slider-k .widget-readout").first.inner_text())
+    shown = float(page.locator(".fj-lab .fj-slider-k .fj-shown").first.inner_text())
     freq = servers.readout(page, "natural_frequency_hz")
     image = page.evaluate("() => document.querySelector('.fj-lab .fj-charts canvas').toDataURL()")
     page.keyboard.press("ArrowLeft")
@@ -127,12 +149,15 @@ def main(argv=None) -> int:
             servers.open_lab_in_jupyterlab(page, server, name=BENCH_NOTEBOOK)
             page.locator(".peer-out").first.wait_for()
             servers.settle(page)
-            k_chart, k_text = _measure(page, ".fj-lab .fj-slider-k .noUi-handle",
-                                       ".fj-lab .fj-charts", ".fj-lab .fj-readout-box",
-                                       args.samples)
-            t_chart, t_text = _measure(page, ".fj-lab .fj-slider-time .noUi-handle",
-                                       ".fj-lab .fj-charts", ".fj-lab .fj-readout-box",
-                                       args.samples)
+            lab_live, panel_live = ".fj-lab .fj-live", ".fj-panel .fj-live"
+            both = _alternate(page, {
+                "lab": (".fj-lab .fj-slider-k input", lab_live, ".fj-lab .fj-readout-box"),
+                "panel": (".fj-panel .fj-slider-k input", panel_live,
+                          ".fj-panel .fj-readout-box")}, args.samples)
+            k_chart, k_text = both["lab"]
+            p_chart, p_text = both["panel"]
+            t_chart, t_text = _measure(page, ".fj-lab .fj-slider-time input", lab_live,
+                                       ".fj-lab .fj-readout-box", args.samples)
             _, floor = _measure(page, ".peer-slider .noUi-handle", None, ".peer-out",
                                 args.samples)
             ok, k_final, freq = _burst(page)
@@ -141,14 +166,17 @@ def main(argv=None) -> int:
     print(f"peer (bare slider -> kernel -> HTML label) median {med(floor):.1f} ms")
     print(f"replay-time slider: chart median {med(t_chart):.1f} ms, readout median "
           f"{med(t_text):.1f} ms")
-    print(f"stiffness slider: chart {med(k_chart):.1f} ms = {med(k_chart) / med(floor):.2f}x "
+    print(f"lab stiffness slider: chart {med(k_chart):.1f} ms = {med(k_chart) / med(floor):.2f}x "
           f"peer, readout {med(k_text):.1f} ms = {med(k_text) / med(floor):.2f}x peer "
           f"(max chart {max(k_chart):.1f} ms)")
+    ratio = med(p_chart) / med(k_chart)
+    print(f"lesson 03 panel stiffness slider: chart {med(p_chart):.1f} ms = {ratio:.2f}x the lab "
+          f"(target <= 60 ms and <= 1.3x: {'PASS' if med(p_chart) <= 60 and ratio <= 1.3 else 'FAIL'}), "
+          f"readout {med(p_text):.1f} ms (target <= 30 ms: {'PASS' if med(p_text) <= 30 else 'FAIL'})")
     print(f"burst of 20 presses: final k = {k_final:g} N m/rad, natural frequency {freq} Hz, "
           f"final chart identical to a fresh render: {'yes' if ok else 'NO'}")
     print(f"requests leaving 127.0.0.1: {len(blocked)}")
-    print(f"slider-to-chart median {med(k_chart):.0f} ms, "
-          f"slider-to-readout median {med(k_text):.0f} ms")
+    print(f"lesson-panel median {med(p_chart):.0f} ms, lab median {med(k_chart):.0f} ms")
     return 0 if ok else 1
 
 

@@ -71,6 +71,9 @@ function buildControls(spec, id, onChange) {
     const input = el("input", "fj-range");
     input.type = "range";
     input.id = inputId;
+    // Arrow keys move a focused slider: JupyterLab must not take them as notebook shortcuts
+    // (its shortcut search stops at the first element carrying this attribute).
+    input.setAttribute("data-lm-suppress-shortcuts", "true");
     if (ctl.options) {
       input.min = "0"; input.max = String(ctl.options.length - 1); input.step = "1";
     } else {
@@ -84,6 +87,7 @@ function buildControls(spec, id, onChange) {
     if (ctl.box) {
       number = el("input", "fj-number");
       number.type = "number";
+      number.setAttribute("data-lm-suppress-shortcuts", "true");
       number.step = String(ctl.step);
       number.min = String(ctl.min);
       number.max = String(ctl.max);
@@ -142,11 +146,12 @@ function drawCursor(u, x, color) {
 function plotOptions(spec, plot, p, width, state, syncKey) {
   const xlog = plot.xscale === "log";
   const ylog = plot.yscale === "log";
-  const series = [{ label: plot.xlabel, value: (u, v) => (v == null ? "–" : Number(v.toPrecision(4)).toString()) }];
+  const shown = (digits) => (u, v) => (v == null ? "" : "= " + Number(v.toPrecision(digits)).toString());
+  const series = [{ label: plot.xlabel, value: shown(4) }];
   for (const s of plot.series) {
     const one = {
       label: s.label, stroke: s.color, width: s.marker ? 0 : 2,
-      value: (u, v) => (v == null ? "–" : Number(v.toPrecision(5)).toString()),
+      value: shown(5),
     };
     if (s.dash) one.dash = s.dash;
     if (s.marker) {
@@ -193,8 +198,8 @@ function columns(all, cols, ylog) {
 
 // -- the view ------------------------------------------------------------------------
 function render({ model, el: host }) {
-  uid += 1;
-  const id = `fj-live-${uid}`;
+  uid += 1;     // ids unique in the page, even if the module is evaluated once per view
+  const id = `fj-live-${uid}-${Math.random().toString(36).slice(2, 8)}`;
   const root = el("div", "fj-live");
   host.appendChild(root);
   const state = { cursors: [], limits: [], plots: [] };
@@ -248,6 +253,7 @@ function render({ model, el: host }) {
       for (const b of spec.buttons) {
         const button = el("button", "fj-button fj-preset-" + b.name, b.label);
         button.type = "button";
+        button.setAttribute("data-lm-suppress-shortcuts", "true");
         if (b.title) button.title = b.title;
         button.addEventListener("click", () => model.send({ event: "button", name: b.name }));
         bar.appendChild(button);
@@ -301,12 +307,18 @@ function render({ model, el: host }) {
     draw();
   }
 
-  function showAll() {
+  function showValues() {
     const values = model.get("values") || {};
     if (!pending) for (const name in rows) if (name in values) showValue(rows[name], values[name]);
-    readoutBox.innerHTML = model.get("readouts") || "";
-    statusBox.innerHTML = model.get("status") || "";
   }
+
+  function showText() {
+    const readouts = model.get("readouts") || "", status = model.get("status") || "";
+    if (readoutBox.dataset.html !== readouts) { readoutBox.innerHTML = readouts; readoutBox.dataset.html = readouts; }
+    if (statusBox.dataset.html !== status) { statusBox.innerHTML = status; statusBox.dataset.html = status; }
+  }
+
+  function showAll() { showValues(); showText(); }
 
   function draw() {
     const frame = model.get("frame") || {};
@@ -335,8 +347,8 @@ function render({ model, el: host }) {
     }
   }
 
-  const onValues = () => { if (!pending) showAll(); };
-  const onText = () => showAll();
+  const onValues = () => showValues();
+  const onText = () => showText();
   model.on("change:spec", build);
   model.on("change:frame", draw);
   model.on("change:values", onValues);

@@ -196,7 +196,7 @@ class ButtonHandle:
 
     def click(self) -> None:
         """Press the button (runs the view's button handler)."""
-        self._view._handle_msg(self._view, {"event": "button", "name": self.name}, [])
+        self._view._on_custom_msg(self._view, {"event": "button", "name": self.name}, [])
 
 
 class LiveView(anywidget.AnyWidget):
@@ -241,7 +241,7 @@ class LiveView(anywidget.AnyWidget):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._on_button: Callable[[str], None] | None = None
-        self.on_msg(self._handle_msg)
+        self.on_msg(self._on_custom_msg)
 
     def on_button(self, callback: Callable[[str], None]) -> None:
         """Call ``callback(name)`` when a button of the spec is pressed.
@@ -253,7 +253,7 @@ class LiveView(anywidget.AnyWidget):
         """
         self._on_button = callback
 
-    def _handle_msg(self, _widget, content, _buffers):
+    def _on_custom_msg(self, _widget, content, _buffers):
         if isinstance(content, dict) and content.get("event") == "button" and self._on_button:
             self._on_button(str(content.get("name")))
 

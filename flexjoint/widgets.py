@@ -361,6 +361,7 @@ class LivePanel:
         self.current = view(**values)
         self.widget = LiveView(spec=self._spec(self.current), values=values,
                                readouts=readout_html(self.current))
+        self.widget.add_class("fj-panel")
         self.controls = {key: ControlHandle(self.widget, s) for key, s in self.sliders.items()}
         self.widget.show(self.current.plots, self.current.description)
         self.widget.observe(self._on_values, names="values")

@@ -236,7 +236,7 @@ def wait_for_lab(page, timeout=60_000):
     """Wait until the live lab shows its readouts and has drawn its charts."""
     page.locator(".fj-lab .fj-readouts [data-key=twist]").first.wait_for(timeout=timeout)
     page.wait_for_function(
-        "() => { const c = document.querySelector('.fj-lab .fj-charts');"
+        "() => { const c = document.querySelector('.fj-lab .fj-live');"
         " return c && Number(c.dataset.frame || 0) >= 1; }", timeout=timeout)
 
 
