@@ -15,8 +15,9 @@ import pytest
 
 import flexjoint as fj
 from flexjoint.energy import cumulative_damper_loss
-from flexjoint.lab import (CHART_STRIDE, CONTROLS, GRID, PANELS, STATIC_CLASS, Lab, LabChart,
-                           LabState, Settings, lab_figure, readout_html)
+from flexjoint.lab import (CHART_STRIDE, CONTROLS, GRID, PANELS, STATIC_NOTE, Lab, LabState,
+                           Settings, lab_figure, readout_html)
+from flexjoint.live import STATIC_CLASS, LiveView, unpack
 
 from seed_figures import DEFAULT_READOUTS as SEED_DEFAULT  # free release at 0.10 s
 
@@ -114,19 +115,22 @@ def test_cumulative_damper_loss_needs_an_even_grid():
         cumulative_damper_loss(r)
 
 
-def test_chart_bytes_hold_every_series_in_panel_order():
-    state = LabState(Settings(c=0.2, u=0.5))
-    data = np.frombuffer(state.chart_bytes(), dtype="<f4")
-    order = [key for _, _, _, series in PANELS for key, *_ in series]
+def test_the_browser_gets_every_series_in_panel_order():
+    lab = Lab(Settings(c=0.2, u=0.5))
+    order = [[key for key, *_ in series] for _, _, _, series in PANELS]
+    curves = unpack(lab.widget.data, lab.widget.frame["index"])
     n_sent = GRID[::CHART_STRIDE].size
-    assert n_sent == 501 and data.size == len(order) * n_sent
-    assert Lab().chart.spec["n"] == n_sent
-    series = state.series()
-    for n, key in enumerate(order):
-        chunk = data[n * n_sent:(n + 1) * n_sent]
-        np.testing.assert_allclose(chunk, series[key][::CHART_STRIDE], rtol=2e-7, atol=1e-9)
+    assert n_sent == 501 and [len(c) for c in curves] == [len(o) for o in order]
+    series = lab.state.series()
+    for keys, cols in zip(order, curves):
+        for key, (t, y) in zip(keys, cols):
+            np.testing.assert_allclose(t, GRID[::CHART_STRIDE], rtol=1e-7)
+            np.testing.assert_allclose(y, series[key][::CHART_STRIDE], rtol=2e-7, atol=1e-9)
     eq = (0.08 * 0.5) / (0.1 * 8.0)  # (Jl*u + Jm*load) / ((Jm + Jl) k)
     np.testing.assert_allclose(series["twist_eq"], eq, rtol=1e-15)
+    # one time axis, sent once for all eight curves
+    assert len(lab.widget.data) == 4 * n_sent * (1 + sum(len(o) for o in order))
+    assert [p["title"] for p in lab.widget.spec["plots"]] == [t for _, t, _, _ in PANELS]
 
 
 @pytest.mark.parametrize("changes, fragment", [
@@ -178,30 +182,42 @@ def test_lab_widget_buttons_and_sliders():
     lab = Lab()
     assert repr(lab) == ("Lab(k=8, c=0, twist=0.1, u=0, load=0, theta_dot0=0, "
                          "q_dot0=0, time=0.1)")
-    assert "0x" not in repr(lab.chart)
-    assert 'data-key="twist">-0.061727<' in lab.readout.value
+    assert "0x" not in repr(lab.widget)
+    assert 'data-key="twist">-0.061727<' in lab.widget.readouts
 
-    data = lab.chart.data
+    data = lab.widget.data
     lab.buttons["damped"].click()
     assert lab.sliders["c"].value == fj.PRESETS["damped"].c
-    assert 'data-key="twist">-0.016094<' in lab.readout.value
-    assert 'data-key="transmitted_torque">-0.337821<' in lab.readout.value
-    assert lab.chart.data != data
+    assert lab.widget.values["c"] == fj.PRESETS["damped"].c          # the slider moved too
+    assert 'data-key="twist">-0.016094<' in lab.widget.readouts
+    assert 'data-key="transmitted_torque">-0.337821<' in lab.widget.readouts
+    assert lab.widget.data != data
 
     lab.sliders["k"].value = 16.0
     hz = fj.fmt(fj.Joint(k=16).natural_frequency_hz)
-    assert f'data-key="natural_frequency_hz">{hz}<' in lab.readout.value
+    assert f'data-key="natural_frequency_hz">{hz}<' in lab.widget.readouts
 
-    data = lab.chart.data
-    lab.sliders["time"].value = 0.42
-    assert lab.chart.cursor == 0.42 and lab.chart.data == data
-    assert "Readouts at 0.42 s" in lab.readout.value
+    data = lab.widget.data
+    lab.widget.set_state({"values": {**lab.widget.values, "time": 0.42}, "request": 3})
+    assert lab.widget.frame["cursors"] == [0.42] * 3 and lab.widget.data == data
+    assert lab.widget.frame["ack"] == 3
+    assert "Readouts at 0.42 s" in lab.widget.readouts
 
     lab.buttons["reset"].click()
     assert lab.state.settings == Settings()
-    assert [sl.value for sl in lab.sliders.values()] == [
+    assert [lab.sliders[ctl.name].value for ctl in CONTROLS] == [
         getattr(Settings(), ctl.name) for ctl in CONTROLS]
-    assert 'data-key="twist">-0.061727<' in lab.readout.value
+    assert 'data-key="twist">-0.061727<' in lab.widget.readouts
+
+
+def test_lab_sliders_are_labelled_with_their_units():
+    spec = {c["name"]: c for c in Lab().widget.spec["controls"]}
+    assert set(spec) == {ctl.name for ctl in CONTROLS}
+    for ctl in CONTROLS:
+        assert spec[ctl.name]["label"] == f"{ctl.label} ({ctl.unit})"
+        assert spec[ctl.name]["unit"] == ctl.unit and not spec[ctl.name]["box"]
+    with pytest.raises(ValueError, match=r"Stiffness k \(N m/rad\) slider value must lie"):
+        Lab().sliders["k"].value = 40.0
 
 
 def test_regime_line_follows_damping_across_critical():
@@ -210,10 +226,10 @@ def test_regime_line_follows_damping_across_critical():
     seen = []
     for c in (0.0, 0.5, 0.71, 0.72, 1.5):
         lab.sliders["c"].value = c
-        seen.append(re.search(r'data-regime="(\w+)"', lab.regime.value).group(1))
+        seen.append(re.search(r'data-regime="(\w+)"', lab.widget.status).group(1))
     assert 0.71 < critical < 0.72
     assert seen == ["undamped", "underdamped", "underdamped", "overdamped", "overdamped"]
-    assert "0.7155 N m s/rad" in lab.regime.value
+    assert "0.7155 N m s/rad" in lab.widget.status
 
 
 def test_initial_speed_without_torque_keeps_the_mean_turning():
@@ -257,9 +273,10 @@ def test_lab_text_uses_minus_signs_and_single_brackets():
 def test_lab_bundle_carries_the_static_figure_beside_the_widget():
     lab = Lab()
     lab.buttons["damped"].click()
-    bundle = lab._repr_mimebundle_()
+    bundle, metadata = lab._repr_mimebundle_()
     assert "application/vnd.jupyter.widget-view+json" in bundle     # live front ends draw this
     assert base64.b64decode(bundle["image/png"]) == lab.figure().png()   # GitHub/nbviewer: this
+    assert metadata == {"image/png": {"alt": lab.state.description()}}
     assert bundle["text/plain"] == repr(lab) == (
         "Lab(k=8, c=0.2, twist=0.1, u=0, load=0, theta_dot0=0, q_dot0=0, time=0.1)")
 
@@ -267,12 +284,13 @@ def test_lab_bundle_carries_the_static_figure_beside_the_widget():
 def test_static_view_is_the_report_in_a_block_the_live_lab_hides():
     state = LabState()
     bundle = state.static_view()._repr_mimebundle_()
-    assert bundle["text/plain"] == f"{state.description()}\n{state.report()}"
+    assert bundle["text/plain"] == f"{STATIC_NOTE}\n{state.description()}\n{state.report()}"
     html_text = bundle["text/html"]
     assert html_text.startswith(f'<div class="{STATIC_CLASS}">')
     assert "Twist (rad)" in html_text and SEED_DEFAULT["twist"] in html_text
-    # The lab's CSS reaches the page only with a live LabChart, and it hides the block.
-    assert re.search(rf"\.{STATIC_CLASS}\s*{{\s*display:\s*none;\s*}}", LabChart._css)
+    assert not re.search(r"kernel|GitHub|cell", STATIC_NOTE, re.I)
+    # The live view's CSS reaches the page only with a live view, and it hides the block.
+    assert re.search(rf"\.{STATIC_CLASS}\s*{{\s*display:\s*none;\s*}}", LiveView._css)
 
 
 def test_saved_lab_notebook_reads_without_a_kernel():
@@ -284,6 +302,7 @@ def test_saved_lab_notebook_reads_without_a_kernel():
     lab_out = next(o for o in outputs if "application/vnd.jupyter.widget-view+json"
                    in o.get("data", {}))
     assert "image/png" in lab_out.data                   # what GitHub and nbviewer show
+    assert lab_out.metadata["image/png"]["alt"] == LabState().description()
     assert lab_out.data["text/plain"] == repr(Lab())
     static = outputs[outputs.index(lab_out) + 1]
     assert static.data["text/html"].startswith(f'<div class="{STATIC_CLASS}">')

@@ -53,7 +53,7 @@ def test_every_chart_has_units_legend_colours_and_one_line_description(charts):
             for line in ax.get_lines():
                 assert to_hex(line.get_color()) in allowed
         assert chart.description and "\n" not in chart.description
-        assert chart._repr_mimebundle_()["text/plain"] == chart.description
+        assert chart._repr_mimebundle_()[0]["text/plain"] == chart.description
         assert "0x" not in repr(chart)
 
 
@@ -138,19 +138,30 @@ def test_damping_panel_names_the_regime_live(expm_reference):
     assert got["Critical damping c_crit (N m s/rad)"] == "0.715542"  # seed
     assert got["Regime"] == "underdamped"
     assert got["Twist δ at 0.1 s (rad)"] == "-0.016094"              # seed
-    line, png = p.chart.lines["twist"], p.image.value
+    data = p.widget.data
     p.set(c=1.0)
-    assert p.chart.lines["twist"] is line and p.image.value != png
+    assert p.widget.data != data
     assert p.readout_values()["Regime"] == "overdamped"
     assert p.current.note == fj.status(fj.solve(fj.Joint(k=8, c=1.0), 0.1, theta0=0.1))
+    twist = _curve(p, "twist")
     ref = expm_reference(fj.Joint(k=8, c=1.0), plots.LESSON_TIMES[::50], [0.1, 0, 0, 0])
-    np.testing.assert_allclose(line.get_ydata()[::50], ref[0] - ref[1], atol=1e-10)
+    np.testing.assert_allclose(twist.y[::50], ref[0] - ref[1], atol=1e-10)
+    # the twist takes its regime's colour and line style, as in the four-regime figure
+    from flexjoint.style import COLORS, REGIME_LINESTYLES
+    assert (twist.color, twist.linestyle) == ("overdamped", REGIME_LINESTYLES["overdamped"])
+    series = p.widget.spec["plots"][0]["series"]
+    assert series[0]["color"] == COLORS["overdamped"] and series[0]["label"] == "twist, overdamped"
+    assert series[1]["color"] == COLORS["undamped"] != COLORS["critical"]
     p.set(k=32.0, c=0.0)
     got = p.readout_values()
     assert got["Regime"] == "undamped"
     assert float(got["Critical damping c_crit (N m s/rad)"]) == pytest.approx(
         2 * math.sqrt(32 * MU), abs=5e-7)
-    assert "undamped" in p.caption.value
+    assert "undamped" in p.widget.frame["description"]
+
+
+def _curve(panel, key):
+    return next(c for plot in panel.current.plots for c in plot.curves if c.key == key)
 
 
 def test_damping_view_reaches_critical_exactly():
@@ -203,17 +214,15 @@ def test_energy_panel_updates_the_ledger():
     got = p.readout_values()
     assert got["Stored energy (J)"] == "0.009778"               # seed
     assert got["Damper loss, Simpson (J)"] == "0.030222"        # seed
-    line = p.chart.lines["total"]
     p.set(c=0.0, time=0.5)
     got = p.readout_values()
     assert got["Stored energy (J)"] == "0.040000"               # seed: the free release keeps 0.04 J
     assert got["Damper loss, Simpson (J)"] == "0.000000"
-    assert p.chart.lines["total"] is line
-    np.testing.assert_allclose(line.get_ydata(), 0.04, atol=1e-12)
+    np.testing.assert_allclose(_curve(p, "total").y, 0.04, atol=1e-12)
     p.set(c=0.5, time=1.0)
     r = fj.solve(fj.Joint(k=8, c=0.5), 1.0, theta0=0.1)
     assert p.readout_values()["Damper loss, exact (J)"] == fj.fmt(r.damper_loss_exact)
-    assert p.chart._cursors[0].get_xdata()[0] == 1.0
+    assert p.widget.frame["cursors"] == [1.0]
 
 
 # -- lesson 06 ------------------------------------------------------------------------
@@ -240,16 +249,17 @@ def test_rk4_step_panel_shows_the_error_live():
     got = p.readout_values()
     assert got["Exact twist δ at 0.1 s (rad)"] == "-0.061727"              # seed
     assert float(got["Error shrinks when h is halved by"].rstrip("x")) == pytest.approx(16, abs=1)
-    line = p.chart.lines["error"]
     before = float(got["Largest error over 0.5 s (rad)"])
     p.controls["h"].value = 0.0025            # what dragging the slider in a browser does
     after = float(p.readout_values()["Largest error over 0.5 s (rad)"])
-    assert p.chart.lines["error"] is line
     assert before / after == pytest.approx(16, abs=1)
     run = fj.simulate(fj.Joint(k=8), 0.5, h=0.0025, theta0=0.1)
     wn = math.sqrt(8 / MU)
-    np.testing.assert_allclose(line.get_ydata(), np.abs(run.twist - 0.1 * np.cos(wn * run.t))[1:],
+    error = _curve(p, "error")
+    np.testing.assert_allclose(error.y, np.abs(run.twist - 0.1 * np.cos(wn * run.t))[1:],
                                rtol=1e-6, atol=1e-15)
+    lo, hi = p.current.plots[0].ylim                 # whole decades around the data, no clip
+    assert lo <= error.y.min() and error.y.max() <= hi and hi / lo < 1e12
     p.set(h=0.0001)
     assert p.readout_values()["RK4 twist δ at 0.1 s (rad)"] == "-0.061727"  # seed, at its step
     with pytest.raises(ValueError, match=r"h \(s\)"):

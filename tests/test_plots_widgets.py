@@ -4,6 +4,7 @@ Reference values come from the seed lesson or from flexjoint's core
 functions evaluated independently of the chart/panel code.
 """
 
+import base64
 import re
 import subprocess
 import sys
@@ -43,9 +44,10 @@ def test_every_chart_is_labelled_with_units_legend_and_description(chart):
     assert chart.description and "\n" not in chart.description
     png = chart.png()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
-    bundle = chart._repr_mimebundle_()
+    bundle, metadata = chart._repr_mimebundle_()
     assert set(bundle) == {"image/png", "text/plain"}
     assert bundle["text/plain"] == chart.description
+    assert metadata == {"image/png": {"alt": chart.description}}    # alt text of the stored PNG
     assert "0x" not in repr(chart)
 
 
@@ -150,6 +152,25 @@ def test_import_flexjoint_stays_light():
 
 
 # -- live panels -----------------------------------------------------------------------
+def curve(panel, key):
+    """``(x, y)`` of the curve `key` in the panel's current view, float64."""
+    found = [c for plot in panel.current.plots for c in plot.curves if c.key == key]
+    assert len(found) == 1, key
+    x, y = np.broadcast_arrays(np.asarray(found[0].x, float), np.asarray(found[0].y, float))
+    return np.atleast_1d(x), np.atleast_1d(y)
+
+
+def sent(panel, key):
+    """``(x, y)`` of the curve `key` as the browser receives it (float32 bytes)."""
+    from flexjoint.live import unpack
+
+    keys = [[c.key for c in plot.curves] for plot in panel.current.plots]
+    for plot_keys, cols in zip(keys, unpack(panel.widget.data, panel.widget.frame["index"])):
+        if key in plot_keys:
+            return cols[plot_keys.index(key)]
+    raise KeyError(key)
+
+
 def test_release_panel_matches_the_seed_default():
     p = widgets.release_panel()
     got = p.readout_values()
@@ -164,28 +185,44 @@ def test_hold_panel_update_changes_readouts_and_lines():
     assert p.readout_values()["Static twist δ = τl/k (rad)"] == "0.062500"   # seed
     assert p.readout_values()["Static twist (degrees)"] == "3.581"             # seed: about 3.58
     assert p.readout_values()["Twist at 0.1 s from zero twist (rad)"] == "0.072559"  # seed
-    line = p.chart.lines["twist"]
-    png_before = p.image.value
+    data_before = p.widget.data
     p.set(k=16.0)
-    assert p.chart.lines["twist"] is line
     expected = fj.solve(fj.Joint(k=16, c=0.2), plots.time_grid(), u=0.5, load=0.5)
-    np.testing.assert_allclose(line.get_ydata(), expected.twist, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(p.chart.lines["equilibrium"].get_ydata(), 0.03125)
+    np.testing.assert_allclose(curve(p, "twist")[1], expected.twist, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(curve(p, "equilibrium")[1], 0.03125)
+    # ...and the browser gets the same curves as float32
+    t32, twist32 = sent(p, "twist")
+    np.testing.assert_allclose(t32, plots.time_grid(), rtol=1e-7)
+    np.testing.assert_allclose(twist32, expected.twist, rtol=1e-6, atol=1e-9)
     assert p.readout_values()["Static twist δ = τl/k (rad)"] == "0.031250"    # seed
-    assert "0.031250" in p.readouts.value
-    assert p.image.value != png_before
+    assert "0.031250" in p.widget.readouts
+    assert p.widget.data != data_before
     assert p.controls["k"].value == 16.0
 
 
 def test_moving_a_slider_updates_the_panel():
     p = widgets.modal_panel()
-    p.controls["u"].value = 0.5          # what a browser drag does
+    p.widget.set_state({"values": {"k": 8.0, "u": 0.5, "load": 0.0}, "request": 7})  # a browser move
     got = p.readout_values()
     assert got["Relative equilibrium δ_eq (rad)"] == "0.050000"      # seed
     assert got["Common acceleration (rad/s²)"] == "5.000000"         # seed
     r = fj.solve(fj.Joint(k=8), plots.time_grid(), theta0=0.1, u=0.5)
-    np.testing.assert_allclose(p.chart.lines["mean"].get_ydata(), r.mean_angle, atol=1e-15)
-    assert "5.000" in p.caption.value
+    np.testing.assert_allclose(curve(p, "mean")[1], r.mean_angle, atol=1e-15)
+    assert "5.000" in p.widget.frame["description"]
+    assert p.widget.frame["ack"] == 7                                  # the browser may send again
+    p.controls["u"].value = 0.0          # from code, the same path
+    assert p.readout_values()["Common acceleration (rad/s²)"] == "0.000000"
+
+
+def test_modal_panel_keeps_the_twist_on_its_own_axis():
+    # alpha runs away under a net torque; the twist and its centre keep their own plot
+    p = widgets.modal_panel()
+    p.set(u=-1.0, load=0.0)
+    top, bottom = p.current.plots
+    assert {c.key for c in top.curves} == {"theta", "q", "mean"}
+    assert {c.key for c in bottom.curves} == {"twist", "equilibrium"}
+    assert np.ptp(curve(p, "twist")[1]) < 0.5 and abs(curve(p, "mean")[1][-1]) > 1.0
+    assert curve(p, "equilibrium")[1][0] == pytest.approx(-0.08 / 0.8)   # Jl u / (J k), rad
 
 
 def test_modal_panel_default_is_the_seed_release():
@@ -209,8 +246,9 @@ def test_gear_panel_preserves_energy_and_power():
         fj.reflect_rotor_inertia(widgets.GEAR_ROTOR_INERTIA, 25.0), abs=5e-7)
     assert got["Rotor kinetic energy (J)"] == got["Joint-side kinetic energy (J)"]
     assert got["Rotor power (W)"] == got["Joint-side power (W)"]
-    x, y = p.chart.lines["now"].get_data()
+    x, y = curve(p, "now")
     assert x[0] == 25.0 and y[0] == pytest.approx(25.0 ** 2 * widgets.GEAR_ROTOR_INERTIA)
+    assert not any(re.search(r"\([^()]*\) \(", label) for label in got), "a doubled unit"
 
 
 def test_panel_set_rejects_unknown_controls_and_shows_errors_as_text():
@@ -223,18 +261,24 @@ def test_panel_set_rejects_unknown_controls_and_shows_errors_as_text():
 
     q = widgets.LivePanel(bad_view, {"k": widgets.slider("k", 8.0, -1.0, 10.0, 0.5, "N m/rad")})
     q.set(k=-1.0)
-    assert "k (N m/rad) must be greater than 0" in q.readouts.value
+    assert "k (N m/rad) must be greater than 0" in q.widget.readouts
+    assert q.widget.frame["ack"] == q.widget.request         # the browser is not left waiting
 
 
 def test_panel_and_snapshot_reprs_are_stable():
     p = widgets.hold_panel()
-    assert repr(p) == "LivePanel(load = 0.5, k = 8.0)"
-    bundle = p._repr_mimebundle_()
-    assert bundle["text/plain"] == repr(p)
+    assert repr(p) == "LivePanel(load = 0.5, k = 8)"
+    bundle, metadata = p._repr_mimebundle_()
     assert "application/vnd.jupyter.widget-view+json" in bundle
+    assert bundle["text/plain"] == p.current.description               # stable, one line
+    assert base64.b64decode(bundle["image/png"]) == p.figure().png()   # GitHub, nbviewer
+    assert metadata == {"image/png": {"alt": p.current.description}}
+    static = p.static_view()._repr_mimebundle_()
+    assert static["text/html"].startswith('<div class="fj-static-view">')
+    assert widgets.STATIC_NOTE in static["text/plain"] and "LivePanel" not in static["text/plain"]
     s = p.snapshot()
-    assert "0x" not in repr(s)
-    assert repr(s).splitlines()[0] == p.chart.description
+    assert "0x" not in repr(s) and "0x" not in repr(p.widget)
+    assert repr(s).splitlines()[0] == p.current.description
     assert "Static twist δ = τl/k (rad)" in widgets.readout_text(p.current)
 
 
@@ -242,7 +286,11 @@ def test_slider_validates_its_default():
     with pytest.raises(ValueError, match=r"k \(N m/rad\)"):
         widgets.slider("k", 50.0, 1.0, 32.0, 0.5, "N m/rad")
     s = widgets.slider("k", 8.0, 1.0, 32.0, 0.5, "N m/rad")
-    assert s.description == "k (N m/rad)" and s.readout_format == ".1f"
+    assert s.label == "k (N m/rad)" and s.decimals == 1
+    spec = s.spec()
+    assert spec["unit"] == "N m/rad" and spec["step"] == 0.5 and not spec["box"]
+    h = widgets.choice("h", 0.005, widgets.RK4_PANEL_STEPS, "s")
+    assert h.spec()["options"][2] == "0.005" and h.spec()["values"][2] == 0.005
 
 
 def test_panel_set_refuses_values_the_slider_would_clamp():
