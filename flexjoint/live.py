@@ -202,6 +202,12 @@ class ButtonHandle:
 class LiveView(anywidget.AnyWidget):
     """Sliders, buttons, stacked uPlot charts and readouts in one browser view.
 
+    Parameters
+    ----------
+    **kwargs
+        Initial trait values (``spec``, ``values``, ``readouts``, ...), as for
+        any anywidget.
+
     Attributes
     ----------
     spec : dict
