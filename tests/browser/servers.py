@@ -25,6 +25,8 @@ from urllib.parse import urlsplit
 
 REPO = Path(__file__).resolve().parents[2]
 NOTEBOOK = REPO / "notebooks" / "07_lab.ipynb"
+#: Lessons served beside the lab (the browser tests open their panels).
+LESSONS = ("03_modal_decomposition.ipynb", "06_numerical_check.ipynb")
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                  "--no-first-run", "--disable-background-networking",
@@ -133,6 +135,8 @@ def _serve_copy(home: Path, extra: dict | None = None) -> Path:
     root = home / "root"
     root.mkdir(parents=True, exist_ok=True)
     shutil.copy(NOTEBOOK, root / NOTEBOOK.name)
+    for name in LESSONS:
+        shutil.copy(NOTEBOOK.parent / name, root / name)
     for name, text in (extra or {}).items():
         (root / name).write_text(text, encoding="utf-8")
     return root
@@ -209,8 +213,11 @@ def chromium(home: Path):
             context.close()
 
 
-def open_lab_in_jupyterlab(page, server, timeout=60_000, name=NOTEBOOK.name):
-    """Open a notebook in JupyterLab, wait for an idle kernel, Run All, wait for the lab."""
+def open_lab_in_jupyterlab(page, server, timeout=60_000, name=NOTEBOOK.name, wait=None):
+    """Open a notebook in JupyterLab, wait for an idle kernel, Run All, wait for the lab.
+
+    `wait` (default :func:`wait_for_lab`) waits for the live view the notebook shows.
+    """
     page.goto(f"{server.url}lab/tree/{name}?token={server.token}&reset")
     page.locator("#jp-main-statusbar").get_by_text("| Idle").wait_for(timeout=timeout)
     no = page.get_by_role("button", name="No", exact=True)
@@ -220,7 +227,7 @@ def open_lab_in_jupyterlab(page, server, timeout=60_000, name=NOTEBOOK.name):
         pass
     page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
     page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
-    wait_for_lab(page, timeout)
+    (wait or wait_for_lab)(page, timeout)
     # The cells after the lab (the static figure) keep the kernel busy for a
     # moment; slider messages would queue behind them. Wait for the last cell.
     page.wait_for_function(
@@ -237,6 +244,14 @@ def wait_for_lab(page, timeout=60_000):
     page.locator(".fj-lab .fj-readouts [data-key=twist]").first.wait_for(timeout=timeout)
     page.wait_for_function(
         "() => { const c = document.querySelector('.fj-lab .fj-live');"
+        " return c && Number(c.dataset.frame || 0) >= 1; }", timeout=timeout)
+
+
+def wait_for_panel(page, timeout=60_000):
+    """Wait until a lesson's live panel shows its readouts and has drawn its charts."""
+    page.locator(".fj-panel .fj-readout-box table").first.wait_for(timeout=timeout)
+    page.wait_for_function(
+        "() => { const c = document.querySelector('.fj-panel .fj-live');"
         " return c && Number(c.dataset.frame || 0) >= 1; }", timeout=timeout)
 
 

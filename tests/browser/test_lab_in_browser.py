@@ -29,7 +29,7 @@ def _charts_drawn(page) -> dict:
             return false;
         }).length;
         const titles = [...document.querySelectorAll('.fj-lab .fj-chart-title')].map(e => e.textContent);
-        const described = [...document.querySelectorAll('.fj-lab .fj-description')]
+        const described = [...document.querySelectorAll('.fj-lab .fj-plot-description')]
             .filter(e => e.textContent.length > 40).length;
         return {canvases: canvases.length, inked, titles, described};
     }""")
@@ -65,10 +65,10 @@ def _student_checks(page):
     settle(page)
     for key, value in SEED_DAMPED.items():
         assert readout(page, key) == value, key
-    assert page.locator(".fj-lab .fj-charts").first.get_attribute("data-cursor") == "0.10"
+    assert page.locator(".fj-lab .fj-live").first.get_attribute("data-cursor") == "0.10"
 
     before = readout(page, "natural_frequency_hz")
-    page.locator(".fj-lab .fj-slider-k .noUi-handle").first.focus()
+    page.locator(".fj-lab .fj-slider-k input").first.focus()
     page.keyboard.press("ArrowRight")
     expected = fj.fmt(fj.Joint(k=8.5).natural_frequency_hz)
     page.wait_for_function(
@@ -88,12 +88,12 @@ def test_lab_in_jupyterlab(jupyterlab, browser, page):
 def test_burst_of_key_presses_ends_on_the_final_value(jupyterlab, page):
     open_lab_in_jupyterlab(page, jupyterlab)
     settle(page)
-    handle = page.locator(".fj-lab .fj-slider-k .noUi-handle").first
+    handle = page.locator(".fj-lab .fj-slider-k input").first
     handle.focus()
     for _ in range(20):
         page.keyboard.press("ArrowRight")
     settle(page, quiet_ms=600)
-    shown_k = page.locator(".fj-lab .fj-slider-k .widget-readout").first.inner_text().strip()
+    shown_k = page.locator(".fj-lab .fj-slider-k .fj-shown").first.inner_text().strip()
     assert shown_k == "18.0"
     assert readout(page, "natural_frequency_hz") == fj.fmt(fj.Joint(k=18).natural_frequency_hz)
     image = page.evaluate("() => document.querySelector('.fj-lab .fj-charts canvas').toDataURL()")

@@ -1,0 +1,141 @@
+"""Lesson panels as a student (and a screen-reader or keyboard user) meets them, in Chromium.
+
+Lesson 03's panel in JupyterLab at 1400x900: it fits the screen, its sliders are
+long enough, named by their labels and read out with their units, one Tab stop
+each, with a visible focus ring; a key press changes readouts and chart; the
+static copy saved for GitHub is hidden. Lesson 06's choice slider reads out its
+option ("0.005 s"). axe-core finds no serious or critical violation inside the
+notebook outputs of a lesson and of the lab, in JupyterLab and on the Voila page,
+and the Voila page shows no notebook-only text.
+"""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+import flexjoint as fj
+from servers import open_lab_in_jupyterlab, settle, wait_for_lab, wait_for_panel
+
+pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(240)]
+
+LESSON = "03_modal_decomposition.ipynb"
+VIEWPORT = {"width": 1400, "height": 900}
+
+
+def _open_lesson(page, server, name=LESSON):
+    page.set_viewport_size(VIEWPORT)
+    open_lab_in_jupyterlab(page, server, name=name, wait=wait_for_panel)
+    page.locator(".fj-panel").first.scroll_into_view_if_needed()
+    settle_panel(page)
+
+
+def settle_panel(page, quiet_ms=400):
+    page.evaluate("""(quiet) => new Promise((resolve) => {
+        const root = document.querySelector('.fj-panel');
+        let timer = setTimeout(done, quiet);
+        const obs = new MutationObserver(() => { clearTimeout(timer); timer = setTimeout(done, quiet); });
+        function done() { obs.disconnect(); resolve(true); }
+        obs.observe(root, {subtree: true, childList: true, attributes: true, characterData: true});
+    })""", quiet_ms)
+
+
+def _panel_facts(page) -> dict:
+    return page.evaluate("""() => {
+        const root = document.querySelector('.fj-panel');
+        const box = root.getBoundingClientRect();
+        const sliders = [...root.querySelectorAll('input[type=range]')].map(s => {
+            const label = root.querySelector(`label[for="${s.id}"]`);
+            return {id: s.id, label: label ? label.textContent : null,
+                    width: s.getBoundingClientRect().width,
+                    valuetext: s.getAttribute('aria-valuetext'), tabindex: s.tabIndex};
+        });
+        const figures = [...root.querySelectorAll('[role=img]')].map(f => ({
+            name: f.getAttribute('aria-label'),
+            described: (f.getAttribute('aria-describedby') || '').split(' ')
+                .map(id => (document.getElementById(id) || {}).textContent || '').join(' ')}));
+        const live = root.querySelector('.fj-readout-box');
+        const cell = root.closest('.jp-Cell');
+        const pngs = [...cell.querySelectorAll('img')].filter(i => i.offsetParent !== null).length;
+        const statics = [...cell.querySelectorAll('.fj-static-view')];
+        return {height: box.height, width: box.width, sliders, figures,
+                live: live && live.getAttribute('aria-live'), canvases: root.querySelectorAll('canvas').length,
+                pngs, statics: statics.length, staticShown: statics.filter(s => s.offsetParent !== null).length,
+                extraFocusable: [...root.querySelectorAll('[tabindex], [contenteditable], input, button')]
+                    .filter(e => e.type !== 'range' && e.tabIndex >= 0).length};
+    }""")
+
+
+def test_lesson_panel_fits_the_screen_and_is_accessible(jupyterlab, page):
+    _open_lesson(page, jupyterlab)
+    facts = _panel_facts(page)
+    # one screen: the whole panel within a 1400x900 viewport, long slider tracks
+    assert facts["height"] <= 900 - 150 and facts["width"] <= 1400 - 300, facts
+    assert [s["label"] for s in facts["sliders"]] == ["k (N m/rad)", "u (N m)", "load τl (N m)"]
+    assert all(s["width"] >= 250 for s in facts["sliders"]), facts["sliders"]
+    assert [s["valuetext"] for s in facts["sliders"]] == ["8.0 N m/rad", "0.00 N m", "0.00 N m"]
+    # the live panel replaces its static copy
+    assert facts["pngs"] == 0 and facts["statics"] == 1 and facts["staticShown"] == 0, facts
+    assert facts["canvases"] == 2 and facts["live"] == "polite" and facts["extraFocusable"] == 0
+    for figure in facts["figures"]:
+        assert "against Time (s)" in figure["name"] and "θ and q" in figure["described"], figure
+
+    # keyboard: focus the first slider, the arrow key moves it, Tab goes to the next slider
+    page.locator(".fj-panel .fj-slider-k input").focus()
+    page.keyboard.press("ArrowRight")
+    expected = fj.fmt(fj.Joint(k=8.5).natural_frequency_hz)
+    page.wait_for_function(
+        "(v) => document.querySelector('.fj-panel .fj-readout-box').textContent.includes(v)",
+        arg=expected, timeout=10_000)
+    settle_panel(page)
+    k = page.locator(".fj-panel .fj-slider-k input")
+    assert k.get_attribute("aria-valuetext") == "8.5 N m/rad"
+    page.keyboard.press("Tab")
+    focused = page.evaluate("""() => { const e = document.activeElement; const s = getComputedStyle(e);
+        return {id: e.id, outline: s.outlineStyle, width: parseFloat(s.outlineWidth)}; }""")
+    assert focused["id"].endswith("-u"), focused                 # one Tab stop per slider
+    assert focused["outline"] != "none" and focused["width"] >= 2, focused   # visible focus ring
+    assert not page.page_errors, page.page_errors
+
+
+def test_choice_slider_reads_out_its_option(jupyterlab, page):
+    _open_lesson(page, jupyterlab, "06_numerical_check.ipynb")
+    h = page.locator(".fj-panel .fj-slider-h input")
+    assert h.get_attribute("aria-valuetext") == "0.005 s"
+    h.focus()
+    page.keyboard.press("ArrowRight")
+    page.wait_for_function("() => document.querySelector('.fj-panel .fj-slider-h input')"
+                           ".getAttribute('aria-valuetext') === '0.0025 s'", timeout=10_000)
+    page.wait_for_function("() => document.querySelector('.fj-panel .fj-readout-box')"
+                           ".textContent.includes('Largest error')", timeout=10_000)
+
+
+def _axe_problems(page, context) -> list:
+    from axe_playwright_python.sync_playwright import Axe
+
+    results = Axe().run(page, context=context)
+    return [f"{v['id']} ({v['impact']}): {len(v['nodes'])} node(s), e.g. "
+            f"{v['nodes'][0]['html'][:160]}"
+            for v in results.response["violations"] if v["impact"] in ("serious", "critical")]
+
+
+def test_axe_finds_no_serious_violation_in_lesson_and_lab_outputs(jupyterlab, page):
+    _open_lesson(page, jupyterlab)
+    assert _axe_problems(page, ".jp-OutputArea") == []
+    open_lab_in_jupyterlab(page, jupyterlab)
+    settle(page)
+    assert _axe_problems(page, ".jp-OutputArea") == []
+
+
+def test_voila_lab_page_reads_stand_alone_and_passes_axe(voila_server, browser, page):
+    page.set_viewport_size(VIEWPORT)
+    page.goto(f"{voila_server.url}?token={voila_server.token}")
+    wait_for_lab(page)
+    settle(page)
+    text = page.inner_text("body")
+    assert not re.search(r"\bkernel|\bcells?\b|GitHub|JupyterLab", text), text[:2000]
+    visible_links = page.evaluate("""() => [...document.querySelectorAll('a[href]')]
+        .filter(a => a.offsetParent !== null).map(a => a.getAttribute('href'))""")
+    assert not [h for h in visible_links if ".ipynb" in h], visible_links
+    assert _axe_problems(page, "body") == []
