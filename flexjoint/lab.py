@@ -532,7 +532,7 @@ def _lab_spec() -> dict:
         "plots": [plot_spec(plot, key, title=title, description=DESCRIPTIONS[key],
                             cursor_label="Replay time")
                   for plot, (key, title, _ylabel, _series) in zip(plots, PANELS)],
-        "chart_width": 600, "plot_height": 170, "cursor_color": COLORS["cursor"],
+        "chart_width": 600, "plot_height": 150, "cursor_color": COLORS["cursor"],
         "readouts_label": "Lab readouts",
     }
 

@@ -61,7 +61,8 @@ function snap(ctl, raw) {
 
 function buildControls(spec, id, onChange) {
   const box = el("div", "fj-controls");
-  if (spec.columns > 1) box.style.gridTemplateColumns = `repeat(${spec.columns}, minmax(min(100%, 26em), 1fr))`;
+  // Several columns where they fit, one where they do not (each slider keeps >= 250 px).
+  if (spec.columns > 1) box.style.gridTemplateColumns = `repeat(auto-fit, minmax(min(100%, ${spec.layout === "lab" ? 22 : 37}em), 1fr))`;
   const rows = {};
   for (const ctl of spec.controls || []) {
     const row = el("div", "fj-control fj-slider-" + ctl.name);
