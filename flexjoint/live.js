@@ -144,6 +144,12 @@ function drawCursor(u, x, color) {
   ctx.restore();
 }
 
+// Tick labels of a log axis: decades as 1e-7 (uPlot's default rounds small ones to 0).
+function logTicks(u, splits) {
+  return splits.map((v) => (v == null ? "" : Math.abs(Math.log10(v)) < 3 ? String(v)
+                                                 : v.toExponential(0).replace("+", "")));
+}
+
 function plotOptions(spec, plot, p, width, state, syncKey) {
   const xlog = plot.xscale === "log";
   const ylog = plot.yscale === "log";
@@ -173,10 +179,12 @@ function plotOptions(spec, plot, p, width, state, syncKey) {
            range: (u, min, max) => state.limits[p] || autoRange(min, max, ylog) },
     },
     axes: [
-      { label: plot.xlabel, stroke: "#222222", labelSize: 18, size: 34,
+      Object.assign({ label: plot.xlabel, stroke: "#222222", labelSize: 18, size: 34,
         grid: { stroke: "#e4e4e4", width: 1 }, ticks: { stroke: "#bbbbbb", width: 1 } },
-      { label: plot.ylabel, stroke: "#222222", labelSize: 18, size: 62,
+        xlog ? { values: logTicks } : {}),
+      Object.assign({ label: plot.ylabel, stroke: "#222222", labelSize: 18, size: 62,
         grid: { stroke: "#e4e4e4", width: 1 }, ticks: { stroke: "#bbbbbb", width: 1 } },
+        ylog ? { values: logTicks } : {}),
     ],
     legend: { live: true, markers: { width: 3, dash: (u, i) => (u.series[i].dash ? "dashed" : "solid") } },
     cursor: { sync: { key: syncKey }, drag: { x: false, y: false }, points: { size: 7 } },
