@@ -594,7 +594,11 @@ class Checker:
         return evaluate(q, self.params, v, key=key)
 
     def __call__(self, qid: str, *value) -> None:
-        """Print one line: correct, not yet (with a hint) or not answered yet.
+        """Show one line: correct, not yet (with a hint) or not answered yet.
+
+        In a notebook the line is shown as coloured feedback
+        (:func:`flexjoint.feedback.feedback`: green, red or grey, its text the
+        same line); elsewhere it is printed.
 
         Parameters
         ----------
@@ -605,16 +609,32 @@ class Checker:
         """
         try:
             ns = inspect.currentframe().f_back.f_globals
-            print(self.verdict(qid, *value, namespace=ns).line(qid))
+            _show(self.verdict(qid, *value, namespace=ns).line(qid))
         except KeyError as exc:
-            print(f"? {qid}: {exc.args[0]}")
+            _show(f"? {qid}: {exc.args[0]}")
 
     def summary(self) -> None:
-        """Print every question's line and the points so far."""
+        """Show every question's line with its points, and the points so far."""
         ns = inspect.currentframe().f_back.f_globals
         total = 0
         for q in self.sheet.questions:
             v = self.verdict(q.id, namespace=ns)
             total += v.points
-            print(f"{v.points}/{q.points}  " + v.line(q.id))
+            _show(v.line(q.id), f"{v.points}/{q.points}  ")
         print(f"Score so far: {total}/{self.sheet.max_score}")
+
+
+def _show(line: str, points: str = "") -> None:
+    """Display `line` as coloured feedback in IPython, else print it (after `points`)."""
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        get_ipython = None
+    if get_ipython is None or get_ipython() is None:
+        print(points + line)
+        return
+    from IPython.display import display
+
+    from .feedback import feedback
+
+    display(feedback(line, prefix=points))

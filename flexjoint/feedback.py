@@ -38,17 +38,23 @@ class Feedback:
     line : str
         The verdict line as ``check(...)`` prints it, starting with ``✓``,
         ``✗`` or ``…`` (anything else is shown as a grey note).
+    prefix : str, optional
+        Text before the line, e.g. the points ``"1/1  "`` of a summary row.
 
     Attributes
     ----------
     line : str
+        The prefix and the line, as text.
     verdict : str
         ``"correct"``, ``"not-yet"``, ``"unanswered"`` or ``"note"``.
     """
 
-    def __init__(self, line: str):
-        self.line = str(line).rstrip("\n")
-        start = self.line.lstrip()[:1]
+    def __init__(self, line: str, prefix: str = ""):
+        verdict_line = str(line).rstrip("\n")
+        self.prefix = str(prefix)
+        self.line = self.prefix + verdict_line
+        self._verdict_line = verdict_line
+        start = verdict_line.lstrip()[:1]
         style = next((s for s in VERDICT_STYLES if s[0] == start), None)
         self.verdict = style[1] if style else "note"
         self._colours = style[2:] if style else VERDICT_STYLES[2][2:]
@@ -60,17 +66,19 @@ class Feedback:
 
     def _repr_html_(self) -> str:
         text, background, border = self._colours
-        sign, _, rest = self.line.lstrip().partition(" ")
+        sign, _, rest = self._verdict_line.lstrip().partition(" ")
         if self.verdict == "note":
-            sign, rest = "", self.line
+            sign, rest = "", self._verdict_line
+        points = (f'<span style="font-variant-numeric:tabular-nums">'
+                  f'{html.escape(self.prefix.strip())}</span> ' if self.prefix.strip() else "")
         return (f'<div class="fj-feedback fj-feedback-{self.verdict}" role="status" '
                 f'style="color:{text};background:{background};border-left:5px solid {border};'
-                f'padding:4px 8px;margin:2px 0;font-family:inherit">'
+                f'padding:4px 8px;margin:2px 0;font-family:inherit">' + points
                 + (f'<b aria-hidden="true">{html.escape(sign)}</b> ' if sign else "")
-                + f'{html.escape(rest if sign else self.line)}</div>')
+                + f'{html.escape(rest)}</div>')
 
 
-def feedback(line: str) -> Feedback:
+def feedback(line: str, prefix: str = "") -> Feedback:
     """The check line `line` as coloured feedback (text unchanged).
 
     Parameters
@@ -78,6 +86,8 @@ def feedback(line: str) -> Feedback:
     line : str
         ``"✓ correct"``, ``"✗ not yet — <hint>"``, ``"… not answered yet"`` or
         any other one-line message.
+    prefix : str, optional
+        Text before the line, such as a summary row's points ``"1/1  "``.
 
     Returns
     -------
@@ -90,4 +100,4 @@ def feedback(line: str) -> Feedback:
     >>> feedback("✓ correct")
     ✓ correct
     """
-    return Feedback(line)
+    return Feedback(line, prefix)
