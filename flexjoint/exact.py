@@ -67,16 +67,15 @@ class _TwistMode:
         self.wn = joint.natural_frequency
         self.wn2 = joint.k / mu
         self.sigma = joint.c / (2.0 * mu)
-        wd2 = (self.wn - self.sigma) * (self.wn + self.sigma)
-        self.oscillatory = wd2 > 0.0
+        self.wd = joint.damped_frequency  # nan unless the twist oscillates
+        self.oscillatory = not math.isnan(self.wd)
         if self.oscillatory:
-            self.wd = math.sqrt(wd2)
             self.gamma = 0.0
             # Eigenvalues -sigma +- i wd: both of modulus omega_n.
             self.rates = (self.wn, self.wn)
         else:
             self.wd = 0.0
-            self.gamma = math.sqrt(-wd2)
+            self.gamma = math.sqrt((self.sigma - self.wn) * (self.sigma + self.wn))
             self.s1 = self.wn2 / (self.sigma + self.gamma)  # slow rate, stable form
             self.s2 = self.sigma + self.gamma  # fast rate
             self.rates = (self.s1, self.s2)

@@ -165,6 +165,42 @@ class Joint:
         return self.c / self.critical_damping
 
     @property
+    def damped_frequency(self) -> float:
+        """Angular frequency of the free twist oscillation, ``omega_n*sqrt(1 - zeta**2)``, rad/s.
+
+        Equal to :attr:`natural_frequency` without damping; ``nan`` when the
+        twist does not oscillate (``zeta >= 1``: critical or overdamped).
+        Computed as ``sqrt((omega_n - sigma)*(omega_n + sigma))`` with
+        ``sigma = c/(2 mu)``, the decay rate, exactly as the solver does, so it
+        is ``nan`` precisely when :func:`flexjoint.solve` treats the twist as
+        non-oscillating.
+        """
+        wn = self.natural_frequency
+        sigma = self.c / (2.0 * self.reduced_inertia)
+        wd2 = (wn - sigma) * (wn + sigma)
+        return math.sqrt(wd2) if wd2 > 0.0 else math.nan
+
+    @property
+    def damped_frequency_hz(self) -> float:
+        """Frequency of the free twist oscillation, Hz; ``nan`` when ``zeta >= 1``."""
+        return self.damped_frequency / (2.0 * math.pi)
+
+    @property
+    def antiresonance(self) -> float:
+        """Motor-side antiresonance ``sqrt(k/Jl)``, rad/s.
+
+        The frequency at which a torque on the motor barely moves the motor
+        (exactly not at all without damping): the load alone swings on the
+        spring against a motor that stands still.
+        """
+        return math.sqrt(self.k / self.Jl)
+
+    @property
+    def antiresonance_hz(self) -> float:
+        """Motor-side antiresonance ``sqrt(k/Jl)/(2 pi)``, Hz."""
+        return self.antiresonance / (2.0 * math.pi)
+
+    @property
     def regime(self) -> str:
         """Name of the damping regime of the twist mode.
 

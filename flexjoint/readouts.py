@@ -7,11 +7,19 @@ writes the plain-language sentence under it.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .exact import Response
 
-__all__ = ["READOUT_KEYS", "readouts", "status", "format_readouts", "fmt", "order_bound"]
+__all__ = ["READOUT_KEYS", "NO_VALUE", "readouts", "status", "format_readouts", "fmt",
+           "order_bound"]
+
+#: How text shows a readout that has no value (``None``, or ``nan`` from a
+#: property such as :attr:`flexjoint.Joint.damped_frequency_hz` when the
+#: twist does not oscillate): an em dash, never ``"nan"``.
+NO_VALUE = "\N{EM DASH}"
 
 #: Keys of :func:`readouts`, in display order, with (label, unit).
 READOUT_KEYS: dict[str, tuple[str, str]] = {
@@ -29,6 +37,7 @@ READOUT_KEYS: dict[str, tuple[str, str]] = {
     "mean_angle": ("Inertia-weighted mean angle", "rad"),
     "natural_frequency_rad_s": ("Natural frequency", "rad/s"),
     "natural_frequency_hz": ("Natural frequency", "Hz"),
+    "damped_frequency_hz": ("Damped frequency", "Hz"),
     "damping_ratio": ("Damping ratio", ""),
     "critical_damping": ("Critical damping", "N m s/rad"),
     "regime": ("Regime", ""),
@@ -48,8 +57,8 @@ _GROUPS = (
     ("State", ("theta", "q", "theta_dot", "q_dot", "twist", "twist_rate", "mean_angle")),
     ("Torque", ("transmitted_torque", "spring_torque", "damper_torque",
                 "relative_equilibrium_twist", "common_acceleration")),
-    ("Joint", ("natural_frequency_rad_s", "natural_frequency_hz", "damping_ratio",
-               "critical_damping", "regime")),
+    ("Joint", ("natural_frequency_rad_s", "natural_frequency_hz", "damped_frequency_hz",
+               "damping_ratio", "critical_damping", "regime")),
     ("Energy and work", ("kinetic_energy", "spring_energy", "stored_energy",
                          "initial_energy", "motor_work", "load_work", "damper_loss",
                          "damper_loss_exact", "energy_residual")),
@@ -57,20 +66,29 @@ _GROUPS = (
 
 
 def fmt(value, digits: int = 6) -> str:
-    """Format a number with fixed decimals, never showing ``-0.000000``.
+    """Format a number with fixed decimals, never showing ``-0.000000`` or ``nan``.
 
     Parameters
     ----------
-    value : float
-        The number.
+    value : float or None
+        The number. ``None`` or ``nan`` (a readout without a value, such as
+        the damped frequency of a twist that does not oscillate) gives
+        :data:`NO_VALUE`, an em dash.
     digits : int, default 6
         Decimals.
 
     Returns
     -------
     str
+
+    Examples
+    --------
+    >>> fmt(-0.0), fmt(3.4169699), fmt(None), fmt(float("nan"))
+    ('0.000000', '3.416970', '—', '—')
     """
-    text = f"{float(value):.{digits}f}"
+    if value is None or math.isnan(value := float(value)):
+        return NO_VALUE
+    text = f"{value:.{digits}f}"
     return text[1:] if text.startswith("-") and not text.strip("-0.") else text
 
 
@@ -157,7 +175,10 @@ def readouts(response: Response) -> dict:
     -------
     dict
         The keys of :data:`READOUT_KEYS`: floats in SI units (see their
-        units there), plus ``regime`` and ``status`` strings.
+        units there), plus ``regime`` and ``status`` strings. A readout that
+        has no value is ``None`` (``null`` in the CLI's JSON, :data:`NO_VALUE`
+        in text): only ``damped_frequency_hz``, when the twist does not
+        oscillate (``zeta >= 1``).
 
     Raises
     ------
@@ -173,6 +194,9 @@ def readouts(response: Response) -> dict:
             out[key] = j.natural_frequency
         elif key == "natural_frequency_hz":
             out[key] = j.natural_frequency_hz
+        elif key == "damped_frequency_hz":
+            f = j.damped_frequency_hz
+            out[key] = None if math.isnan(f) else f
         elif key in ("damping_ratio", "critical_damping", "regime"):
             out[key] = getattr(j, key)
         elif key == "status":

@@ -13,12 +13,12 @@ import pytest
 import flexjoint as fj
 from flexjoint.cli import main
 
-#: The issue's key set for ``--json``, verbatim.
+#: The issue's key set for ``--json``, verbatim, plus issue 11's damped frequency.
 JSON_KEYS = {
     "theta", "q", "theta_dot", "q_dot", "twist", "twist_rate", "transmitted_torque",
     "spring_torque", "damper_torque", "relative_equilibrium_twist", "common_acceleration",
-    "mean_angle", "natural_frequency_rad_s", "natural_frequency_hz", "damping_ratio",
-    "critical_damping", "regime", "kinetic_energy", "spring_energy", "stored_energy",
+    "mean_angle", "natural_frequency_rad_s", "natural_frequency_hz", "damped_frequency_hz",
+    "damping_ratio", "critical_damping", "regime", "kinetic_energy", "spring_energy", "stored_energy",
     "initial_energy", "motor_work", "load_work", "damper_loss", "damper_loss_exact",
     "energy_residual", "status",
 }
@@ -84,6 +84,22 @@ def test_json_has_exactly_the_issue_keys(capsys):
 ])
 def test_presets_from_the_command_line(capsys, name, key, expected):
     assert fj.fmt(as_json(capsys, "--preset", name)[key]) == expected
+
+
+def test_damped_frequency_in_json_and_table(capsys):
+    # issue 11: the course joint with c = 0.2 rings at 3.417 Hz; with c = 0 at the
+    # natural frequency; a joint that does not oscillate has none (JSON null, text "—")
+    assert fj.fmt(as_json(capsys, "--preset", "damped")["damped_frequency_hz"], 3) == "3.417"
+    assert as_json(capsys)["damped_frequency_hz"] == as_json(capsys)["natural_frequency_hz"]
+    over = as_json(capsys, "--c", "2")  # zeta = 2.80
+    assert over["damped_frequency_hz"] is None and over["regime"] == "overdamped"
+    code, out, err = run_main(capsys, "--c", "2")
+    assert code == 0 and err == ""
+    line = next(x for x in out.splitlines() if "Damped frequency (Hz)" in x)
+    assert line.split()[-1] == "\N{EM DASH}"
+    assert "nan" not in out.lower().split()
+    code, out, _ = run_main(capsys, "--c", "2", "--json")
+    assert '"damped_frequency_hz": null' in out
 
 
 def test_json_matches_readouts(capsys):

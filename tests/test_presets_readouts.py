@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import flexjoint as fj
-from flexjoint.readouts import READOUT_KEYS
+from flexjoint.readouts import NO_VALUE, READOUT_KEYS
 
 from seed_figures import DEFAULT_READOUTS, PRESET_READOUTS
 
@@ -90,6 +90,33 @@ def test_readouts_keys_types_and_single_time(values):
     assert values["free"]["regime"] == "undamped"
     with pytest.raises(ValueError, match=r"single time t \(s\)"):
         fj.readouts(fj.preset("free").solve([0.1, 0.2]))
+
+
+def test_damped_frequency_readout(values):
+    # issue 11's figure for the damped preset (c = 0.2): 3.417 Hz; the independent
+    # reference is the imaginary part of the state matrix's eigenvalues
+    from conftest import augmented_matrix
+
+    damped = fj.preset("damped").joint
+    assert fj.fmt(values["damped"]["damped_frequency_hz"], 3) == "3.417"
+    eig = np.linalg.eigvals(augmented_matrix(damped)[:4, :4])
+    assert values["damped"]["damped_frequency_hz"] == pytest.approx(
+        eig.imag.max() / (2 * np.pi), rel=1e-13, abs=0)
+    # undamped presets ring at the natural frequency
+    assert values["free"]["damped_frequency_hz"] == values["free"]["natural_frequency_hz"]
+    assert READOUT_KEYS["damped_frequency_hz"] == ("Damped frequency", "Hz")
+
+
+@pytest.mark.parametrize("zeta", [1.0, 1.0 + 1e-12, 3.0])
+def test_no_damped_frequency_without_oscillation(zeta):
+    j = fj.Joint(k=8.0)
+    v = fj.readouts(fj.solve(j.replace(c=zeta * j.critical_damping), 0.1, theta0=0.1))
+    assert v["damped_frequency_hz"] is None
+    text = fj.format_readouts(v, 0.1)
+    line = next(x for x in text.splitlines() if "Damped frequency (Hz)" in x)
+    assert line.split()[-1] == NO_VALUE == "\N{EM DASH}"
+    assert "nan" not in text.lower().split()
+    assert fj.fmt(None) == fj.fmt(float("nan")) == "\N{EM DASH}"
 
 
 def test_readouts_match_the_response_fields():
