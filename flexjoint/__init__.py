@@ -16,6 +16,7 @@ import their heavy dependencies when used.
 
 from .energy import energy_ledger
 from .exact import DEFAULT_QUADRATURE_STEP, Response, solve
+from .frequency import FrequencyResponse, frequency_response
 from .model import (
     CouplingTorque,
     Joint,
@@ -43,4 +44,5 @@ __all__ = [
     "solve", "Response", "DEFAULT_QUADRATURE_STEP", "energy_ledger",
     "simulate", "Trajectory", "Preset", "PRESETS", "DEFAULT_PRESET", "preset",
     "readouts", "status", "format_readouts", "fmt",
+    "frequency_response", "FrequencyResponse",
 ]
