@@ -17,6 +17,7 @@ import their heavy dependencies when used.
 from .energy import energy_ledger
 from .exact import DEFAULT_QUADRATURE_STEP, Response, solve
 from .frequency import FrequencyResponse, frequency_response
+from .identify import RingdownFit, identify_ringdown
 from .model import (
     CouplingTorque,
     Joint,
@@ -44,5 +45,5 @@ __all__ = [
     "solve", "Response", "DEFAULT_QUADRATURE_STEP", "energy_ledger",
     "simulate", "Trajectory", "Preset", "PRESETS", "DEFAULT_PRESET", "preset",
     "readouts", "status", "format_readouts", "fmt",
-    "frequency_response", "FrequencyResponse",
+    "frequency_response", "FrequencyResponse", "identify_ringdown", "RingdownFit",
 ]
