@@ -33,8 +33,10 @@ from .model import (
     static_hold,
 )
 from .numeric import Trajectory, simulate
+from .piecewise import PiecewiseResponse, solve_piecewise
 from .presets import DEFAULT_PRESET, PRESETS, Preset, preset
 from .readouts import fmt, format_readouts, readouts, status
+from .shaping import Shaper, residual_vibration, shaper, shaper_sensitivity
 
 __version__ = "0.1.0"
 
@@ -46,4 +48,6 @@ __all__ = [
     "simulate", "Trajectory", "Preset", "PRESETS", "DEFAULT_PRESET", "preset",
     "readouts", "status", "format_readouts", "fmt",
     "frequency_response", "FrequencyResponse", "identify_ringdown", "RingdownFit",
+    "solve_piecewise", "PiecewiseResponse", "shaper", "Shaper", "residual_vibration",
+    "shaper_sensitivity",
 ]

@@ -23,8 +23,9 @@ joint) never decays, but it is not at the forcing frequency.
 joint without bound, so ``theta`` and ``q`` are infinite there: their limits
 as ``omega -> 0+``, ``-inf - 0j`` and ``-inf + 0j`` (the real part goes as
 ``-1/(J omega**2)``, the imaginary part to 0 from below and from above), so
-the magnitude is ``inf`` and ``np.angle`` gives the limit of the phase. The twist stays finite: ``Jl/(k J)`` rad per
-N m, the static twist that a constant motor torque holds.
+the magnitude is ``inf`` and ``np.angle`` gives the limit of the phase. The
+twist stays finite: ``Jl/(k J)`` rad per N m, the static twist that a
+constant motor torque holds.
 """
 
 from __future__ import annotations

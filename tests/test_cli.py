@@ -18,9 +18,9 @@ JSON_KEYS = {
     "theta", "q", "theta_dot", "q_dot", "twist", "twist_rate", "transmitted_torque",
     "spring_torque", "damper_torque", "relative_equilibrium_twist", "common_acceleration",
     "mean_angle", "natural_frequency_rad_s", "natural_frequency_hz", "damped_frequency_hz",
-    "damping_ratio", "critical_damping", "regime", "kinetic_energy", "spring_energy", "stored_energy",
-    "initial_energy", "motor_work", "load_work", "damper_loss", "damper_loss_exact",
-    "energy_residual", "status",
+    "damping_ratio", "critical_damping", "regime", "kinetic_energy", "spring_energy",
+    "stored_energy", "initial_energy", "motor_work", "load_work", "damper_loss",
+    "damper_loss_exact", "energy_residual", "status",
 }
 
 
