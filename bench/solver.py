@@ -11,7 +11,10 @@ times the full state response ``[theta, q, theta_dot, q_dot]`` from
 * ``scipy.signal.lsim`` (zero-order-hold state transition),
 
 and the twist at 10**6 points against a bare ``np.exp(a*t)*np.cos(b*t)`` of
-the same length (the least any damped-oscillation formula can cost). Every
+the same length (the least any damped-oscillation formula can cost). It also
+times the response the lab asks for -- the four states, the transmitted torque
+``k*twist + c*twist_rate`` and the stored energy -- against the same two peers
+computing those quantities from their states, in the same interleaved rounds. Every
 timing is the best of several repeats measured in this run; errors are the
 largest absolute difference from ``scipy.linalg.expm`` of the augmented
 system, evaluated independently at every point. Prints PASS/FAIL per target
@@ -53,6 +56,15 @@ def system(joint, u, load):
                   [k / Jl, -k / Jl, c / Jl, -c / Jl]])
     b = np.array([0.0, 0.0, u / Jm, -load / Jl])
     return A, b
+
+
+def lab_derived(state, joint=JOINT):
+    """Transmitted torque and stored energy from states ``(4, n)``, shape (2, n)."""
+    theta, q, theta_dot, q_dot = state
+    twist = theta - q
+    torque = joint.k * twist + joint.c * (theta_dot - q_dot)
+    energy = 0.5 * (joint.Jm * theta_dot ** 2 + joint.Jl * q_dot ** 2 + joint.k * twist ** 2)
+    return np.vstack([torque, energy])
 
 
 def expm_reference(A, b, x0, t):
@@ -102,22 +114,51 @@ def main(argv=None) -> int:
     def run_lsim():
         return lsim(lti, inputs, t, X0=x0)[2].T
 
+    # The lab's response: the four states, the transmitted torque and the stored
+    # energy. The peers compute the two derived quantities from their states.
+    def lab_quantities(state):
+        return np.vstack([state, lab_derived(state)])
+
+    def run_flexjoint_lab():
+        r = fj.solve(JOINT, t, **START, **TORQUES)
+        return r.state, r.transmitted_torque, r.stored_energy
+
+    def run_dop853_lab():
+        return lab_quantities(run_dop853())
+
+    def run_lsim_lab():
+        return lab_quantities(run_lsim())
+
     peers = {"flexjoint.solve": (run_flexjoint, 200 if quick else 1000),
              "solve_ivp DOP853": (run_dop853, 2 if quick else 3),
-             "scipy.signal.lsim": (run_lsim, 10 if quick else 30)}
+             "scipy.signal.lsim": (run_lsim, 10 if quick else 30),
+             "lab flexjoint.solve": (run_flexjoint_lab, 200 if quick else 1000),
+             "lab solve_ivp DOP853": (run_dop853_lab, 2 if quick else 3),
+             "lab scipy.signal.lsim": (run_lsim_lab, 10 if quick else 30)}
     timings = best_interleaved(peers, rep)
-    results = {name: (timings[name], np.abs(func() - ref).max())
-               for name, (func, _) in peers.items()}
+    ref_lab = lab_quantities(ref)
+    results = {name: (timings[name], np.abs(np.vstack(func()) - (
+        ref_lab if name.startswith("lab ") else ref)).max()) for name, (func, _) in peers.items()}
 
     print(f"BLAS threads: {os.environ['OPENBLAS_NUM_THREADS']}; best of {rep} interleaved rounds")
     print(f"Full state [theta, q, theta_dot, q_dot] at {t.size} points over 1 s, damped preset "
           f"with speeds ({START['theta_dot0']}, {START['q_dot0']}) rad/s")
     print(f"  {'method':<20} {'time per call':>15} {'max |error| vs expm':>22}")
     for name, (sec, err) in results.items():
-        print(f"  {name:<20} {sec * 1e6:>12.1f} us {err:>22.2e}")
+        if not name.startswith("lab "):
+            print(f"  {name:<20} {sec * 1e6:>12.1f} us {err:>22.2e}")
     t_fj, err_fj = results["flexjoint.solve"]
     ratio_dop = results["solve_ivp DOP853"][0] / t_fj
     ratio_lsim = results["scipy.signal.lsim"][0] / t_fj
+    print(f"\nThe lab's response (the four states, transmitted torque and stored energy) at "
+          f"{t.size} points, same case")
+    print(f"  {'method':<20} {'time per call':>15} {'max |error| vs expm':>22}")
+    for name, (sec, err) in results.items():
+        if name.startswith("lab "):
+            print(f"  {name[4:]:<20} {sec * 1e6:>12.1f} us {err:>22.2e}")
+    t_lab, err_lab = results["lab flexjoint.solve"]
+    lab_dop = results["lab solve_ivp DOP853"][0] / t_lab
+    lab_lsim = results["lab scipy.signal.lsim"][0] / t_lab
 
     # Twist at 10**6 points against the bare damped cosine.
     tt = np.linspace(0.0, 1.0, 10 ** 6)
@@ -148,6 +189,12 @@ def main(argv=None) -> int:
          ratio_lsim >= TARGETS["lsim"], f"{ratio_lsim:.1f}x"),
         (f"flexjoint.solve max |error| <= {TARGETS['error']:.0e}", err_fj,
          err_fj <= TARGETS["error"], f"{err_fj:.2e}"),
+        (f"lab response >= {TARGETS['dop853']:.0f}x faster than DOP853", lab_dop,
+         lab_dop >= TARGETS["dop853"], f"{lab_dop:.1f}x"),
+        (f"lab response >= {TARGETS['lsim']:.0f}x faster than lsim", lab_lsim,
+         lab_lsim >= TARGETS["lsim"], f"{lab_lsim:.1f}x"),
+        (f"lab response max |error| <= {TARGETS['error']:.0e}", err_lab,
+         err_lab <= TARGETS["error"], f"{err_lab:.2e}"),
         (f"twist at 1e6 points <= {TARGETS['twist']:.0f}x bare exp*cos", ratio_twist,
          ratio_twist <= TARGETS["twist"], f"{ratio_twist:.2f}x"),
     ]

@@ -34,9 +34,12 @@ relative accuracy at small ``t``) and ``Q = E*S``::
     x'(t) - v0 = v0*P - (sigma*v0 + omega_n**2*x0)*Q
 
 Both vanish exactly at ``t = 0``, so the response is exact there. The four
-states are then one small matrix product of the coefficients with the rows
-``[1, t, t**2, P, Q]``. No factor grows with time, so heavy damping and long
-times neither overflow nor lose accuracy, and both branches tend to
+states, with the twist and the transmitted torque beside them, are then one
+small matrix product of the coefficients with the rows ``[1, t, t**2, P, Q]``
+(``P`` and ``Q`` are computed once per response and shared by every field),
+and the stored energy follows from three of its rows.
+No factor grows with time, so heavy damping and long times neither overflow
+nor lose accuracy, and both branches tend to
 ``exp(-sigma t)(x0 + ...t)`` as ``zeta -> 1``: the response is continuous
 across critical damping.
 """
@@ -44,7 +47,7 @@ across critical damping.
 from __future__ import annotations
 
 import math
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -53,8 +56,25 @@ from .model import Joint, require_joint
 
 __all__ = ["solve", "Response", "DEFAULT_QUADRATURE_STEP"]
 
+
+class _cached(cached_property):
+    """:class:`functools.cached_property` without the per-descriptor lock of Python 3.11.
+
+    The fields are pure functions of the experiment and the times, so two
+    threads computing one at once get the same value; skipping the lock
+    saves about 0.3 us per field (a 1001-point state costs about 30 us).
+    """
+
+    def __get__(self, instance, owner=None):
+        if instance is None:
+            return self
+        value = instance.__dict__[self.attrname] = self.func(instance)
+        return value
+
+
 #: Longest Simpson interval used for the lab-style damper-loss ledger, s.
 DEFAULT_QUADRATURE_STEP = 0.002
+_minimum, _maximum = np.minimum.reduce, np.maximum.reduce
 #: Keyword inputs of :func:`solve` besides the joint and the times.
 _INPUTS = ("theta0", "q0", "theta_dot0", "q_dot0", "u", "load", "quadrature_step")
 
@@ -73,6 +93,7 @@ class _TwistMode:
             self.gamma = 0.0
             # Eigenvalues -sigma +- i wd: both of modulus omega_n.
             self.rates = (self.wn, self.wn)
+            self.half_wd = 0.5 * self.wd
         else:
             self.wd = 0.0
             self.gamma = math.sqrt((self.sigma - self.wn) * (self.sigma + self.wn))
@@ -96,7 +117,7 @@ class _TwistMode:
             return P.reshape(t.shape), Q.reshape(t.shape)
         P, Q = out
         if self.oscillatory:
-            T = np.multiply(t, 0.5 * self.wd, out=Q)
+            T = np.multiply(t, self.half_wd, out=Q)
             np.tan(T, out=T)
             T2 = np.multiply(T, T, out=P)
             dE = T2 + 1.0  # becomes E/(1 + T**2)
@@ -128,6 +149,12 @@ class _TwistMode:
         return P, Q
 
 
+@lru_cache(maxsize=64)
+def _twist_mode(joint: Joint) -> _TwistMode:
+    """The twist mode of a joint (immutable, so experiments on one joint share it)."""
+    return _TwistMode(joint)
+
+
 class _Experiment:
     """A joint, an initial state and constant torques: everything but the times."""
 
@@ -142,7 +169,7 @@ class _Experiment:
         self.quadrature_step = _checks.positive(quadrature_step, "quadrature_step", "s")
 
         J = joint.total_inertia
-        self.mode = _TwistMode(joint)
+        self.mode = _twist_mode(joint)
         self.common_acceleration = (self.u - self.load) / J
         self.relative_equilibrium_twist = (joint.Jl * self.u + joint.Jm * self.load) / (J * joint.k)
         self.alpha0 = (joint.Jm * self.theta0 + joint.Jl * self.q0) / J
@@ -151,10 +178,13 @@ class _Experiment:
         self.twist_rate0 = self.theta_dot0 - self.q_dot0
         self.x0 = self.twist0 - self.relative_equilibrium_twist
         self.v0 = self.twist_rate0
-        # x*x, not x**2: float ** raises OverflowError where * gives inf.
-        self.initial_energy = 0.5 * (joint.Jm * self.theta_dot0 * self.theta_dot0
-                                     + joint.Jl * self.q_dot0 * self.q_dot0
-                                     + joint.k * self.twist0 * self.twist0)
+        # x*x, not x**2: float ** raises OverflowError where * gives inf. The
+        # order of operations is the one Response.stored_energy uses.
+        self.energy_weights = (0.5 * joint.Jm, 0.5 * joint.Jl, 0.5 * joint.k)
+        w0, w1, w2 = self.energy_weights
+        self.initial_energy = (w0 * (self.theta_dot0 * self.theta_dot0)
+                               + w1 * (self.q_dot0 * self.q_dot0)
+                               + w2 * (self.twist0 * self.twist0))
 
         sigma, wn2 = self.mode.sigma, self.mode.wn2
         #: ``x - x0 = x0*P + twist_q*Q`` and ``x' - v0 = v0*P - rate_q*Q``.
@@ -199,26 +229,26 @@ class _Experiment:
         """Twist rate at arbitrary times (used by the quadratures)."""
         return self.twist_rate0 + self.twist_rate_change(*self.mode.changes(t))
 
-    @cached_property
+    @_cached
     def coefficients(self):
-        """``state = coefficients @ [1, t, t**2, P, Q]``, shape (4, 5)."""
+        """``coefficients @ [1, t, t**2, P, Q]``: theta, q, theta_dot, q_dot, twist, tau_s.
+
+        Shape (6, 5). The twist row is ``theta - q`` and the last row the
+        transmitted torque ``k*twist + c*twist_rate``, both linear in the
+        same rows, so the lab's torque and energy come out of the one
+        matrix product that gives the state.
+        """
         j, a, ad = self.joint, self.common_acceleration, self.alpha_dot0
         ms, ls, x0, v0, tq, rq = (j.motor_share, j.load_share, self.x0, self.v0,
                                   self.twist_q, self.rate_q)
-        return np.array([self.theta0, ad, 0.5 * a, ms * x0, ms * tq,
-                         self.q0, ad, 0.5 * a, -ls * x0, -ls * tq,
+        k, c, tw0, ha = j.k, j.c, self.twist0, 0.5 * a
+        return np.array((self.theta0, ad, ha, ms * x0, ms * tq,
+                         self.q0, ad, ha, -ls * x0, -ls * tq,
                          self.theta_dot0, a, 0.0, ms * v0, -ms * rq,
-                         self.q_dot0, a, 0.0, -ls * v0, ls * rq]).reshape(4, 5)
-
-    def state_at(self, t):
-        """``[theta, q, theta_dot, q_dot]`` at times `t`, shape ``(4,) + t.shape``."""
-        flat = t.reshape(-1)
-        rows = np.empty((5, flat.size))
-        rows[0] = 1.0
-        rows[1] = flat
-        np.multiply(flat, flat, out=rows[2])
-        self.mode.changes(flat, out=(rows[3], rows[4]))
-        return (self.coefficients @ rows).reshape((4,) + t.shape)
+                         self.q_dot0, a, 0.0, -ls * v0, ls * rq,
+                         tw0, 0.0, 0.0, x0, tq,
+                         k * tw0 + c * v0, 0.0, 0.0, k * x0 + c * v0, k * tq - c * rq,
+                         )).reshape(6, 5)
 
 
 class Response:
@@ -291,7 +321,14 @@ class Response:
 
     def __init__(self, experiment: _Experiment, t):
         self._x = experiment
-        self.t, latest = _checks.times_range(t, "t", "s")
+        if type(t) is np.ndarray and t.dtype == np.float64 and t.size:
+            # the usual case, without _checks' conversions (same checks, same result)
+            lo, latest = float(_minimum(t, axis=None)), float(_maximum(t, axis=None))
+            if not 0.0 <= lo <= latest < math.inf:
+                _checks.times_range(t, "t", "s")  # raises the named error
+            self.t = t
+        else:
+            self.t, latest = _checks.times_range(t, "t", "s")
         if latest > experiment.checked_until:
             experiment.check_range(latest)
 
@@ -368,68 +405,91 @@ class Response:
     initial_energy = property(lambda self: self._x.initial_energy)
 
     # -- kinematics --------------------------------------------------------------
-    @cached_property
-    def _changes(self):
-        return self._x.mode.changes(self.t)
+    @_cached
+    def _rows(self):
+        """``[1, t, t**2, P, Q]`` at the flattened times, shape (5, n).
 
-    @cached_property
+        ``P`` and ``Q`` (rows 3 and 4) are filled here and shared by every
+        field; rows 0-2 only when the state is asked for (:attr:`_products`),
+        so the twist alone touches two rows.
+        """
+        flat = self.t.reshape(-1)
+        rows = np.empty((5, flat.size))
+        self._x.mode.changes(flat, out=(rows[3], rows[4]))
+        return rows
+
+    @_cached
+    def _changes(self):
+        rows, shape = self._rows, self.t.shape
+        return rows[3].reshape(shape), rows[4].reshape(shape)
+
+    @_cached
+    def _products(self):
+        """``coefficients @ rows``: theta, q, theta_dot, q_dot, twist, tau_s; shape (6, n)."""
+        rows, flat = self._rows, self.t.reshape(-1)
+        rows[0] = 1.0
+        rows[1] = flat
+        np.multiply(flat, flat, out=rows[2])
+        return self._x.coefficients @ rows
+
+    @_cached
     def _twist_change(self):
         return self._x.twist_change(*self._changes)
 
-    @cached_property
+    @_cached
     def _twist_rate_change(self):
         return self._x.twist_rate_change(*self._changes)
 
-    @cached_property
+    @_cached
     def _state(self):
-        return self._x.state_at(self.t)
+        return self._products[:4].reshape((4,) + self.t.shape)
 
-    @cached_property
+    @_cached
     def _mean_change(self):
         x, t = self._x, self.t
         return t * (x.alpha_dot0 + 0.5 * x.common_acceleration * t)
 
-    @cached_property
+    @_cached
     def _mean_speed_change(self):
         return self._x.common_acceleration * self.t
 
-    @cached_property
+    @_cached
     def twist(self):
         """Twist ``theta - q``, rad, shape of ``t``."""
         return (self._x.twist0 + self._twist_change)[()]
 
-    @cached_property
+    @_cached
     def twist_rate(self):
         """Twist rate ``theta_dot - q_dot``, rad/s, shape of ``t``."""
         return (self._x.twist_rate0 + self._twist_rate_change)[()]
 
-    @cached_property
+    @_cached
     def mean_angle(self):
         """Inertia-weighted mean angle ``(Jm*theta + Jl*q)/(Jm + Jl)``, rad, shape of ``t``."""
         return (self._x.alpha0 + self._mean_change)[()]
 
-    @cached_property
+    @_cached
     def mean_speed(self):
         """Rate of the mean angle, rad/s, shape of ``t``."""
         return (self._x.alpha_dot0 + self._mean_speed_change)[()]
 
     # The four states come from one matrix product (rows of one array).
-    @cached_property
+    @_cached
     def theta(self):
         """Motor coordinate on the joint side, rad, shape of ``t``."""
         return self._state[0][()]
 
-    @cached_property
+    @_cached
     def q(self):
         """Load angle, rad, shape of ``t``."""
         return self._state[1][()]
 
-    @cached_property
+    @_cached
     def theta_dot(self):
         """Motor speed on the joint side, rad/s, shape of ``t``."""
         return self._state[2][()]
 
-    @cached_property
+    @_cached
     def q_dot(self):
         """Load speed, rad/s, shape of ``t``."""
         return self._state[3][()]
@@ -439,60 +499,74 @@ class Response:
         """``[theta, q, theta_dot, q_dot]`` (rad, rad/s), shape ``(4,) + t.shape``; a copy."""
         return self._state.copy()
 
-    @cached_property
+    @_cached
     def theta_ddot(self):
         """Motor acceleration ``(u - tau_s)/Jm``, rad/s^2, shape of ``t``."""
         return ((self._x.u - self.transmitted_torque) / self._x.joint.Jm)[()]
 
-    @cached_property
+    @_cached
     def q_ddot(self):
         """Load acceleration ``(tau_s - load)/Jl``, rad/s^2, shape of ``t``."""
         return ((self.transmitted_torque - self._x.load) / self._x.joint.Jl)[()]
 
     # -- torques -------------------------------------------------------------------
-    @cached_property
+    @_cached
     def spring_torque(self):
         """Spring part of the coupling torque ``k*twist``, N m, shape of ``t``."""
-        return self._x.joint.spring_torque(self.twist)
+        return self._x.joint.k * self.twist
 
-    @cached_property
+    @_cached
     def damper_torque(self):
         """Damper part of the coupling torque ``c*twist_rate``, N m, shape of ``t``."""
-        return self._x.joint.damper_torque(self.twist_rate)
+        return self._x.joint.c * self.twist_rate
 
-    @cached_property
+    @_cached
     def transmitted_torque(self):
-        """Coupling torque on the load (spring + damper), N m, shape of ``t``."""
-        return self.spring_torque + self.damper_torque
+        """Coupling torque on the load (spring + damper), N m, shape of ``t``.
+
+        A row of the matrix product that gives the state (equal to
+        ``spring_torque + damper_torque`` up to rounding).
+        """
+        return self._products[5].reshape(self.t.shape)[()]
 
     # -- energy ----------------------------------------------------------------------
-    @cached_property
+    @_cached
     def kinetic_energy(self):
         """``(Jm*theta_dot**2 + Jl*q_dot**2)/2``, J, shape of ``t``."""
         j = self._x.joint
         return 0.5 * (j.Jm * self.theta_dot ** 2 + j.Jl * self.q_dot ** 2)
 
-    @cached_property
+    @_cached
     def spring_energy(self):
         """``k*twist**2/2``, J, shape of ``t``."""
         return 0.5 * self._x.joint.k * self.twist ** 2
 
-    @cached_property
+    @_cached
     def stored_energy(self):
-        """Kinetic plus spring energy, J, shape of ``t``."""
-        return self.kinetic_energy + self.spring_energy
+        """Kinetic plus spring energy, J, shape of ``t``.
 
-    @cached_property
+        From the rows of the state's matrix product, in the order of
+        :attr:`initial_energy` (so the two are equal at ``t = 0``); equal to
+        ``kinetic_energy + spring_energy`` up to rounding.
+        """
+        w0, w1, w2 = self._x.energy_weights  # [Jm, Jl, k] / 2
+        square = self._products[2:5] ** 2  # theta_dot, q_dot, twist
+        energy = np.multiply(square[0], w0)
+        energy += np.multiply(square[1], w1, out=square[1])
+        energy += np.multiply(square[2], w2, out=square[2])
+        return energy.reshape(self.t.shape)[()]
+
+    @_cached
     def motor_work(self):
         """Work of the reflected motor torque ``u*(theta - theta0)``, J, shape of ``t``."""
         return self._x.u * (self.theta - self._x.theta0)
 
-    @cached_property
+    @_cached
     def load_work(self):
         """Signed load work ``load*(q - q0)``, J, shape of ``t``."""
         return self._x.load * (self.q - self._x.q0)
 
-    @cached_property
+    @_cached
     def damper_loss(self):
         """Damper loss by composite Simpson (intervals <= ``quadrature_step``), J."""
         from .quadrature import simpson_damper_loss
@@ -500,7 +574,7 @@ class Response:
         return simpson_damper_loss(self._x.joint.c, self._x.twist_rate_at, self.t,
                                    self._x.quadrature_step)
 
-    @cached_property
+    @_cached
     def damper_loss_exact(self):
         """Damper loss by composite Gauss-Legendre of the exact twist rate, J, shape of ``t``."""
         from .quadrature import exact_damper_loss
@@ -508,7 +582,7 @@ class Response:
         return exact_damper_loss(self._x.joint.c, self._x.twist_rate_at, self.t,
                                  self._x.mode.rates)
 
-    @cached_property
+    @_cached
     def energy_residual(self):
         """``motor_work - load_work - (stored - initial) - damper_loss``, J, shape of ``t``."""
         return (self.motor_work - self.load_work
