@@ -182,19 +182,21 @@ def main(argv=None) -> int:
           f"np.exp(a*t)*np.cos(b*t) {t_bare * 1e3:.2f} ms (max |error| vs expm on every "
           f"1000th point {twist_err:.2e} rad)")
 
+    def faster(name, ratio, peer, target):
+        return (f"{name} >= {target:.0f}x faster than {peer}", ratio, ratio >= target,
+                f"{ratio:.1f}x")
+
+    def accurate(name, err):
+        return (f"{name} max |error| <= {TARGETS['error']:.0e}", err, err <= TARGETS["error"],
+                f"{err:.2e}")
+
     checks = [
-        (f"flexjoint.solve >= {TARGETS['dop853']:.0f}x faster than DOP853", ratio_dop,
-         ratio_dop >= TARGETS["dop853"], f"{ratio_dop:.1f}x"),
-        (f"flexjoint.solve >= {TARGETS['lsim']:.0f}x faster than lsim", ratio_lsim,
-         ratio_lsim >= TARGETS["lsim"], f"{ratio_lsim:.1f}x"),
-        (f"flexjoint.solve max |error| <= {TARGETS['error']:.0e}", err_fj,
-         err_fj <= TARGETS["error"], f"{err_fj:.2e}"),
-        (f"lab response >= {TARGETS['dop853']:.0f}x faster than DOP853", lab_dop,
-         lab_dop >= TARGETS["dop853"], f"{lab_dop:.1f}x"),
-        (f"lab response >= {TARGETS['lsim']:.0f}x faster than lsim", lab_lsim,
-         lab_lsim >= TARGETS["lsim"], f"{lab_lsim:.1f}x"),
-        (f"lab response max |error| <= {TARGETS['error']:.0e}", err_lab,
-         err_lab <= TARGETS["error"], f"{err_lab:.2e}"),
+        faster("flexjoint.solve", ratio_dop, "DOP853", TARGETS["dop853"]),
+        faster("flexjoint.solve", ratio_lsim, "lsim", TARGETS["lsim"]),
+        accurate("flexjoint.solve", err_fj),
+        faster("lab response", lab_dop, "DOP853", TARGETS["dop853"]),
+        faster("lab response", lab_lsim, "lsim", TARGETS["lsim"]),
+        accurate("lab response", err_lab),
         (f"twist at 1e6 points <= {TARGETS['twist']:.0f}x bare exp*cos", ratio_twist,
          ratio_twist <= TARGETS["twist"], f"{ratio_twist:.2f}x"),
     ]

@@ -143,13 +143,9 @@ class FrequencyResponse:
         values = self._values(output)
         if not unwrapped:
             return np.angle(values)
-        j, w = self.joint, self.omega
-        # Angles of the factors; scaling both arguments of arctan2 by 1/omega**2
-        # above the resonance keeps them finite at any omega and leaves the angle.
-        high = w > j.natural_frequency
-        with np.errstate(divide="ignore", over="ignore", under="ignore"):
-            r = np.where(high, 1.0 / np.where(high, w, 1.0), 0.0)
-            a, b, cc = np.where(high, r * r, 1.0), np.where(high, r, w), np.where(high, 1.0, w * w)
+        j = self.joint
+        # Angles of the factors (scaling both arguments of arctan2 leaves the angle).
+        a, b, cc, _ = _powers(j, self.omega)
         J = j.total_inertia
         den = np.arctan2(j.c * J * b, j.k * J * a - j.Jm * j.Jl * cc)
         if output == "twist":
@@ -227,6 +223,21 @@ def _frozen(a):
     return a
 
 
+def _powers(j: Joint, w):
+    """``(a, b, cc, g)``: the factors of ``1, omega, omega**2``, and ``1/omega**2``.
+
+    ``(1, omega, omega**2)`` up to the resonance; above it all three are
+    divided by ``omega**2``, ``(1/omega**2, 1/omega, 1)``, so no term
+    overflows for any finite omega. ``g`` is ``inf`` at ``omega = 0``.
+    """
+    high = w > j.natural_frequency
+    with np.errstate(divide="ignore", over="ignore", under="ignore"):
+        r = 1.0 / np.where(high, w, 1.0)
+        r2 = r * r
+        return (np.where(high, r2, 1.0), np.where(high, r, w), np.where(high, 1.0, w * w),
+                np.where(high, r2, 1.0 / (w * w)))
+
+
 def _transfer(j: Joint, w):
     """``(theta, q, twist)`` per N m at 1-d frequencies `w` (rad/s, finite, >= 0).
 
@@ -236,13 +247,8 @@ def _transfer(j: Joint, w):
     any finite omega and none underflows to a meaningless 0/0.
     """
     J, JmJl = j.total_inertia, j.Jm * j.Jl
-    high = w > j.natural_frequency
+    a, b, cc, g = _powers(j, w)
     with np.errstate(divide="ignore", over="ignore", under="ignore", invalid="ignore"):
-        r = 1.0 / np.where(high, w, 1.0)
-        a = np.where(high, r * r, 1.0)
-        b = np.where(high, r, w)
-        cc = np.where(high, 1.0, w * w)
-        g = np.where(high, r * r, 1.0 / (w * w))  # 1/omega**2; inf at omega = 0
         den = (j.k * J * a - JmJl * cc) + 1j * (j.c * J * b)
         resonant = den == 0  # undamped, at the resonance exactly
         den[resonant] = 1.0
