@@ -1,7 +1,7 @@
 """Damped frequency, antiresonance and the frequency response, against independent references.
 
 References: the eigenvalues of the state matrix (``numpy.linalg.eigvals`` of
-the 4x4 block of ``conftest.augmented_matrix``), the roots of the transfer
+the 4x4 block of the ``augmented`` fixture's matrix), the roots of the transfer
 function's numerator (``numpy.roots``), ``scipy.signal.freqs`` of the two
 equations' transfer functions, the state-space solve ``(j omega I - A) X = B``,
 and a ``solve_ivp`` run under ``u = cos(omega t)`` started on the harmonic
@@ -14,7 +14,6 @@ import numpy as np
 import pytest
 
 import flexjoint as fj
-from conftest import augmented_matrix
 
 COURSE = fj.Joint(k=8.0, c=0.2)  # Jm = 0.02, Jl = 0.08 kg m^2
 JOINTS = [COURSE, fj.Joint(k=8.0), fj.Joint(k=20.0, c=0.05, Jm=0.05, Jl=0.03),
@@ -26,12 +25,12 @@ def joint_at(zeta, Jm=0.02, Jl=0.08, k=8.0):
     return j.replace(c=zeta * j.critical_damping)
 
 
-def state_matrix(joint):
-    return augmented_matrix(joint)[:4, :4]
+def state_matrix(augmented, joint):
+    return augmented(joint)[:4, :4]
 
 
 # -- damped frequency and antiresonance -------------------------------------------------------
-def test_course_joint_figures():
+def test_course_joint_figures(augmented):
     # issue 11: 3.417 Hz damped, antiresonance 10 rad/s = 1.5915 Hz
     assert fj.fmt(COURSE.damped_frequency_hz, 3) == "3.417"
     assert fj.fmt(COURSE.antiresonance_hz, 4) == "1.5915"
@@ -39,7 +38,7 @@ def test_course_joint_figures():
     # the lesson's figures: 22.360680 rad/s undamped, zeta 0.279508; wd = wn sqrt(1 - zeta^2)
     assert fj.fmt(COURSE.natural_frequency) == "22.360680"
     assert fj.fmt(COURSE.damping_ratio) == "0.279508"
-    eig = np.linalg.eigvals(state_matrix(COURSE))
+    eig = np.linalg.eigvals(state_matrix(augmented, COURSE))
     assert COURSE.damped_frequency == pytest.approx(eig.imag.max(), rel=1e-13, abs=0)
     assert fj.fmt(COURSE.damped_frequency, 4) == "21.4695"
     assert COURSE.damped_frequency_hz * 2 * np.pi == pytest.approx(COURSE.damped_frequency,
@@ -48,9 +47,9 @@ def test_course_joint_figures():
 
 @pytest.mark.parametrize("Jm, Jl", [(0.02, 0.08), (0.5, 0.01)])
 @pytest.mark.parametrize("zeta", [0.0, 0.02, 0.28, 0.9, 0.999999])
-def test_damped_frequency_is_the_eigenvalues_imaginary_part(zeta, Jm, Jl):
+def test_damped_frequency_is_the_eigenvalues_imaginary_part(augmented, zeta, Jm, Jl):
     j = joint_at(zeta, Jm, Jl)
-    eig = np.linalg.eigvals(state_matrix(j))
+    eig = np.linalg.eigvals(state_matrix(augmented, j))
     assert j.damped_frequency == pytest.approx(eig.imag.max(), rel=1e-9, abs=0)
     assert j.damped_frequency == pytest.approx(
         j.natural_frequency * np.sqrt(1 - j.damping_ratio ** 2), rel=1e-9, abs=0)
@@ -103,9 +102,9 @@ def test_matches_scipy_freqs(joint):
 
 
 @pytest.mark.parametrize("joint", JOINTS, ids=lambda j: f"k{j.k}-c{j.c}-Jm{j.Jm}")
-def test_matches_the_state_space_solve(joint):
+def test_matches_the_state_space_solve(augmented, joint):
     # x' = A x + B u with u = exp(j w t): x = (j w I - A)^-1 B, x = [theta, q, j w theta, j w q]
-    A = state_matrix(joint)
+    A = state_matrix(augmented, joint)
     B = np.array([0.0, 0.0, 1.0 / joint.Jm, 0.0])
     omega = np.array([0.3, 3.0, 9.0, 15.0, 40.0, 300.0])
     fr = fj.frequency_response(joint, omega)

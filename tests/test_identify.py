@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 import flexjoint as fj
-from conftest import augmented_matrix
 
 INERTIAS = [(0.02, 0.08, 8.0), (0.05, 0.03, 20.0), (0.01, 0.2, 3.0)]
 ZETAS = [0.02, 0.1, 0.279508, 0.3]
@@ -29,8 +28,7 @@ def joint_at(zeta, Jm, Jl, k):
 
 def trace(expm_reference, joint, start, periods=6.0, samples=1200):
     """``(t, twist, initial amplitude)`` of a free decay, from expm."""
-    eig = np.linalg.eigvals(augmented_matrix(joint)[:4, :4])
-    t = np.linspace(0.0, periods * 2 * np.pi / eig.imag.max(), samples)
+    t = np.linspace(0.0, periods * 2 * np.pi / joint.damped_frequency, samples)
     th, q = expm_reference(joint, t, STARTS[start], load=LOAD)[:2]
     twist = th - q
     equilibrium = joint.Jm * LOAD / ((joint.Jm + joint.Jl) * joint.k)
@@ -57,14 +55,14 @@ def test_course_joint_log_decrement(expm_reference):
 
 @pytest.mark.parametrize("start", STARTS)
 @pytest.mark.parametrize("zeta", ZETAS)
-def test_log_decrement_alone_on_a_noise_free_trace(expm_reference, zeta, start):
+def test_log_decrement_alone_on_a_noise_free_trace(expm_reference, augmented, zeta, start):
     Jm, Jl, k = INERTIAS[1]
     j = joint_at(zeta, Jm, Jl, k)
     t, x, _ = trace(expm_reference, j, start)
     fit = fj.identify_ringdown(t, x, Jm=Jm, Jl=Jl)
     # the swings between refined turning points, before any fitting
     assert fit.log_decrement_initial == pytest.approx(log_decrement(zeta), rel=1e-4, abs=0)
-    eig = np.linalg.eigvals(augmented_matrix(j)[:4, :4])
+    eig = np.linalg.eigvals(augmented(j)[:4, :4])
     assert fit.damped_frequency_initial == pytest.approx(eig.imag.max(), rel=1e-4, abs=0)
     assert fit.n_peaks >= 3 and fit.peaks.size == fit.peak_times.size == fit.n_peaks
     assert np.all(np.diff(fit.peak_times) > 0)
@@ -91,9 +89,8 @@ def test_within_one_percent_with_noise(expm_reference, zeta, Jm, Jl, k):
 
 def test_five_periods_unevenly_sampled(expm_reference):
     j = joint_at(0.05, *INERTIAS[0])
-    eig = np.linalg.eigvals(augmented_matrix(j)[:4, :4])
     rng = np.random.default_rng(7)
-    t = np.sort(rng.uniform(0.0, 5 * 2 * np.pi / eig.imag.max(), 800))
+    t = np.sort(rng.uniform(0.0, 5 * 2 * np.pi / j.damped_frequency, 800))
     th, q = expm_reference(j, t, STARTS["release"])[:2]
     fit = fj.identify_ringdown(t, th - q + rng.normal(0.0, 2e-4, t.size), Jm=0.02, Jl=0.08)
     assert fit.k == pytest.approx(j.k, rel=0.01, abs=0)

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 import flexjoint as fj
-from conftest import augmented_matrix
 
 HISTORY = [(0.0, 0.4), (0.13, -0.2, 0.3), (0.31, 0.0, -0.1), (0.5, 0.25, 0.25)]
 X0 = {"theta0": 0.05, "q0": -0.02, "theta_dot0": 0.8, "q_dot0": -0.3}
@@ -26,8 +25,11 @@ def rows(history):
     return [(s[0], s[1], s[2] if len(s) == 3 else 0.0) for s in history]
 
 
-def expm_chain(joint, t, history, x0):
-    """Reference state at times `t` (1-d), shape (4, n): expm segment after segment."""
+def expm_chain(augmented, joint, t, history, x0):
+    """Reference state at times `t` (1-d), shape (4, n): expm segment after segment.
+
+    `augmented` is the conftest fixture: ``augmented(joint, u, load)``, the 5x5 matrix.
+    """
     from scipy.linalg import expm
 
     table = rows(history)
@@ -39,7 +41,7 @@ def expm_chain(joint, t, history, x0):
                 break
             end = table[i + 1][0] if i + 1 < len(table) else np.inf
             dt = min(ti, end) - start
-            x = (expm(augmented_matrix(joint, u, load) * dt) @ np.append(x, 1.0))[:4]
+            x = (expm(augmented(joint, u, load) * dt) @ np.append(x, 1.0))[:4]
         out.append(x)
     return np.array(out).T
 
@@ -53,10 +55,10 @@ GRID = np.unique(np.concatenate([np.linspace(0.0, 1.5, 61), [0.13, 0.31, 0.5]]))
 
 
 @pytest.mark.parametrize("zeta", [0.0, 0.28, 1.0, 3.0])
-def test_matches_chained_expm(zeta):
+def test_matches_chained_expm(augmented, zeta):
     j = joint_at(zeta)
     r = fj.solve_piecewise(j, GRID, HISTORY, **X0)
-    ref = expm_chain(j, GRID, HISTORY, list(X0.values()))
+    ref = expm_chain(augmented, j, GRID, HISTORY, list(X0.values()))
     assert relative_errors(r.state, ref).max() < 1e-10
 
 
@@ -83,10 +85,10 @@ def test_matches_solve_ivp_restarted_at_each_segment():
     assert relative_errors(r.state, np.hstack(ys)).max() < 1e-9
 
 
-def test_derived_fields_follow_from_the_reference_state():
+def test_derived_fields_follow_from_the_reference_state(augmented):
     j = COURSE
     r = fj.solve_piecewise(j, GRID, HISTORY, **X0)
-    th, q, thd, qd = expm_chain(j, GRID, HISTORY, list(X0.values()))
+    th, q, thd, qd = expm_chain(augmented, j, GRID, HISTORY, list(X0.values()))
     u = np.select([GRID >= 0.5, GRID >= 0.31, GRID >= 0.13], [0.25, 0.0, -0.2], 0.4)
     load = np.select([GRID >= 0.5, GRID >= 0.31, GRID >= 0.13], [0.25, -0.1, 0.3], 0.0)
     tau = j.k * (th - q) + j.c * (thd - qd)

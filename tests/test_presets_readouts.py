@@ -92,14 +92,12 @@ def test_readouts_keys_types_and_single_time(values):
         fj.readouts(fj.preset("free").solve([0.1, 0.2]))
 
 
-def test_damped_frequency_readout(values):
+def test_damped_frequency_readout(values, augmented):
     # issue 11's figure for the damped preset (c = 0.2): 3.417 Hz; the independent
     # reference is the imaginary part of the state matrix's eigenvalues
-    from conftest import augmented_matrix
-
     damped = fj.preset("damped").joint
     assert fj.fmt(values["damped"]["damped_frequency_hz"], 3) == "3.417"
-    eig = np.linalg.eigvals(augmented_matrix(damped)[:4, :4])
+    eig = np.linalg.eigvals(augmented(damped)[:4, :4])
     assert values["damped"]["damped_frequency_hz"] == pytest.approx(
         eig.imag.max() / (2 * np.pi), rel=1e-13, abs=0)
     # undamped presets ring at the natural frequency

@@ -15,7 +15,6 @@ import numpy as np
 import pytest
 
 import flexjoint as fj
-from conftest import augmented_matrix
 from test_piecewise import expm_chain
 
 COURSE = fj.Joint(k=8.0, c=0.2)
@@ -26,15 +25,15 @@ def joint_at(zeta, Jm=0.02, Jl=0.08, k=8.0):
     return j.replace(c=zeta * j.critical_damping)
 
 
-def modal(joint):
+def modal(augmented, joint):
     """``(sigma, omega_d)`` from the eigenvalues of the state matrix."""
-    eig = np.linalg.eigvals(augmented_matrix(joint)[:4, :4])
+    eig = np.linalg.eigvals(augmented(joint)[:4, :4])
     pair = eig[np.argmax(eig.imag)]
     return -pair.real, pair.imag
 
 
-def classic_v(shaper, true_joint):
-    sigma, wd = modal(true_joint)
+def classic_v(augmented, shaper, true_joint):
+    sigma, wd = modal(augmented, true_joint)
     t, a = shaper.times, shaper.amplitudes
     return math.exp(-sigma * t[-1]) * abs(np.sum(a * np.exp(sigma * t) * np.exp(1j * wd * t)))
 
@@ -55,9 +54,9 @@ def test_course_zv_figures():
 
 
 @pytest.mark.parametrize("kind", fj.shaping.KINDS)
-def test_course_shapers_follow_the_formulas(kind):
+def test_course_shapers_follow_the_formulas(augmented, kind):
     K = math.exp(-0.279508 * math.pi / math.sqrt(1 - 0.279508 ** 2))  # the lesson's zeta
-    Td = 2 * math.pi / modal(COURSE)[1]
+    Td = 2 * math.pi / modal(augmented, COURSE)[1]
     s = fj.shaper(COURSE, kind)
     if kind == "zv":
         amplitudes, times = np.array([1, K]) / (1 + K), [0.0, Td / 2]
@@ -66,7 +65,7 @@ def test_course_shapers_follow_the_formulas(kind):
     # the printed zeta is rounded to 5e-7, which moves K by ~2e-6 of itself
     np.testing.assert_allclose(s.amplitudes, amplitudes, rtol=1e-5, atol=0)
     np.testing.assert_allclose(s.times, times, rtol=1e-13, atol=0)
-    sigma, wd = modal(COURSE)  # K = exp(-pi sigma/omega_d) from the eigenvalues, unrounded
+    sigma, wd = modal(augmented, COURSE)  # K = exp(-pi sigma/omega_d), unrounded
     K = math.exp(-math.pi * sigma / wd)
     exact = (np.array([1, K]) / (1 + K) if kind == "zv"
              else np.array([1, 2 * K, K * K]) / (1 + K) ** 2)
@@ -104,38 +103,38 @@ def test_result_is_read_only():
 # -- residual vibration --------------------------------------------------------------------------
 @pytest.mark.parametrize("kind", fj.shaping.KINDS)
 @pytest.mark.parametrize("joint", JOINTS, ids=IDS)
-def test_no_residual_vibration_at_the_design_point(joint, kind):
+def test_no_residual_vibration_at_the_design_point(augmented, joint, kind):
     s = fj.shaper(joint, kind)
     shaped = fj.residual_vibration(joint, s.shape_step(0.5))
     plain = fj.residual_vibration(joint, [(0.0, 0.5)])
     assert shaped <= 1e-12 * plain
     # independently: after the last impulse the expm twist sits at its equilibrium
-    wd = modal(joint)[1]
+    wd = modal(augmented, joint)[1]
     t = s.delay + np.linspace(0.0, 3 * 2 * np.pi / wd, 31)
-    th, q = expm_chain(joint, t, s.shape_step(0.5), [0.0] * 4)[:2]
+    th, q = expm_chain(augmented, joint, t, s.shape_step(0.5), [0.0] * 4)[:2]
     eq = joint.Jl * 0.5 / ((joint.Jm + joint.Jl) * joint.k)
     assert np.abs(th - q - eq).max() < 1e-11 * eq
 
 
-def test_plain_step_residual_vibration_closed_form():
+def test_plain_step_residual_vibration_closed_form(augmented):
     # from rest, x0 = -twist_eq, v0 = 0: R = twist_eq * omega_n / omega_d
     for joint in JOINTS:
-        sigma, wd = modal(joint)
+        sigma, wd = modal(augmented, joint)
         eq = joint.Jl * 0.5 / ((joint.Jm + joint.Jl) * joint.k)
         R = fj.residual_vibration(joint, [(0.0, 0.5)])
         assert R == pytest.approx(eq * math.hypot(sigma, wd) / wd, rel=1e-12, abs=0)
 
 
-def test_residual_vibration_is_the_envelope_after_the_last_step():
+def test_residual_vibration_is_the_envelope_after_the_last_step(augmented):
     # a ZV shaper designed for k = 8 driving k = 10.4: something is left; the expm twist's
     # deviation, undone by the decay, peaks at R
     true = COURSE.replace(k=10.4)
     steps = fj.shaper(COURSE, "zv").shape_step(1.0)
     R = fj.residual_vibration(true, steps)
-    sigma, wd = modal(true)
+    sigma, wd = modal(augmented, true)
     tN = steps[-1][0]
     t = tN + np.linspace(0.0, 2 * 2 * np.pi / wd, 4001)
-    th, q = expm_chain(true, t, steps, [0.0] * 4)[:2]
+    th, q = expm_chain(augmented, true, t, steps, [0.0] * 4)[:2]
     eq = true.Jl / ((true.Jm + true.Jl) * true.k)
     undone = np.abs(th - q - eq) * np.exp(sigma * (t - tN))
     assert undone.max() == pytest.approx(R, rel=1e-5)
@@ -153,10 +152,10 @@ RATIOS = np.linspace(0.5, 1.5, 21)
 
 @pytest.mark.parametrize("kind", fj.shaping.KINDS)
 @pytest.mark.parametrize("joint", JOINTS[:4], ids=IDS[:4])
-def test_sensitivity_matches_the_impulse_formula(joint, kind):
+def test_sensitivity_matches_the_impulse_formula(augmented, joint, kind):
     s = fj.shaper(joint, kind)
     v = fj.shaper_sensitivity(joint, kind, RATIOS)
-    expected = [classic_v(s, joint.replace(k=r * joint.k)) for r in RATIOS]
+    expected = [classic_v(augmented, s, joint.replace(k=r * joint.k)) for r in RATIOS]
     np.testing.assert_allclose(v, expected, rtol=1e-9, atol=1e-13)
 
 
