@@ -16,6 +16,8 @@ import their heavy dependencies when used.
 
 from .energy import energy_ledger
 from .exact import DEFAULT_QUADRATURE_STEP, Response, solve
+from .frequency import FrequencyResponse, frequency_response
+from .identify import RingdownFit, identify_ringdown
 from .model import (
     CouplingTorque,
     Joint,
@@ -31,8 +33,10 @@ from .model import (
     static_hold,
 )
 from .numeric import Trajectory, simulate
+from .piecewise import PiecewiseResponse, solve_piecewise
 from .presets import DEFAULT_PRESET, PRESETS, Preset, preset
 from .readouts import fmt, format_readouts, readouts, status
+from .shaping import Shaper, residual_vibration, shaper, shaper_sensitivity
 
 __version__ = "0.1.0"
 
@@ -43,4 +47,7 @@ __all__ = [
     "solve", "Response", "DEFAULT_QUADRATURE_STEP", "energy_ledger",
     "simulate", "Trajectory", "Preset", "PRESETS", "DEFAULT_PRESET", "preset",
     "readouts", "status", "format_readouts", "fmt",
+    "frequency_response", "FrequencyResponse", "identify_ringdown", "RingdownFit",
+    "solve_piecewise", "PiecewiseResponse", "shaper", "Shaper", "residual_vibration",
+    "shaper_sensitivity",
 ]
