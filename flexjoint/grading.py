@@ -8,8 +8,9 @@ Student code is hostile input. How a batch runs:
    and variant) and keeps an in-memory copy of the ``flexjoint`` package.
    Kernels import that copy (written read-only for them), never the
    installed package, so no submission can change how a later one is
-   scored. After each job the installed package is hashed again; if it
-   changed, the batch stops and names the submission(s) that ran.
+   scored. Without the sandbox, the installed package is hashed again after
+   each job; if it changed, the batch stops and names the submission(s) that
+   ran (in the sandbox it is read-only to them).
 2. **One sandbox per submission** (:mod:`flexjoint.sandbox`, ``--sandbox``):
    by default bubblewrap -- read-only system and Python folders only, no
    network, its own PID namespace, a private ``/tmp`` and working folder,
@@ -861,7 +862,10 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                     ran = str(sub.path)
                     suspects = sorted({ran} | running)
                     running.discard(ran)
-                    changed = _changed(frozen.files, frozen.source)
+                    # Only unsandboxed code can write the package; with bwrap a change is the
+                    # instructor's own, and the kernels use the frozen copy anyway.
+                    changed = _changed(frozen.files, frozen.source) if box and box.mode == "none" \
+                        else []
                     if changed:
                         for f in futures:
                             f.cancel()

@@ -413,8 +413,8 @@ _READOUT_ROWS = tuple(
                                   if key == "damper_loss" else ""), READOUT_KEYS[key][1])
     for key in ("theta", "q", "theta_dot", "q_dot", "twist", "transmitted_torque",
                 "spring_torque", "damper_torque", "relative_equilibrium_twist",
-                "common_acceleration", "natural_frequency_hz", "damping_ratio",
-                "stored_energy", "damper_loss", "energy_residual"))
+                "common_acceleration", "natural_frequency_hz", "damped_frequency_hz",
+                "damping_ratio", "stored_energy", "damper_loss", "energy_residual"))
 #: The energy table (J).
 _ENERGY_ROWS = tuple((key, READOUT_KEYS[key][0]) for key in (
     "kinetic_energy", "spring_energy", "initial_energy", "motor_work", "load_work"))
