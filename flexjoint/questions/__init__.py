@@ -9,6 +9,9 @@ module              sheet
 ``damping``         ``04_damping`` -- ζ, critical damping, regimes, common motion
 ``energy``          ``05_energy`` -- the ledger, Simpson's rule, motor and load work
 ``numerical``       ``06_numerical_check`` -- RK4, its error and its order
+``encoder``         ``08_encoder`` -- what the motor encoder misses, ωa and ωr
+``ringdown``        ``09_ringdown`` -- k and c from the student's own free decay
+``shaping``         ``10_shaping`` -- ZV and ZVD shapers, a wrong stiffness
 ==================  =========================================================
 
 A sheet (:class:`Sheet`, defined in :mod:`flexjoint.questions.base` with
@@ -26,14 +29,15 @@ from the model for any variant. To add a question or a sheet, see
 
 from __future__ import annotations
 
-from . import coupling, damping, energy, modal, numerical, twist
+from . import coupling, damping, encoder, energy, modal, numerical, ringdown, shaping, twist
 from .base import KINDS, Hint, Question, Sheet, seed_for
 
 __all__ = ["Hint", "Question", "Sheet", "SHEETS", "sheet", "seed_for", "KINDS"]
 
 #: Every sheet, by id, in lesson order.
 SHEETS: dict[str, Sheet] = {m.SHEET.id: m.SHEET
-                            for m in (coupling, twist, modal, damping, energy, numerical)}
+                            for m in (coupling, twist, modal, damping, energy, numerical,
+                                      encoder, ringdown, shaping)}
 
 
 def _check_bank():

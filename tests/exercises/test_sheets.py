@@ -113,8 +113,12 @@ def test_blank_sheet_checks_say_not_answered_yet(fjx):
     nb = fjx.read(fjx.EXERCISES / "01_coupling.ipynb")
     NotebookClient(nb, timeout=60, kernel_name="python3").execute(cwd=str(fjx.ROOT))
     checks = [c for c in nb.cells if c.cell_type == "code" and c.source.startswith("check(")]
-    assert checks and all("not answered yet" in "".join(o.get("text", "") for o in c.outputs)
-                          for c in checks)
+
+    def text(cell):  # printed, or shown as coloured feedback (its text/plain is the line)
+        return "".join(o.get("text", "") or o.get("data", {}).get("text/plain", "")
+                       for o in cell.outputs)
+
+    assert checks and all("not answered yet" in text(c) for c in checks)
     assert not any(o.output_type == "error" for c in nb.cells if c.cell_type == "code"
                    for o in c.outputs)
 

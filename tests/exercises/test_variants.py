@@ -36,7 +36,7 @@ def shown(sid, seed):
     """The setup cell's numbers, as the student sees them (the cell is run)."""
     ns = {}
     exec(setup_source(SHEETS[sid], seed), ns)
-    return SimpleNamespace(**{k: v for k, v in ns.items() if isinstance(v, float)})
+    return SimpleNamespace(**{k: v for k, v in ns.items() if isinstance(v, (float, list))})
 
 
 def exact(expm_state, s, t, theta0=0.0, u=0.0, load=0.0, c=0.0, k=None, Jm=None, Jl=None):
@@ -162,11 +162,75 @@ def answers_06(s, expm_state):
     }
 
 
+def answers_08(s, expm_state):
+    mu, J = s.Jm * s.Jl / (s.Jm + s.Jl), s.Jm + s.Jl
+    wa, wr = math.sqrt(s.k / s.Jl), math.sqrt(s.k / mu)
+
+    def gain(w, num):
+        z = 1j * w
+        return abs(num(z) / (z * z * (s.Jm * s.Jl * z * z + s.c * J * z + s.k * J)))
+
+    return {
+        "hidden_error": -s.load / s.k, "antiresonance": wa, "antiresonance_hz": wa / (2 * math.pi),
+        "resonance": wr, "load_gain": gain(s.omega_probe, lambda z: s.c * z + s.k),
+        "motor_gain": lambda w, k, c, Jm, Jl: abs(
+            (Jl * (1j * w) ** 2 + c * 1j * w + k)
+            / ((1j * w) ** 2 * (Jm * Jl * (1j * w) ** 2 + c * (Jm + Jl) * 1j * w + k * (Jm + Jl)))),
+        "bandwidth_side": ("below the antiresonance" if s.bw < wa else
+                           "between the antiresonance and the resonance" if s.bw < wr
+                           else "above the resonance"),
+        "antiresonant_sensor": "the motor encoder (θ)",
+    }
+
+
+def answers_09(s, expm_state):
+    """Period from interpolated zero crossings; peaks: the release, then one per period."""
+    x = np.asarray(s.twist)
+    clear = max(i for i in range(x.size) if abs(x[i]) > 0.1 * np.abs(x).max())
+    cross = [(i + x[i] / (x[i] - x[i + 1])) * s.dt for i in range(clear)
+             if (x[i] < 0) != (x[i + 1] < 0)]
+    period = 2 * (cross[-1] - cross[0]) / (len(cross) - 1)
+    peaks = [x[0]]  # released from rest at its largest twist
+    for n in range(1, 20):  # then the largest sample within a quarter period of each n·Td
+        lo, hi = round((n - 0.25) * period / s.dt), round((n + 0.25) * period / s.dt)
+        if hi < x.size and x[lo:hi].max() > 0.1 * x[0]:
+            peaks.append(x[lo:hi].max())
+    delta = math.log(peaks[0] / peaks[-1]) / (len(peaks) - 1)
+    zeta = delta / math.sqrt(4 * math.pi ** 2 + delta ** 2)
+    wn = 2 * math.pi / period / math.sqrt(1 - zeta ** 2)
+    mu = s.Jm * s.Jl / (s.Jm + s.Jl)
+    k = mu * wn * wn
+    return {
+        "damped_period": period, "log_decrement": delta, "zeta_id": zeta, "omega_n_id": wn,
+        "k_id": k, "c_id": 2 * zeta * math.sqrt(k * mu),
+        "which_signal": "θ also holds the common motion",
+        "log_decrement_of": lambda peaks: math.log(peaks[0] / peaks[-1]) / (len(peaks) - 1),
+    }
+
+
+def answers_10(s, expm_state):
+    mu = s.Jm * s.Jl / (s.Jm + s.Jl)
+    zeta = s.c / (2 * math.sqrt(s.k * mu))
+    wd = math.sqrt(s.k / mu) * math.sqrt(1 - zeta ** 2)
+
+    def zv(z, w):
+        K = math.exp(-z * math.pi / math.sqrt(1 - z * z))
+        return [1 / (1 + K), K / (1 + K), math.pi / w]
+
+    a1 = zv(zeta, wd)[0]
+    return {
+        "zv_delay": math.pi / wd, "zv_first": a1, "first_torque": a1 * s.u,
+        "zvd_delay": 2 * math.pi / wd, "wrong_stiffness": "no" if s.ratio == 1 else "yes, a little",
+        "zv_shaper": zv,
+    }
+
+
 STUDENT = {"01_coupling": answers_01, "02_twist_under_load": answers_02, "03_modal": answers_03,
-           "04_damping": answers_04, "05_energy": answers_05, "06_numerical_check": answers_06}
+           "04_damping": answers_04, "05_energy": answers_05, "06_numerical_check": answers_06,
+           "08_encoder": answers_08, "09_ringdown": answers_09, "10_shaping": answers_10}
 
 #: Choice questions whose right answer is the same for everyone by the nature of the question.
-SAME_FOR_ALL = {"stiff_effect", "halving_factor"}
+SAME_FOR_ALL = {"stiff_effect", "halving_factor", "antiresonant_sensor", "which_signal"}
 
 
 @pytest.fixture(scope="module")
@@ -213,7 +277,7 @@ def test_numbers_in_question_texts_come_from_the_setup_cell():
     for sid, sheet in SHEETS.items():
         for seed in SEEDS[:40]:
             s = vars(shown(sid, seed))
-            values = {f"{v:g}" for v in s.values()}
+            values = {f"{v:g}" for v in s.values() if isinstance(v, float)}
             for q in sheet.questions:
                 body = q.body(sheet.params(seed))
                 for number in re.findall(r"(?<![\w.])-?\d+(?:\.\d+)?(?:e-?\d+)?(?![\w.])", body):
