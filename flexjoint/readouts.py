@@ -131,6 +131,11 @@ def status(response: Response) -> str:
     -------
     str
         Two short sentences, e.g. ``"Undamped twist: it oscillates ... "``.
+        The first names the regime and what the twist does in it; the second
+        what the mean angle does. A critically damped or overdamped twist is
+        sure not to cross its equilibrium only when it starts with no twist
+        rate (``theta_dot0 == q_dot0``): an initial twist rate can carry it
+        across once, and the sentence says so.
     """
     joint = response.joint
     zeta = joint.damping_ratio
@@ -138,10 +143,12 @@ def status(response: Response) -> str:
         "undamped": "Undamped twist: it oscillates forever and no energy is lost.",
         "underdamped": f"Underdamped twist (\N{GREEK SMALL LETTER ZETA} = {zeta:.3f}): it "
                        "oscillates inside a shrinking envelope.",
-        "critical": "Critically damped twist (\N{GREEK SMALL LETTER ZETA} = 1): it settles as "
-                    "fast as it can without overshooting its equilibrium.",
+        "critical": "Critically damped twist (\N{GREEK SMALL LETTER ZETA} = 1): released with "
+                    "no twist rate, it settles as fast as it can without overshooting its "
+                    "equilibrium; an initial twist rate can carry it across once.",
         "overdamped": f"Overdamped twist (\N{GREEK SMALL LETTER ZETA} = {zeta:.3f}): two real "
-                      "modes decay without oscillation.",
+                      "modes decay without oscillation, crossing the equilibrium at most once, "
+                      "and never when released with no twist rate.",
     }[joint.regime]
     start = response(0.0)
     alpha0, speed0 = float(start.mean_angle), float(start.mean_speed)

@@ -145,6 +145,23 @@ def test_status_for_other_regimes_and_common_rotation():
     assert "keeps turning at 2.000 rad/s" in spin
 
 
+def test_no_overshoot_is_claimed_only_for_a_start_without_twist_rate():
+    # k = 10, c = 0.8 is exactly critical (2 sqrt(k mu) = 2 sqrt(0.16)) and on the lab's
+    # slider grid; the lab's motor-speed slider reaches -5 rad/s.
+    joint = fj.Joint(k=10.0, c=0.8)
+    assert joint.regime == "critical"
+    t = np.linspace(0.0, 0.2, 2001)
+    at_rest = fj.solve(joint, t, theta0=0.1)
+    pushed = fj.solve(joint, t, theta0=0.1, theta_dot0=-5.0)
+    assert at_rest.twist.min() > 0.0                 # from rest: never crosses zero
+    # (0.1 - 2.5 t) exp(-25 t): crosses at 0.04 s, least twist -0.1/e^2 at 0.08 s
+    assert pushed.twist.min() == pytest.approx(-0.1 * np.exp(-2.0), rel=1e-6)
+    critical = fj.status(pushed)
+    assert "released with no twist rate" in critical and "across once" in critical
+    overdamped = fj.status(fj.solve(fj.Joint(k=8.0, c=1.5), 0.1, theta0=0.1))
+    assert "at most once" in overdamped and "released with no twist rate" in overdamped
+
+
 def test_format_readouts_table(values):
     text = fj.format_readouts(values["free"], 0.1)
     assert text.splitlines()[0] == "Readouts at t = 0.100 s"
