@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import base64
 import io
+import math
 from typing import NamedTuple, Sequence
 
 import numpy as np
@@ -31,16 +32,26 @@ from matplotlib.figure import Figure
 
 from .energy import QUADRATURE_INTERVALS, damper_loss_study
 from .exact import solve
+from .frequency import frequency_response
+from .identify import identify_ringdown
 from .model import Joint
 from .numeric import RK4_STEP_COUNTS, fitted_order, rk4_study, simulate, solve_ivp_state
+from .piecewise import solve_piecewise
 from .presets import preset
 from .readouts import fmt, order_bound
+from .shaping import residual_vibration, shaper, shaper_sensitivity
 from .style import COLORS, DASHED, REGIME_LINESTYLES, hex_color
 
 __all__ = [
     "DPI", "WIDTH", "PANEL_HEIGHT", "Curve", "Plot", "Chart", "chart",
     "new_figure", "finish_axes", "time_grid", "angle_plot", "twist_plot", "torque_plot",
     "modal_plots", "release_chart", "torque_split_chart", "restart_chart",
+    "BODE_OMEGA", "bode_omega", "bode_plots", "bode_description", "bode_figure",
+    "load_per_motor", "load_per_motor_figure", "ServoMove", "servo_move", "servo_move_figure",
+    "ringdown_traces_figure", "ringdown_fit_plot", "ringdown_fit_figure", "decrement_estimate",
+    "TAP_SPEED", "ringdown_noise_study", "SHAPER_STYLES", "shaped_step", "settling_time",
+    "shaped_steps_figure", "tolerance_band", "SENSITIVITY_RATIOS", "sensitivity_plot",
+    "sensitivity_mark", "sensitivity_figure",
 ]
 
 #: Resolution of every PNG, dots per inch.
@@ -998,3 +1009,715 @@ def agreement_figure(preset_name="damped", duration=1.0, h=1e-4) -> Chart:
             f"solve_ivp lie on the exact twist (top); the largest differences so far (bottom) "
             f"stay {order_bound(worst_rk4[-1])} rad and {order_bound(worst_ivp[-1])} rad.")
     return chart([top, bottom], desc)
+
+
+# --- lessons 8-10 ---
+# Lessons 8 (what the encoder sees), 9 (identifying the joint from a ring-down) and
+# 10 (moving without ringing). The builders compute with the frequency response, the
+# piecewise solver, the ring-down fit and the shapers of the core; each description
+# quotes the numbers the builder computed.
+
+#: Frequencies of lesson 8's Bode plots, rad/s: 1 to 300 rad/s, evenly spaced on a log axis.
+BODE_OMEGA = np.geomspace(1.0, 300.0, 400)
+
+
+def bode_omega(joint, omega=BODE_OMEGA) -> np.ndarray:
+    """`omega` with the joint's antiresonance and resonance added, sorted.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+    omega : array_like, default :data:`BODE_OMEGA`
+        Angular frequencies, rad/s (> 0).
+
+    Returns
+    -------
+    ndarray
+        The sorted, unique frequencies, rad/s, including ``joint.antiresonance``
+        and ``joint.natural_frequency``, so the dip and the peak are sampled
+        where they are.
+    """
+    w = np.asarray(omega, dtype=float).reshape(-1)
+    return np.unique(np.concatenate([w, [joint.antiresonance, joint.natural_frequency]]))
+
+
+def bode_plots(joint, omega=BODE_OMEGA) -> list[Plot]:
+    """Bode magnitude and phase of the motor coordinate and the load angle per motor torque.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        A damped joint (``c > 0``): without damping the peak and the dip are
+        infinite.
+    omega : array_like, default :data:`BODE_OMEGA`
+        Angular frequencies, rad/s (> 0); the antiresonance and the resonance
+        are added (:func:`bode_omega`).
+
+    Returns
+    -------
+    list of Plot
+        Top: ``theta_mag`` and ``q_mag``, ``20 log10 |G|`` of
+        :func:`flexjoint.frequency_response` (dB re 1 rad/(N m)), with markers
+        ``antiresonance`` and ``resonance`` on the motor's curve. Bottom:
+        ``theta_phase`` and ``q_phase``, its continuous phase (deg).
+    """
+    if not joint.c > 0.0:
+        raise ValueError(f"c (N m s/rad) must be greater than 0 for a Bode plot (without "
+                         f"damping the peak is infinite), got {joint.c!r}")
+    w = bode_omega(joint, omega)
+    fr = frequency_response(joint, w)
+    marks = frequency_response(joint, [joint.antiresonance, joint.natural_frequency])
+    at = marks.magnitude_db("theta")
+    magnitude = Plot([
+        Curve("theta_mag", "motor θ/u", w, fr.magnitude_db("theta"), "motor"),
+        Curve("q_mag", "load q/u", w, fr.magnitude_db("q"), "load"),
+        Curve("antiresonance", "antiresonance ωa = √(k/Jl)", joint.antiresonance, at[0],
+              "black", marker="v"),
+        Curve("resonance", "resonance ωn = √(k/μ)", joint.natural_frequency, at[1],
+              "vermillion", marker="^")],
+        "Frequency ω (rad/s)", "Magnitude (dB re 1 rad/(N m))", xscale="log")
+    phase = Plot([
+        Curve("theta_phase", "motor θ/u", w, fr.phase_deg("theta"), "motor"),
+        Curve("q_phase", "load q/u", w, fr.phase_deg("q"), "load")],
+        "Frequency ω (rad/s)", "Phase (deg)", xscale="log")
+    return [magnitude, phase]
+
+
+def _joint_numbers(joint) -> str:
+    return f"k = {_num(joint.k)} N m/rad, c = {_num(joint.c)} N m s/rad"
+
+
+def bode_description(joint, plots_: Sequence[Plot]) -> str:
+    """The one-line description of :func:`bode_plots` for `joint`.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+    plots_ : sequence of Plot
+        What :func:`bode_plots` returned for `joint` (its markers and the
+        motor's phase are quoted).
+
+    Returns
+    -------
+    str
+    """
+    curves = {c.key: c for p in plots_ for c in p.curves}
+    dip, peak = float(curves["antiresonance"].y), float(curves["resonance"].y)
+    top = float(np.max(curves["theta_phase"].y))
+    low = float(np.min(curves["q_phase"].y))
+    return (f"Bode plot of θ and q per N m of motor torque ({_joint_numbers(joint)}): θ/u "
+            f"dips to {fmt(dip, 1)} dB at the antiresonance {fmt(joint.antiresonance, 3)} "
+            f"rad/s and reaches {fmt(peak, 1)} dB at the resonance "
+            f"{fmt(joint.natural_frequency, 3)} rad/s; q/u shares the peak but has no dip. "
+            f"θ's phase climbs to {fmt(top, 1)}° between them and never leaves -180° to 0°, "
+            f"while q's falls past -180° to {fmt(low, 1)}°.")
+
+
+def bode_figure(joint, omega=BODE_OMEGA) -> Chart:
+    """Lesson 8: the Bode plot of the motor coordinate and the load angle.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        A damped joint (``c > 0``).
+    omega : array_like, default :data:`BODE_OMEGA`
+        Angular frequencies, rad/s.
+
+    Returns
+    -------
+    Chart
+        Magnitude (dB) and phase (deg) against frequency (rad/s, log axis);
+        see :func:`bode_plots`.
+    """
+    chart_plots = bode_plots(joint, omega)
+    return chart(chart_plots, bode_description(joint, chart_plots), height=5.6)
+
+
+#: Colours of the curves of a few damping values in one figure.
+_DAMPING_COLORS = ("sky_blue", "bluish_green", "reddish_purple", "orange")
+
+
+def load_per_motor(joint, omega) -> np.ndarray:
+    """``|q/theta|``: how far the load moves per radian of motor motion, at each frequency.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+    omega : array_like
+        Angular frequencies, rad/s (> 0).
+
+    Returns
+    -------
+    ndarray
+        ``|G_q / G_theta|`` of :func:`flexjoint.frequency_response`, rad/rad,
+        which is ``|(c s + k) / (Jl s**2 + c s + k)|`` at ``s = j omega``.
+    """
+    fr = frequency_response(joint, omega)
+    return np.abs(fr.q / fr.theta)
+
+
+def load_per_motor_figure(k=8.0, dampings=(0.05, 0.2, 0.5), omega=BODE_OMEGA) -> Chart:
+    """Lesson 8: the load's motion per motor motion, for a few dampings.
+
+    Parameters
+    ----------
+    k : float, default 8.0
+        Stiffness, N m/rad (course inertias).
+    dampings : sequence of float, default (0.05, 0.2, 0.5)
+        Coupling dampings, N m s/rad (> 0), at most four.
+    omega : array_like, default :data:`BODE_OMEGA`
+        Angular frequencies, rad/s.
+
+    Returns
+    -------
+    Chart
+        ``|q/theta|`` (rad/rad, log axis) against frequency (rad/s, log
+        axis), one curve per damping (keys ``c0``, ``c1``, ...), the dashed
+        line ``|q/theta| = 1`` and a dotted line at the antiresonance.
+    """
+    if not 1 <= len(dampings) <= len(_DAMPING_COLORS):
+        raise ValueError(f"dampings (N m s/rad) must hold 1 to {len(_DAMPING_COLORS)} values, "
+                         f"got {dampings!r}")
+    joints = [Joint(k=k, c=c) for c in dampings]
+    wa = joints[0].antiresonance
+    w = bode_omega(joints[0], omega)
+    curves = [Curve(f"c{i}", f"c = {_num(j.c)} N m s/rad", w, load_per_motor(j, w), color)
+              for i, (j, color) in enumerate(zip(joints, _DAMPING_COLORS))]
+    curves.append(Curve("follows", "load follows the motor: |q/θ| = 1", w, 1.0, "black",
+                        dashed=True))
+    peaks = [fmt(float(load_per_motor(j, wa)), 2) for j in joints]
+    desc = (f"Load angle per motor angle at k = {_num(k)} N m/rad: about 1 well below the "
+            f"antiresonance ωa = {fmt(wa, 3)} rad/s (dotted), where it rises to "
+            f"{', '.join(peaks[:-1])} and {peaks[-1]} for c = "
+            f"{', '.join(_num(c) for c in dampings[:-1])} and {_num(dampings[-1])} N m s/rad; "
+            f"above ωa the load falls behind the motor.")
+    return chart([Plot(curves, "Frequency ω (rad/s)", "Load per motor motion |q/θ| (rad/rad)",
+                       xscale="log", yscale="log", cursor=wa,
+                       cursor_label="antiresonance ωa")], desc, height=3.8)
+
+
+class ServoMove(NamedTuple):
+    """A move of the motor along a planned path, held exactly by an ideal servo.
+
+    Made by :func:`servo_move`.
+
+    Attributes
+    ----------
+    joint : flexjoint.Joint
+    distance : float
+        Motor travel, rad.
+    duration : float
+        Time the motor takes, s; it stays at `distance` afterwards.
+    t : ndarray, shape (n,)
+        Times, s.
+    theta, q, twist : ndarray, shape (n,)
+        Motor coordinate (the planned path), load angle and twist, rad.
+    theta_ddot : ndarray, shape (n,)
+        The planned motor acceleration, rad/s^2.
+    torque : ndarray, shape (n,)
+        Motor torque the servo must apply, ``Jm theta_ddot + k twist + c twist_rate``, N m.
+    """
+
+    joint: object
+    distance: float
+    duration: float
+    t: np.ndarray
+    theta: np.ndarray
+    q: np.ndarray
+    twist: np.ndarray
+    theta_ddot: np.ndarray
+    torque: np.ndarray
+
+
+def servo_move(joint, distance=0.5, duration=0.3, t=None) -> ServoMove:
+    """The load behind a motor that follows a rest-to-rest path exactly.
+
+    The motor accelerates at ``a = 4 distance / duration**2`` for half the
+    move, brakes at ``-a`` for the other half and then stands still at
+    `distance`: an ideal (infinitely stiff) position servo on the motor
+    encoder makes ``theta`` follow this path whatever the spring does. The
+    load then hangs on the spring alone, ``Jl q'' = k (theta - q) + c
+    (theta' - q')``, so the twist obeys ``Jl twist'' + c twist' + k twist =
+    Jl theta''``: the twist equation of a joint whose reduced inertia is
+    ``Jl`` (two inertias of ``2 Jl``) under the torque ``2 Jl theta''``,
+    which :func:`flexjoint.solve_piecewise` solves exactly, segment by
+    segment.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        Its ``k``, ``c``, ``Jm`` and ``Jl``; ``Jm`` only sets the servo's torque.
+    distance : float, default 0.5
+        Motor travel, rad.
+    duration : float, default 0.3
+        Length of the move, s (> 0).
+    t : array_like, shape (n,), optional
+        Times, s (default 0 to 1.5 s every 1 ms).
+
+    Returns
+    -------
+    ServoMove
+    """
+    duration = float(duration)
+    if not duration > 0.0:
+        raise ValueError(f"duration (s) must be greater than 0, got {duration!r}")
+    t = np.linspace(0.0, 1.5, 1501) if t is None else np.asarray(t, dtype=float)
+    a = 4.0 * float(distance) / duration ** 2
+    half = duration / 2.0
+    theta = np.where(t < half, 0.5 * a * t ** 2,
+                     np.where(t < duration, distance - 0.5 * a * (duration - t) ** 2, distance))
+    theta_ddot = np.where(t < half, a, np.where(t < duration, -a, 0.0))
+    held = joint.replace(Jm=2.0 * joint.Jl, Jl=2.0 * joint.Jl)   # reduced inertia Jl
+    r = solve_piecewise(held, t, [(0.0, 2.0 * joint.Jl * a), (half, -2.0 * joint.Jl * a),
+                                  (duration, 0.0)])
+    twist = np.asarray(r.twist)
+    torque = joint.Jm * theta_ddot + joint.k * twist + joint.c * np.asarray(r.twist_rate)
+    return ServoMove(joint, float(distance), duration, t, theta, theta - twist, twist,
+                     theta_ddot, torque)
+
+
+def servo_move_figure(move: ServoMove) -> Chart:
+    """Lesson 8: the motor arrives and stands still while the load swings on.
+
+    Parameters
+    ----------
+    move : ServoMove
+        From :func:`servo_move`.
+
+    Returns
+    -------
+    Chart
+        Top: motor coordinate, load angle and the dashed target (rad); bottom:
+        the servo's motor torque (N m); against time (s), a dotted line where
+        the motor arrives.
+    """
+    t, T = move.t, move.duration
+    after = t >= T
+    swing = float(np.max(np.abs(move.q[after] - move.distance))) if after.any() else 0.0
+    angles = Plot([Curve("target", "Target", t, move.distance, "reference", dashed=True),
+                   Curve("theta", "Motor coordinate θ (encoder)", t, move.theta, "motor"),
+                   Curve("q", "Load angle q", t, move.q, "load")],
+                  "Time (s)", "Angle (rad)", cursor=T, cursor_label="motor arrives")
+    torque = Plot([Curve("torque", "Motor torque u of the servo", t, move.torque, "motor_work")],
+                  "Time (s)", "Torque (N m)", cursor=T)
+    desc = (f"A motor servo moves θ by {_num(move.distance)} rad in {_num(T)} s and holds it: "
+            f"the encoder reads the target from {_num(T)} s on, while the load still swings up "
+            f"to {fmt(np.degrees(swing), 1)}° about it at about "
+            f"{fmt(move.joint.antiresonance_hz, 2)} Hz, and the servo's torque swings with it.")
+    return chart([angles, torque], desc)
+
+
+def ringdown_traces_figure(t, theta, q, *, Jm=0.02, Jl=0.08) -> Chart:
+    """Lesson 9: what the two encoders record in a ring-down, and their difference.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times, s.
+    theta, q : array_like, shape (n,)
+        Measured motor coordinate and load angle, rad.
+    Jm, Jl : float, default 0.02, 0.08
+        Inertias, kg m^2 (for the mean angle).
+
+    Returns
+    -------
+    Chart
+        Top: ``theta``, ``q`` and their mean angle (dashed), rad; bottom: the
+        twist ``theta - q``, rad; against time (s).
+    """
+    t = np.asarray(t, dtype=float)
+    theta, q = np.asarray(theta, dtype=float), np.asarray(q, dtype=float)
+    alpha = (Jm * theta + Jl * q) / (Jm + Jl)
+    twist = theta - q
+    slope = float(np.polyfit(t, alpha, 1)[0])
+    angles = Plot([Curve("theta", "Motor encoder θ", t, theta, "motor"),
+                   Curve("q", "Load encoder q", t, q, "load"),
+                   Curve("mean", "Mean angle α", t, alpha, "mean", dashed=True)],
+                  "Time (s)", "Angle (rad)")
+    twist_plot = Plot([Curve("twist", "Twist δ = θ − q", t, twist, "twist")],
+                      "Time (s)", "Twist (rad)")
+    desc = (f"Both encoders climb with the mean angle, which turns at {fmt(slope, 3)} rad/s, "
+            f"and the swing rides on that ramp; their difference, the twist, swings about "
+            f"{fmt(float(np.mean(twist[t >= 0.8 * t[-1]])), 3)} rad and dies away within "
+            f"{fmt(float(t[-1]), 1)} s.")
+    return chart([angles, twist_plot], desc)
+
+
+def _envelope(fit, t):
+    sigma = fit.zeta * fit.natural_frequency
+    return fit.amplitude * np.exp(-sigma * (np.asarray(t, dtype=float) - fit.t0))
+
+
+def ringdown_fit_plot(t, twist, fit=None) -> Plot:
+    """A measured twist with its fitted decay, envelope and the turning points used.
+
+    Parameters
+    ----------
+    t, twist : array_like, shape (n,)
+        Sample times (s) and measured twist (rad).
+    fit : flexjoint.RingdownFit, optional
+        The fit of this trace; without it the fit's curves are empty (a
+        live panel keeps its curve keys when a fit is refused).
+
+    Returns
+    -------
+    Plot
+        Curve keys ``measured``, ``fit`` (dashed), ``upper`` and ``lower``
+        (the envelope ``offset +- A exp(-sigma t)``, dashed) and ``turns``
+        (markers); twist in rad against time in s.
+    """
+    t, twist = np.asarray(t, dtype=float), np.asarray(twist, dtype=float)
+    empty = np.empty(0)
+    if fit is None:
+        fitted = upper = lower = tx = ty = empty
+        ft = empty
+    else:
+        ft = t
+        fitted = fit.decay(t)
+        env = _envelope(fit, t)
+        upper, lower = fit.offset + env, fit.offset - env
+        tx, ty = t[fit.peaks], twist[fit.peaks]
+    return Plot([Curve("measured", "measured twist", t, twist, "twist"),
+                 Curve("fit", "least-squares decay", ft, fitted, "black", dashed=True),
+                 Curve("upper", "envelope offset + A e^(−σt)", ft, upper, "vermillion",
+                       linestyle=(0, (1.5, 1.5))),
+                 Curve("lower", "envelope offset − A e^(−σt)", ft, lower, "vermillion",
+                       linestyle=(0, (1.5, 1.5))),
+                 Curve("turns", "turning points used", tx, ty, "reddish_purple", marker="o")],
+                "Time (s)", "Twist (rad)")
+
+
+def ringdown_fit_figure(t, twist, fit) -> Chart:
+    """Lesson 9: the least-squares decay of :func:`flexjoint.identify_ringdown` on a trace.
+
+    Parameters
+    ----------
+    t, twist : array_like, shape (n,)
+        Sample times (s) and measured twist (rad), the trace `fit` was made from.
+    fit : flexjoint.RingdownFit
+
+    Returns
+    -------
+    Chart
+        See :func:`ringdown_fit_plot`.
+    """
+    desc = (f"The measured twist with the least-squares decay through every sample: "
+            f"k = {fmt(fit.k, 3)} N m/rad, c = {fmt(fit.c, 4)} N m s/rad (ζ = "
+            f"{fmt(fit.zeta, 4)}), inside the envelope A e^(−σt) with σ = "
+            f"{fmt(fit.zeta * fit.natural_frequency, 3)} 1/s; the {fit.n_peaks} marked turning "
+            f"points gave the starting log decrement.")
+    return chart([ringdown_fit_plot(t, twist, fit)], desc, height=3.8)
+
+
+def decrement_estimate(log_decrement, damped_frequency, reduced_inertia):
+    """Stiffness and damping from a log decrement and a damped frequency (the hand method).
+
+    ``zeta = delta / sqrt(4 pi**2 + delta**2)`` inverts ``delta = 2 pi zeta /
+    sqrt(1 - zeta**2)``; then ``omega_n = omega_d / sqrt(1 - zeta**2)``,
+    ``k = mu omega_n**2`` and ``c = 2 zeta sqrt(k mu)``.
+
+    Parameters
+    ----------
+    log_decrement : float
+        ``ln`` of the ratio of two peaks one damped period apart, dimensionless.
+    damped_frequency : float
+        ``2 pi / Td``, rad/s.
+    reduced_inertia : float
+        ``mu = Jm Jl / (Jm + Jl)``, kg m^2.
+
+    Returns
+    -------
+    (float, float)
+        ``k`` (N m/rad) and ``c`` (N m s/rad).
+    """
+    delta = float(log_decrement)
+    zeta = delta / math.sqrt(4.0 * math.pi ** 2 + delta ** 2)
+    wn = float(damped_frequency) / math.sqrt(1.0 - zeta ** 2)
+    k = reduced_inertia * wn ** 2
+    return k, 2.0 * zeta * math.sqrt(k * reduced_inertia)
+
+
+#: A tap on the load: the load's speed just after it, rad/s (lesson 9's ring-down).
+TAP_SPEED = 2.0
+
+
+def ringdown_noise_study(joint, noise_levels, *, t=None, draws=20, seed=0,
+                         tap_speed=TAP_SPEED) -> dict:
+    """How the identified stiffness and damping degrade as encoder noise grows.
+
+    For each noise level, `draws` tap tests (the joint at rest, the load
+    struck to `tap_speed`) are measured by two encoders that each add
+    Gaussian noise of that standard deviation; the twist ``theta - q`` goes
+    to :func:`flexjoint.identify_ringdown`. The noise comes from
+    ``numpy.random.default_rng(seed + i)`` for draw ``i``: the same numbers
+    at every level, scaled.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        The true joint.
+    noise_levels : sequence of float
+        Standard deviation of each encoder's noise, rad (>= 0).
+    t : array_like, shape (n,), optional
+        Sample times, s (default 0 to 1 s at 1 kHz).
+    draws : int, default 20
+        Noisy traces per level.
+    seed : int, default 0
+        First seed of the noise generators.
+    tap_speed : float, default :data:`TAP_SPEED`
+        Load speed just after the tap, rad/s.
+
+    Returns
+    -------
+    dict of ndarray
+        ``noise`` (rad); ``refused`` (how many traces the fit refused);
+        root-mean-square relative errors (dimensionless) of the accepted
+        fits, ``nan`` when all were refused: ``k_hand`` and ``c_hand`` (the
+        log decrement and spacing of the turning points alone,
+        :func:`decrement_estimate`), ``k_fit`` and ``c_fit`` (the
+        least-squares fit).
+    """
+    t = np.linspace(0.0, 1.0, 1001) if t is None else np.asarray(t, dtype=float)
+    true = solve(joint, t, q_dot0=tap_speed)
+    mu = joint.reduced_inertia
+    noise = [np.random.default_rng(seed + i).standard_normal((2, t.size)) for i in range(draws)]
+    rows = []
+    for level in noise_levels:
+        errors, refused = [], 0
+        for n in noise:
+            twist = (true.theta + level * n[0]) - (true.q + level * n[1])
+            try:
+                fit = identify_ringdown(t, twist, Jm=joint.Jm, Jl=joint.Jl)
+            except ValueError:
+                refused += 1
+                continue
+            k_hand, c_hand = decrement_estimate(fit.log_decrement_initial,
+                                                fit.damped_frequency_initial, mu)
+            errors.append([k_hand / joint.k - 1, c_hand / joint.c - 1,
+                           fit.k / joint.k - 1, fit.c / joint.c - 1])
+        rms = (np.sqrt(np.mean(np.square(errors), axis=0)) if errors
+               else np.full(4, np.nan))
+        rows.append([float(level), refused, *rms])
+    cols = np.array(rows, dtype=float).T
+    return {"noise": cols[0], "refused": cols[1].astype(int), "k_hand": cols[2],
+            "c_hand": cols[3], "k_fit": cols[4], "c_fit": cols[5]}
+
+
+#: How lessons 10's figures draw each shaper: (legend, colour, line style).
+SHAPER_STYLES = {"none": ("plain step", "reddish_purple", "-"),
+                 "zv": ("ZV", "blue", "-"),
+                 "zvd": ("ZVD", "bluish_green", (0, (7, 2.5)))}
+
+
+def shaped_step(joint, kind, u=1.0) -> list:
+    """The torque segments of a step of `u`, plain or shaped for `joint`.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        The joint the shaper is designed for.
+    kind : {"none", "zv", "zvd"}
+        ``"none"`` is the plain step.
+    u : float, default 1.0
+        Size of the step, N m.
+
+    Returns
+    -------
+    list of (float, float)
+        ``(start s, torque N m)`` for :func:`flexjoint.solve_piecewise`.
+    """
+    if kind == "none":
+        return [(0.0, float(u))]
+    return shaper(joint, kind).shape_step(u)
+
+
+def settling_time(t, twist, equilibrium, band=0.05) -> float:
+    """When the twist enters, for good, a band of ``+-band*|equilibrium|`` about it, s.
+
+    Parameters
+    ----------
+    t, twist : array_like, shape (n,)
+        Times (s) and twist (rad).
+    equilibrium : float
+        The twist it settles to, rad (not 0).
+    band : float, default 0.05
+        Half-width of the band as a share of ``|equilibrium|``.
+
+    Returns
+    -------
+    float
+        The first sample time after the last one outside the band, s (``t[0]``
+        if it never leaves it, ``inf`` if it is still outside at the end).
+    """
+    t, twist = np.asarray(t, dtype=float), np.asarray(twist, dtype=float)
+    outside = np.flatnonzero(np.abs(twist - equilibrium) > band * abs(equilibrium))
+    if outside.size == 0:
+        return float(t[0])
+    last = int(outside[-1])
+    return float(t[last + 1]) if last + 1 < t.size else math.inf
+
+
+#: A residual vibration below this, rad, is rounding: described as no ringing.
+_NO_RINGING = 1e-12
+
+
+def shaped_steps_figure(joint, u=1.0, kinds=("none", "zv", "zvd"), t=LESSON_TIMES) -> Chart:
+    """Lesson 10: the twist after a plain and a shaped torque step, and the torques.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        Underdamped; the shapers are designed for it and drive it.
+    u : float, default 1.0
+        Size of the step, N m.
+    kinds : sequence of {"none", "zv", "zvd"}, default all three
+        Which commands to draw.
+    t : array_like, shape (n,), default :data:`LESSON_TIMES`
+        Times, s.
+
+    Returns
+    -------
+    Chart
+        Top: the twist of each command (keys ``twist_<kind>``) and the dashed
+        equilibrium twist, rad; bottom: the torques (``torque_<kind>``), N m;
+        against time (s).
+    """
+    twists, torques, said = [], [], []
+    for kind in kinds:
+        label, color, style = SHAPER_STYLES[kind]
+        segments = shaped_step(joint, kind, u)
+        r = solve_piecewise(joint, t, segments)
+        twists.append(Curve(f"twist_{kind}", label, t, r.twist, color, linestyle=style))
+        torques.append(Curve(f"torque_{kind}", label, t, r.u, color, linestyle=style))
+        R = residual_vibration(joint, segments)
+        left = f"{fmt(R, 4)} rad of ringing" if R >= _NO_RINGING else "no ringing"
+        said.append(f"the plain step leaves {left}" if kind == "none" else
+                    f"{label}, complete at {fmt(segments[-1][0], 4)} s, leaves {left}")
+        eq = float(r.relative_equilibrium_twist[-1])
+    twists.append(Curve("equilibrium", "equilibrium twist", t, eq, "reference", dashed=True))
+    desc = (f"Twist after a {_num(u)} N m torque step at k = {_num(joint.k)} N m/rad, c = "
+            f"{_num(joint.c)} N m s/rad (top) and the torques (bottom): about the equilibrium "
+            f"{fmt(eq, 4)} rad, {'; '.join(said)}.")
+    return chart([Plot(twists, "Time (s)", "Twist (rad)"),
+                  Plot(torques, "Time (s)", "Motor torque u (N m)")], desc)
+
+
+def tolerance_band(ratios, values, limit=0.05):
+    """The run of stiffness ratios around 1 over which a sensitivity stays within `limit`.
+
+    Parameters
+    ----------
+    ratios : array_like, shape (n,)
+        Increasing true-over-assumed stiffness ratios, dimensionless.
+    values : array_like, shape (n,)
+        Residual vibration relative to the plain step at each ratio.
+    limit : float, default 0.05
+        Largest acceptable relative vibration.
+
+    Returns
+    -------
+    (float, float)
+        The smallest and largest ratio of the contiguous run within `limit`
+        that contains the ratio nearest 1.
+
+    Raises
+    ------
+    ValueError
+        The value nearest ratio 1 is already above `limit`.
+    """
+    r, v = np.asarray(ratios, dtype=float), np.asarray(values, dtype=float)
+    i = int(np.argmin(np.abs(r - 1.0)))
+    if v[i] > limit:
+        raise ValueError(f"values exceed limit {limit} at the ratio nearest 1 ({r[i]!r})")
+    lo = hi = i
+    while lo > 0 and v[lo - 1] <= limit:
+        lo -= 1
+    while hi < r.size - 1 and v[hi + 1] <= limit:
+        hi += 1
+    return float(r[lo]), float(r[hi])
+
+
+#: True-over-assumed stiffness ratios of lesson 10's sensitivity figure.
+SENSITIVITY_RATIOS = np.linspace(0.4, 1.8, 281)
+
+
+def sensitivity_plot(joint, ratios=SENSITIVITY_RATIOS, *, limit=0.05, xscale="linear",
+                     mark=None) -> Plot:
+    """Residual vibration of ZV and ZVD relative to the plain step, against the stiffness error.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        The joint the shapers are designed for (the assumed one).
+    ratios : array_like, default :data:`SENSITIVITY_RATIOS`
+        True over assumed stiffness, dimensionless (every true joint
+        underdamped).
+    limit : float, default 0.05
+        A tolerance drawn as a dashed line, as a share of the plain step's vibration.
+    xscale : {"linear", "log"}, default "linear"
+    mark : (float, float), optional
+        A point ``(ratio, relative vibration)`` to mark (a live panel's
+        current setting).
+
+    Returns
+    -------
+    Plot
+        Keys ``zv``, ``zvd`` (in % of the plain step), ``limit`` and, with
+        `mark`, ``now``.
+    """
+    r = np.asarray(ratios, dtype=float)
+    curves = [Curve(kind, f"{SHAPER_STYLES[kind][0]} shaper", r,
+                    100.0 * shaper_sensitivity(joint, kind, r), SHAPER_STYLES[kind][1],
+                    linestyle=SHAPER_STYLES[kind][2]) for kind in ("zv", "zvd")]
+    curves.append(Curve("limit", f"{_num(100 * limit)} % of the plain step", r, 100.0 * limit,
+                        "vermillion", dashed=True))
+    if mark is not None:
+        curves.append(sensitivity_mark(*mark))
+    return Plot(curves, "True / assumed stiffness (ratio)",
+                "Residual vibration (% of plain step)", xscale=xscale)
+
+
+def sensitivity_mark(ratio, value) -> Curve:
+    """The marker of one setting on :func:`sensitivity_plot`.
+
+    Parameters
+    ----------
+    ratio : float
+        True over assumed stiffness, dimensionless.
+    value : float
+        Residual vibration relative to the plain step, as a share (drawn in %).
+
+    Returns
+    -------
+    Curve
+        Key ``now``.
+    """
+    return Curve("now", "this setting", float(ratio), 100.0 * float(value), "black", marker="o")
+
+
+def sensitivity_figure(joint, ratios=SENSITIVITY_RATIOS, limit=0.05) -> Chart:
+    """Lesson 10: how much vibration ZV and ZVD leave when the stiffness is wrong.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        The joint the shapers are designed for.
+    ratios : array_like, default :data:`SENSITIVITY_RATIOS`
+        True over assumed stiffness, increasing, dimensionless.
+    limit : float, default 0.05
+        The tolerance drawn and quoted, as a share of the plain step's vibration.
+
+    Returns
+    -------
+    Chart
+        See :func:`sensitivity_plot`.
+    """
+    plot = sensitivity_plot(joint, ratios, limit=limit)
+    bands = {c.key: tolerance_band(c.x, np.asarray(c.y) / 100.0, limit)
+             for c in plot.curves if c.key in ("zv", "zvd")}
+    desc = (f"Residual vibration of a shaped step relative to the plain step when the true "
+            f"stiffness differs from the assumed {_num(joint.k)} N m/rad: both vanish at ratio "
+            f"1; ZV stays below {_num(100 * limit)} % from {fmt(bands['zv'][0], 3)} to "
+            f"{fmt(bands['zv'][1], 3)}, ZVD from {fmt(bands['zvd'][0], 3)} to "
+            f"{fmt(bands['zvd'][1], 3)}.")
+    return chart([plot], desc, height=3.8)

@@ -30,6 +30,7 @@ neither this module nor matplotlib.
 
 from __future__ import annotations
 
+import functools
 import html
 import math
 import re
@@ -40,17 +41,23 @@ import numpy as np
 
 from . import plots
 from .exact import solve
+from .identify import identify_ringdown
 from .model import Joint, motor_torque, reflect_rotor_inertia, rotor_angle, static_hold
 from .numeric import simulate
+from .piecewise import solve_piecewise
 from .plots import Chart, Plot
 from .presets import preset
 from .readouts import fmt, order_bound, status
+from .shaping import residual_vibration
 from .style import REGIME_LINESTYLES
 
 __all__ = ["View", "LivePanel", "Snapshot", "Table", "table", "slider", "choice",
            "readout_text", "readout_html", "STATIC_NOTE",
            "release_view", "release_panel", "GEAR_ROTOR_INERTIA", "gear_view", "gear_panel",
-           "hold_view", "hold_panel", "modal_view", "modal_panel"]
+           "hold_view", "hold_panel", "modal_view", "modal_panel",
+           "encoder_view", "encoder_panel", "RINGDOWN_NOISE_SEED", "RINGDOWN_RATE",
+           "ringdown_measurement", "ringdown_view", "ringdown_panel", "SHAPER_CHOICES",
+           "SHAPING_K_RANGE", "shaping_view", "shaping_panel"]
 
 #: The friendly line shown with a panel's static copy (GitHub, nbviewer, nbconvert).
 STATIC_NOTE = ("The sliders move when this notebook runs in Jupyter; without a running "
@@ -276,7 +283,8 @@ def slider(name: str, value: float, min: float, max: float, step: float, unit: s
                   decimals=_decimals(step) if decimals is None else int(decimals), box=box)
 
 
-def choice(name: str, value: float, options: Sequence[float], unit: str = ""):
+def choice(name: str, value: float, options: Sequence[float], unit: str = "",
+           labels: Sequence[str] | None = None):
     """A slider over a few values, each read out as its label (e.g. ``0.005 s``).
 
     Parameters
@@ -289,6 +297,10 @@ def choice(name: str, value: float, options: Sequence[float], unit: str = ""):
         The values offered, in slider order, in `unit`.
     unit : str, default ""
         Their unit.
+    labels : sequence of str, optional
+        What the slider shows (and a screen reader reads) for each option,
+        e.g. ``("none", "ZV", "ZVD")`` for a choice that is not a number;
+        default: the values, as ``0.005``.
 
     Returns
     -------
@@ -297,7 +309,7 @@ def choice(name: str, value: float, options: Sequence[float], unit: str = ""):
     Raises
     ------
     ValueError
-        `value` not among `options`.
+        `value` not among `options`, or `labels` not one per option.
     """
     from .live import Slider
 
@@ -305,9 +317,12 @@ def choice(name: str, value: float, options: Sequence[float], unit: str = ""):
     values = [float(v) for v in options]
     if value not in values:
         raise ValueError(f"{label} must be one of {tuple(options)}, got {value!r}")
+    shown = [f"{v:g}" for v in values] if labels is None else [str(x) for x in labels]
+    if len(shown) != len(values):
+        raise ValueError(f"{label}: labels must give one label per option, got {len(shown)} "
+                         f"labels for {len(values)} options")
     return Slider(name=name, label=label, unit=unit, value=float(value), min=min(values),
-                  max=max(values), step=0.0, decimals=0,
-                  options=tuple((f"{v:g}", v) for v in values))
+                  max=max(values), step=0.0, decimals=0, options=tuple(zip(shown, values)))
 
 
 #: Height of one stacked plot in a panel, px, by the number of plots.
@@ -892,3 +907,314 @@ def rk4_step_panel(h=0.005) -> LivePanel:
         raise ValueError(f"h (s) must be one of {RK4_PANEL_STEPS}, got {h!r}")
     return LivePanel(rk4_step_view, {"h": choice("h", h, RK4_PANEL_STEPS, "s")},
                      title="RK4 step and its error")
+
+
+# --- lessons 8-10 ---
+# Panels of lessons 8 (what the encoder sees), 9 (identification from a ring-down) and
+# 10 (moving without ringing). As above, each view function computes what it shows with
+# flexjoint; the panel builders only wire it to sliders.
+
+
+def encoder_view(k=8.0, c=0.2, ratio=4.0, *, Jl=0.08) -> View:
+    """Lesson 8's panel: the Bode plot of the motor coordinate and the load angle.
+
+    Parameters
+    ----------
+    k : float, default 8.0
+        Stiffness, N m/rad.
+    c : float, default 0.2
+        Coupling damping, N m s/rad (> 0).
+    ratio : float, default 4.0
+        Load over motor inertia ``Jl/Jm``, dimensionless; ``Jm = Jl/ratio``.
+    Jl : float, default 0.08
+        Load inertia, kg m^2 (kept fixed, so the antiresonance moves with k only).
+
+    Returns
+    -------
+    View
+        :func:`flexjoint.plots.bode_plots`; readouts of the resonance and the
+        antiresonance (rad/s and Hz), their ratio, the damping ratio and how
+        far the load moves per motor motion at the antiresonance.
+    """
+    joint = Joint(k=k, c=c, Jm=Jl / ratio, Jl=Jl)
+    chart_plots = plots.bode_plots(joint)
+    wa, wn = joint.antiresonance, joint.natural_frequency
+    follow = float(plots.load_per_motor(joint, wa))
+    readouts = [
+        ("Resonance ωn = √(k/μ) (rad/s)", fmt(wn)),
+        ("Resonance fn (Hz)", fmt(joint.natural_frequency_hz)),
+        ("Antiresonance ωa = √(k/Jl) (rad/s)", fmt(wa)),
+        ("Antiresonance fa (Hz)", fmt(joint.antiresonance_hz)),
+        ("ωn/ωa = √(1 + Jl/Jm)", fmt(wn / wa, 4)),
+        ("Motor inertia Jm (kg m²)", fmt(joint.Jm)),
+        ("Damping ratio ζ", fmt(joint.damping_ratio)),
+        ("Load per motor motion |q/θ| at ωa", fmt(follow, 3)),
+    ]
+    note = (f"Near {fmt(wa, 2)} rad/s a torque barely moves the motor but swings the load "
+            f"{fmt(follow, 2)} times as far: a loop closed on the motor encoder cannot see "
+            f"or steady the load there.")
+    return View(chart_plots, plots.bode_description(joint, chart_plots), readouts, note)
+
+
+def encoder_panel(k=8.0, c=0.2, ratio=4.0) -> LivePanel:
+    """Lesson 8: sliders for ``k``, ``c`` and ``Jl/Jm`` over the motor's and the load's Bode plot.
+
+    Parameters
+    ----------
+    k : float, default 8.0
+        Initial stiffness, N m/rad, in [1, 32].
+    c : float, default 0.2
+        Initial damping, N m s/rad, in [0.01, 1].
+    ratio : float, default 4.0
+        Initial ``Jl/Jm``, in [0.25, 16].
+
+    Returns
+    -------
+    LivePanel
+        Controls ``k``, ``c`` and ``ratio``; view :func:`encoder_view`.
+    """
+    controls = {"k": slider("k", k, 1.0, 32.0, 0.5, "N m/rad"),
+                "c": slider("c", c, 0.01, 1.0, 0.01, "N m s/rad"),
+                "ratio": slider("Jl/Jm", ratio, 0.25, 16.0, 0.25)}
+    return LivePanel(encoder_view, controls,
+                     title="What a torque does to the motor and to the load")
+
+
+#: Seed of lesson 9's encoder noise (the lesson's tap test draws the same numbers).
+RINGDOWN_NOISE_SEED = 9
+#: Sample rate of lesson 9's encoders, Hz.
+RINGDOWN_RATE = 1000
+
+
+def ringdown_measurement(joint, noise, duration=1.0, *, seed=RINGDOWN_NOISE_SEED):
+    """Lesson 9's tap test, measured: sample times and the noisy twist.
+
+    The joint is at rest when a tap gives the load :data:`flexjoint.plots.TAP_SPEED`;
+    both encoders sample at :data:`RINGDOWN_RATE` and add Gaussian noise,
+    ``noise * numpy.random.default_rng(seed).standard_normal((2, n))`` (first
+    row on the motor, second on the load), as the lesson's cell does.
+
+    Parameters
+    ----------
+    joint : flexjoint.Joint
+        The true joint.
+    noise : float
+        Standard deviation of each encoder's noise, rad (>= 0).
+    duration : float, default 1.0
+        Length of the record, s.
+    seed : int, default :data:`RINGDOWN_NOISE_SEED`
+        Seed of the noise generator.
+
+    Returns
+    -------
+    t : ndarray, shape (n,)
+        Sample times, s.
+    twist : ndarray, shape (n,)
+        Measured motor coordinate minus measured load angle, rad.
+    """
+    t = np.linspace(0.0, float(duration), int(round(float(duration) * RINGDOWN_RATE)) + 1)
+    true = solve(joint, t, q_dot0=plots.TAP_SPEED)
+    n = float(noise) * np.random.default_rng(seed).standard_normal((2, t.size))
+    return t, (true.theta + n[0]) - (true.q + n[1])
+
+
+def ringdown_view(noise=0.5, duration=1.0, c=0.2, *, k=8.0) -> View:
+    """Lesson 9's panel: identify k and c from a noisy tap test.
+
+    Parameters
+    ----------
+    noise : float, default 0.5
+        Standard deviation of each encoder's noise, mrad.
+    duration : float, default 1.0
+        Length of the record, s.
+    c : float, default 0.2
+        True coupling damping, N m s/rad (underdamped at `k`).
+    k : float, default 8.0
+        True stiffness, N m/rad (course inertias).
+
+    Returns
+    -------
+    View
+        :func:`flexjoint.plots.ringdown_fit_plot` of the measured twist;
+        readouts of the fit (k, c, their errors, the log decrement and the
+        damped frequency) and of the turning points' estimates alone. When
+        :func:`flexjoint.identify_ringdown` refuses the trace, the fit's
+        curves are empty, its readouts are dashes and the note says why.
+    """
+    joint = Joint(k=k, c=c)
+    t, twist = ringdown_measurement(joint, 1e-3 * noise, duration)
+    try:
+        fit = identify_ringdown(t, twist, Jm=joint.Jm, Jl=joint.Jl)
+    except ValueError as err:
+        fit, reason = None, str(err).removeprefix("twist (rad): ")
+    zeta = joint.damping_ratio
+    truth = 2.0 * math.pi * zeta / math.sqrt(1.0 - zeta ** 2)
+    setting = (f"Tap test at k = {k:g} N m/rad, c = {c:g} N m s/rad, {noise:g} mrad of noise "
+               f"on each encoder, {duration:g} s recorded")
+    if fit is None:
+        blank = fmt(None)
+        readouts = [("Turning points used", blank), ("Log decrement δ_log, fit", blank),
+                    ("δ_log of the true joint", fmt(truth, 4)),
+                    ("Damped frequency fd, fit (Hz)", blank),
+                    ("Stiffness k, fit (N m/rad)", blank), ("Error of k (%)", blank),
+                    ("Damping c, fit (N m s/rad)", blank), ("Error of c (%)", blank),
+                    ("k from the turning points (N m/rad)", blank),
+                    ("c from the turning points (N m s/rad)", blank)]
+        return View([plots.ringdown_fit_plot(t, twist)],
+                    f"{setting}: the fit refuses the trace, so only the measured twist is drawn.",
+                    readouts, f"The fit refused the trace: {reason}.")
+    k_hand, c_hand = plots.decrement_estimate(fit.log_decrement_initial,
+                                              fit.damped_frequency_initial,
+                                              joint.reduced_inertia)
+    readouts = [
+        ("Turning points used", str(fit.n_peaks)),
+        ("Log decrement δ_log, fit", fmt(fit.log_decrement, 4)),
+        ("δ_log of the true joint", fmt(truth, 4)),
+        ("Damped frequency fd, fit (Hz)", fmt(fit.damped_frequency / (2.0 * math.pi), 4)),
+        ("Stiffness k, fit (N m/rad)", fmt(fit.k, 4)),
+        ("Error of k (%)", fmt(100.0 * (fit.k / k - 1.0), 2)),
+        ("Damping c, fit (N m s/rad)", fmt(fit.c, 4)),
+        ("Error of c (%)", fmt(100.0 * (fit.c / c - 1.0), 2)),
+        ("k from the turning points (N m/rad)", fmt(k_hand, 4)),
+        ("c from the turning points (N m s/rad)", fmt(c_hand, 4)),
+    ]
+    return View([plots.ringdown_fit_plot(t, twist, fit)],
+                f"{setting}: the least-squares decay gives k = {fmt(fit.k, 3)} N m/rad and "
+                f"c = {fmt(fit.c, 4)} N m s/rad from {fit.n_peaks} turning points and every "
+                f"sample.",
+                readouts,
+                f"The fit misses the true joint by {fmt(100 * abs(fit.k / k - 1), 2)} % in k and "
+                f"{fmt(100 * abs(fit.c / c - 1), 2)} % in c.")
+
+
+def ringdown_panel(noise=0.5, duration=1.0, c=0.2) -> LivePanel:
+    """Lesson 9: sliders for the noise, the record length and the true damping.
+
+    Parameters
+    ----------
+    noise : float, default 0.5
+        Initial noise of each encoder, mrad, in [0, 5].
+    duration : float, default 1.0
+        Initial record length, s, in [0.2, 2].
+    c : float, default 0.2
+        Initial true damping, N m s/rad, in [0.02, 0.6].
+
+    Returns
+    -------
+    LivePanel
+        Controls ``noise``, ``duration`` and ``c``; view :func:`ringdown_view`.
+    """
+    controls = {"noise": slider("noise", noise, 0.0, 5.0, 0.1, "mrad"),
+                "duration": slider("record length", duration, 0.2, 2.0, 0.05, "s"),
+                "c": slider("true c", c, 0.02, 0.6, 0.01, "N m s/rad")}
+    return LivePanel(ringdown_view, controls, title="Identify k and c from a noisy tap test")
+
+
+#: The shaper kinds of lesson 10's panel, in slider order, and what the slider shows.
+SHAPER_CHOICES = (("none", "none"), ("zv", "ZV"), ("zvd", "ZVD"))
+#: Stiffnesses lesson 10's sliders offer, N m/rad (both the assumed and the true one).
+SHAPING_K_RANGE = (2.0, 32.0)
+
+
+@functools.lru_cache(maxsize=64)
+def _sensitivity_curves(k_assumed: float, c: float) -> Plot:
+    """The sensitivity plot over every true stiffness the panel offers (cached per design)."""
+    lo, hi = SHAPING_K_RANGE
+    ratios = np.geomspace(lo / k_assumed, hi / k_assumed, 121)
+    return plots.sensitivity_plot(Joint(k=k_assumed, c=c), ratios, xscale="log")
+
+
+def shaping_view(k_assumed=8.0, k_true=8.0, kind=1.0, *, c=0.2, u=1.0) -> View:
+    """Lesson 10's panel: a step shaped for one stiffness, driving a joint of another.
+
+    Parameters
+    ----------
+    k_assumed : float, default 8.0
+        Stiffness the shaper is designed for, N m/rad.
+    k_true : float, default 8.0
+        Stiffness of the joint the command drives, N m/rad.
+    kind : float, default 1.0
+        Index into :data:`SHAPER_CHOICES`: 0 no shaper, 1 ZV, 2 ZVD.
+    c : float, default 0.2
+        Coupling damping of both joints, N m s/rad.
+    u : float, default 1.0
+        Size of the step, N m.
+
+    Returns
+    -------
+    View
+        Top: the twist of the true joint under the command and under the
+        plain step, with its equilibrium (rad); middle: the command (N m);
+        bottom: :func:`flexjoint.plots.sensitivity_plot` with this setting
+        marked. Readouts of the shaper, the delay and the residual vibration.
+    """
+    name, label = SHAPER_CHOICES[int(kind)]
+    assumed, true = Joint(k=k_assumed, c=c), Joint(k=k_true, c=c)
+    segments = plots.shaped_step(assumed, name, u)
+    plain_segments = [(0.0, float(u))]
+    t = plots.LESSON_TIMES
+    shaped = solve_piecewise(true, t, segments)
+    plain = solve_piecewise(true, t, plain_segments)
+    R, R0 = residual_vibration(true, segments), residual_vibration(true, plain_segments)
+    eq = float(shaped.relative_equilibrium_twist[-1])
+    color, style = plots.SHAPER_STYLES[name][1:]
+    legend = "plain step (no shaper)" if name == "none" else f"{label}-shaped step"
+    twist_plot = Plot([
+        plots.Curve("plain", "plain step", t, plain.twist, "reddish_purple",
+                    linestyle=(0, (1, 1.5))),
+        plots.Curve("shaped", legend, t, shaped.twist, color, linestyle=style),
+        plots.Curve("equilibrium", "equilibrium twist", t, eq, "reference", dashed=True)],
+        "Time (s)", "Twist (rad)")
+    torque_plot = Plot([plots.Curve("command", legend, t, shaped.u, color, linestyle=style)],
+                       "Time (s)", "Motor torque u (N m)")
+    ratio = k_true / k_assumed
+    base = _sensitivity_curves(float(k_assumed), float(c))
+    sensitivity = base._replace(curves=[*base.curves, plots.sensitivity_mark(ratio, R / R0)])
+    settle = plots.settling_time(t, shaped.twist, eq)
+    times = [s for s, _ in segments]
+    amplitudes = np.diff([0.0] + [v for _, v in segments]) / u
+    readouts = [
+        ("Shaper", label),
+        ("Designed for fd (Hz)", fmt(assumed.damped_frequency_hz, 4)),
+        ("True fd (Hz)", fmt(true.damped_frequency_hz, 4)),
+        ("Impulse amplitudes", " / ".join(fmt(a, 4) for a in amplitudes)),
+        ("Impulse times (s)", " / ".join(fmt(s, 4) for s in times)),
+        ("Command complete after (s)", fmt(times[-1], 4)),
+        ("Residual vibration R (rad)", fmt(R)),
+        ("R / R of the plain step (%)", fmt(100.0 * R / R0, 2)),
+        ("Twist within ±5 % of δ_eq from (s)",
+         fmt(settle, 3) if math.isfinite(settle) else f"> {t[-1]:g}"),
+    ]
+    how = "unshaped" if name == "none" else f"{label}-shaped for k = {k_assumed:g} N m/rad"
+    description = (f"A {u:g} N m torque step, {how}, drives a joint of k = {k_true:g} N m/rad: "
+                   f"it leaves {fmt(100 * R / R0, 1)} % of the plain step's ringing "
+                   f"({fmt(R, 4)} rad).")
+    return View([twist_plot, torque_plot, sensitivity], description, readouts,
+                f"True / assumed stiffness = {fmt(ratio, 3)}.")
+
+
+def shaping_panel(k_assumed=8.0, k_true=8.0, kind="zv") -> LivePanel:
+    """Lesson 10: sliders for the assumed and the true stiffness and the shaper kind.
+
+    Parameters
+    ----------
+    k_assumed, k_true : float, default 8.0
+        Initial stiffnesses, N m/rad, in :data:`SHAPING_K_RANGE`.
+    kind : {"none", "zv", "zvd"}, default "zv"
+        Initial shaper.
+
+    Returns
+    -------
+    LivePanel
+        Controls ``k_assumed``, ``k_true`` and ``kind`` (a :func:`choice`
+        slider read out as ``none``, ``ZV`` or ``ZVD``); view :func:`shaping_view`.
+    """
+    names = [n for n, _ in SHAPER_CHOICES]
+    if kind not in names:
+        raise ValueError(f"kind must be one of {', '.join(map(repr, names))}, got {kind!r}")
+    lo, hi = SHAPING_K_RANGE
+    controls = {"k_assumed": slider("assumed k", k_assumed, lo, hi, 0.5, "N m/rad"),
+                "k_true": slider("true k", k_true, lo, hi, 0.5, "N m/rad"),
+                "kind": choice("shaper", float(names.index(kind)), range(len(names)),
+                               labels=[label for _, label in SHAPER_CHOICES])}
+    return LivePanel(shaping_view, controls, title="Shape a torque step for a stiffness")
