@@ -1017,8 +1017,9 @@ def agreement_figure(preset_name="damped", duration=1.0, h=1e-4) -> Chart:
 # piecewise solver, the ring-down fit and the shapers of the core; each description
 # quotes the numbers the builder computed.
 
-#: Frequencies of lesson 8's Bode plots, rad/s: 1 to 300 rad/s, evenly spaced on a log axis.
-BODE_OMEGA = np.geomspace(1.0, 300.0, 400)
+#: Frequencies of lesson 8's Bode plots, rad/s: three whole decades, 1 to 1000 rad/s, evenly
+#: spaced on a log axis (a live chart's log axis spans whole decades).
+BODE_OMEGA = np.geomspace(1.0, 1000.0, 481)
 
 
 def bode_omega(joint, omega=BODE_OMEGA) -> np.ndarray:
@@ -1058,7 +1059,8 @@ def bode_plots(joint, omega=BODE_OMEGA) -> list[Plot]:
     list of Plot
         Top: ``theta_mag`` and ``q_mag``, ``20 log10 |G|`` of
         :func:`flexjoint.frequency_response` (dB re 1 rad/(N m)), with markers
-        ``antiresonance`` and ``resonance`` on the motor's curve. Bottom:
+        ``antiresonance`` and ``resonance`` on the motor's curve, the vertical
+        limits from 20 dB under the motor's curve to above the peaks. Bottom:
         ``theta_phase`` and ``q_phase``, its continuous phase (deg).
     """
     if not joint.c > 0.0:
@@ -1068,14 +1070,19 @@ def bode_plots(joint, omega=BODE_OMEGA) -> list[Plot]:
     fr = frequency_response(joint, w)
     marks = frequency_response(joint, [joint.antiresonance, joint.natural_frequency])
     at = marks.magnitude_db("theta")
+    theta_db, q_db = fr.magnitude_db("theta"), fr.magnitude_db("q")
+    # From 20 dB under the motor's curve to just above the peaks: the load's steep tail may
+    # leave the chart at the bottom, the dip and the peak keep their room.
+    limits = (10.0 * math.floor((float(theta_db.min()) - 20.0) / 10.0),
+              10.0 * math.ceil((max(float(theta_db.max()), float(q_db.max())) + 5.0) / 10.0))
     magnitude = Plot([
-        Curve("theta_mag", "motor θ/u", w, fr.magnitude_db("theta"), "motor"),
-        Curve("q_mag", "load q/u", w, fr.magnitude_db("q"), "load"),
+        Curve("theta_mag", "motor θ/u", w, theta_db, "motor"),
+        Curve("q_mag", "load q/u", w, q_db, "load"),
         Curve("antiresonance", "antiresonance ωa = √(k/Jl)", joint.antiresonance, at[0],
               "black", marker="v"),
         Curve("resonance", "resonance ωn = √(k/μ)", joint.natural_frequency, at[1],
               "vermillion", marker="^")],
-        "Frequency ω (rad/s)", "Magnitude (dB re 1 rad/(N m))", xscale="log")
+        "Frequency ω (rad/s)", "Magnitude (dB)", xscale="log", ylim=limits)
     phase = Plot([
         Curve("theta_phase", "motor θ/u", w, fr.phase_deg("theta"), "motor"),
         Curve("q_phase", "load q/u", w, fr.phase_deg("q"), "load")],
@@ -1641,7 +1648,7 @@ def tolerance_band(ratios, values, limit=0.05):
 SENSITIVITY_RATIOS = np.linspace(0.4, 1.8, 281)
 
 
-def sensitivity_plot(joint, ratios=SENSITIVITY_RATIOS, *, limit=0.05, xscale="linear",
+def sensitivity_plot(joint, ratios=SENSITIVITY_RATIOS, *, limit=0.05, against="ratio",
                      mark=None) -> Plot:
     """Residual vibration of ZV and ZVD relative to the plain step, against the stiffness error.
 
@@ -1654,10 +1661,12 @@ def sensitivity_plot(joint, ratios=SENSITIVITY_RATIOS, *, limit=0.05, xscale="li
         underdamped).
     limit : float, default 0.05
         A tolerance drawn as a dashed line, as a share of the plain step's vibration.
-    xscale : {"linear", "log"}, default "linear"
+    against : {"ratio", "stiffness"}, default "ratio"
+        The x axis: the ratio itself, or the true stiffness ``ratio * joint.k``
+        (N m/rad) with short labels that fit a small live chart.
     mark : (float, float), optional
-        A point ``(ratio, relative vibration)`` to mark (a live panel's
-        current setting).
+        A point ``(x, relative vibration)`` to mark, `x` in the unit of the x
+        axis (a live panel's current setting).
 
     Returns
     -------
@@ -1665,25 +1674,31 @@ def sensitivity_plot(joint, ratios=SENSITIVITY_RATIOS, *, limit=0.05, xscale="li
         Keys ``zv``, ``zvd`` (in % of the plain step), ``limit`` and, with
         `mark`, ``now``.
     """
+    if against not in ("ratio", "stiffness"):
+        raise ValueError(f"against must be 'ratio' or 'stiffness', got {against!r}")
     r = np.asarray(ratios, dtype=float)
-    curves = [Curve(kind, f"{SHAPER_STYLES[kind][0]} shaper", r,
+    x = r if against == "ratio" else r * joint.k
+    curves = [Curve(kind, f"{SHAPER_STYLES[kind][0]} shaper", x,
                     100.0 * shaper_sensitivity(joint, kind, r), SHAPER_STYLES[kind][1],
                     linestyle=SHAPER_STYLES[kind][2]) for kind in ("zv", "zvd")]
-    curves.append(Curve("limit", f"{_num(100 * limit)} % of the plain step", r, 100.0 * limit,
-                        "vermillion", dashed=True))
+    curves.append(Curve("limit", f"{_num(100 * limit)} % of the plain step's", x,
+                        100.0 * limit, "vermillion", dashed=True))
     if mark is not None:
         curves.append(sensitivity_mark(*mark))
-    return Plot(curves, "True / assumed stiffness (ratio)",
-                "Residual vibration (% of plain step)", xscale=xscale)
+    if against == "ratio":
+        return Plot(curves, "True / assumed stiffness (ratio)",
+                    "Residual vibration (% of plain step)")
+    return Plot(curves, "True stiffness k (N m/rad)", "Vibration (%)")
 
 
-def sensitivity_mark(ratio, value) -> Curve:
+def sensitivity_mark(x, value) -> Curve:
     """The marker of one setting on :func:`sensitivity_plot`.
 
     Parameters
     ----------
-    ratio : float
-        True over assumed stiffness, dimensionless.
+    x : float
+        Where on the x axis: the stiffness ratio (dimensionless) or the true
+        stiffness (N m/rad), as the plot's `against`.
     value : float
         Residual vibration relative to the plain step, as a share (drawn in %).
 
@@ -1692,7 +1707,7 @@ def sensitivity_mark(ratio, value) -> Curve:
     Curve
         Key ``now``.
     """
-    return Curve("now", "this setting", float(ratio), 100.0 * float(value), "black", marker="o")
+    return Curve("now", "this setting", float(x), 100.0 * float(value), "black", marker="o")
 
 
 def sensitivity_figure(joint, ratios=SENSITIVITY_RATIOS, limit=0.05) -> Chart:

@@ -976,7 +976,7 @@ def encoder_panel(k=8.0, c=0.2, ratio=4.0) -> LivePanel:
     controls = {"k": slider("k", k, 1.0, 32.0, 0.5, "N m/rad"),
                 "c": slider("c", c, 0.01, 1.0, 0.01, "N m s/rad"),
                 "ratio": slider("Jl/Jm", ratio, 0.25, 16.0, 0.25)}
-    return LivePanel(encoder_view, controls,
+    return LivePanel(encoder_view, controls, plot_height=200,
                      title="What a torque does to the motor and to the load")
 
 
@@ -1120,8 +1120,8 @@ SHAPING_K_RANGE = (2.0, 32.0)
 def _sensitivity_curves(k_assumed: float, c: float) -> Plot:
     """The sensitivity plot over every true stiffness the panel offers (cached per design)."""
     lo, hi = SHAPING_K_RANGE
-    ratios = np.geomspace(lo / k_assumed, hi / k_assumed, 121)
-    return plots.sensitivity_plot(Joint(k=k_assumed, c=c), ratios, xscale="log")
+    ratios = np.linspace(lo / k_assumed, hi / k_assumed, 121)
+    return plots.sensitivity_plot(Joint(k=k_assumed, c=c), ratios, against="stiffness")
 
 
 def shaping_view(k_assumed=8.0, k_true=8.0, kind=1.0, *, c=0.2, u=1.0) -> View:
@@ -1145,8 +1145,8 @@ def shaping_view(k_assumed=8.0, k_true=8.0, kind=1.0, *, c=0.2, u=1.0) -> View:
     View
         Top: the twist of the true joint under the command and under the
         plain step, with its equilibrium (rad); middle: the command (N m);
-        bottom: :func:`flexjoint.plots.sensitivity_plot` with this setting
-        marked. Readouts of the shaper, the delay and the residual vibration.
+        bottom: :func:`flexjoint.plots.sensitivity_plot` of both shapers
+        against every true stiffness the panel offers, this setting marked. Readouts of the shaper, the delay and the residual vibration.
     """
     name, label = SHAPER_CHOICES[int(kind)]
     assumed, true = Joint(k=k_assumed, c=c), Joint(k=k_true, c=c)
@@ -1166,10 +1166,10 @@ def shaping_view(k_assumed=8.0, k_true=8.0, kind=1.0, *, c=0.2, u=1.0) -> View:
         plots.Curve("equilibrium", "equilibrium twist", t, eq, "reference", dashed=True)],
         "Time (s)", "Twist (rad)")
     torque_plot = Plot([plots.Curve("command", legend, t, shaped.u, color, linestyle=style)],
-                       "Time (s)", "Motor torque u (N m)")
+                       "Time (s)", "Torque u (N m)")
     ratio = k_true / k_assumed
     base = _sensitivity_curves(float(k_assumed), float(c))
-    sensitivity = base._replace(curves=[*base.curves, plots.sensitivity_mark(ratio, R / R0)])
+    sensitivity = base._replace(curves=[*base.curves, plots.sensitivity_mark(k_true, R / R0)])
     settle = plots.settling_time(t, shaped.twist, eq)
     times = [s for s, _ in segments]
     amplitudes = np.diff([0.0] + [v for _, v in segments]) / u
