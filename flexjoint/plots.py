@@ -223,6 +223,18 @@ def _fit_layout(fig) -> None:
     gap = base * avail / (n + (n - 1) * base) + _LEGEND_ROW * (max(rows[1:]) - 1)
     axes_height = (avail - (n - 1) * gap) / n
     fig.subplots_adjust(top=top, hspace=gap / axes_height)
+    # Where the labels under an axes are taller than that allowance, widen the gaps until no
+    # legend touches the axes above it.
+    for _ in range(3):
+        overlap = max((ax.get_legend().get_window_extent(renderer).y1 + _LABEL_PAD
+                       - above.get_tightbbox(renderer).y0
+                       for above, ax in zip(axes, axes[1:]) if ax.get_legend() is not None),
+                      default=0.0)
+        if overlap <= 0.0:
+            break
+        gap += overlap / fig.dpi
+        axes_height = (avail - (n - 1) * gap) / n
+        fig.subplots_adjust(hspace=gap / axes_height)
 
 
 def finish_axes(ax, xlabel: str, ylabel: str, *, legend: bool = True) -> None:
@@ -389,6 +401,23 @@ def _limits(ax, plot: Plot) -> None:
         ax.set_ylim(*plot.ylim)
 
 
+def _log_tick(value, _pos=None) -> str:
+    """A decade of a log axis as the live charts write it: ``1``, ``100``, ``0.01``, ``1e-7``."""
+    if not value > 0:
+        return ""
+    if abs(math.log10(value)) < 3:
+        return f"{value:g}"
+    mantissa, exponent = f"{value:.0e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def _log_formatter():
+    from matplotlib.ticker import FuncFormatter
+
+    return FuncFormatter(_log_tick)
+
+
+
 def chart(plots: Sequence[Plot], description: str, *, height: float | None = None) -> Chart:
     """Draw stacked line plots as a described :class:`Chart`.
 
@@ -423,6 +452,9 @@ def chart(plots: Sequence[Plot], description: str, *, height: float | None = Non
     for ax, plot in zip(axes, plots):
         ax.set_xscale(plot.xscale)
         ax.set_yscale(plot.yscale)
+        for axis, scale in ((ax.xaxis, plot.xscale), (ax.yaxis, plot.yscale)):
+            if scale == "log":
+                axis.set_major_formatter(_log_formatter())
         for curve in plot.curves:
             if curve.key in lines:
                 raise ValueError(f"curve key {curve.key!r} appears twice in one chart")

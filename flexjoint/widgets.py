@@ -1054,7 +1054,7 @@ def ringdown_view(noise=0.5, duration=1.0, c=0.2, *, k=8.0) -> View:
     if fit is None:
         blank = fmt(None)
         readouts = [("Turning points used", blank), ("Log decrement δ_log, fit", blank),
-                    ("δ_log of the true joint", fmt(truth, 4)),
+                    ("δ_log of the true joint", fmt(truth)),
                     ("Damped frequency fd, fit (Hz)", blank),
                     ("Stiffness k, fit (N m/rad)", blank), ("Error of k (%)", blank),
                     ("Damping c, fit (N m s/rad)", blank), ("Error of c (%)", blank),
@@ -1069,7 +1069,7 @@ def ringdown_view(noise=0.5, duration=1.0, c=0.2, *, k=8.0) -> View:
     readouts = [
         ("Turning points used", str(fit.n_peaks)),
         ("Log decrement δ_log, fit", fmt(fit.log_decrement, 4)),
-        ("δ_log of the true joint", fmt(truth, 4)),
+        ("δ_log of the true joint", fmt(truth)),
         ("Damped frequency fd, fit (Hz)", fmt(fit.damped_frequency / (2.0 * math.pi), 4)),
         ("Stiffness k, fit (N m/rad)", fmt(fit.k, 4)),
         ("Error of k (%)", fmt(100.0 * (fit.k / k - 1.0), 2)),
