@@ -1,0 +1,92 @@
+"""Lesson 10's shaping panel in JupyterLab at 1400x900, as a keyboard user meets it.
+
+The lesson runs top to bottom in a JupyterLab of its own (served beside the lab, as
+``servers.jupyter_lab`` does for the others). Its panel fits the screen, its three
+sliders are named by their labels and read out with their units (the shaper slider
+reads "ZV", not a number); an arrow key on the true stiffness changes the readouts to
+the core's figures for the new joint and redraws the chart; the shaper slider steps to
+ZVD and the readouts show its three impulses.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import flexjoint as fj
+from servers import jupyter_lab, open_lab_in_jupyterlab, wait_for_panel
+
+pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(300)]
+
+LESSON = "10_move_without_ringing.ipynb"
+VIEWPORT = {"width": 1400, "height": 900}
+
+
+@pytest.fixture(scope="module")
+def lesson_lab(browser, tmp_path_factory):
+    """A JupyterLab serving lesson 10 (beside the lab and the other served lessons).
+
+    Asks for ``browser`` first, so it skips (or fails in CI) exactly as the others do
+    when Chromium is missing.
+    """
+    from servers import REPO
+
+    text = (REPO / "notebooks" / LESSON).read_text(encoding="utf-8")
+    with jupyter_lab(tmp_path_factory.mktemp("lesson10"), extra={LESSON: text}) as server:
+        yield server
+
+
+def _readouts(page) -> str:
+    return page.locator(".fj-panel .fj-readout-box").inner_text()
+
+
+def _wait_for_readout(page, text):
+    page.wait_for_function(
+        "(v) => document.querySelector('.fj-panel .fj-readout-box').textContent.includes(v)",
+        arg=text, timeout=15_000)
+
+
+def _chart_pixels(page) -> str:
+    """The first chart's canvas as a data URL (changes whenever uPlot redraws it differently)."""
+    return page.evaluate("() => document.querySelector('.fj-panel canvas').toDataURL()")
+
+
+def test_shaping_panel_slider_changes_chart_and_readouts(lesson_lab, page):
+    page.set_viewport_size(VIEWPORT)
+    open_lab_in_jupyterlab(page, lesson_lab, name=LESSON, wait=wait_for_panel, timeout=120_000)
+    panel = page.locator(".fj-panel").first
+    panel.scroll_into_view_if_needed()
+    box = panel.bounding_box()
+    assert box["height"] <= 900 - 150 and box["width"] <= 1400 - 300, box
+
+    labels = page.evaluate("""() => [...document.querySelectorAll('.fj-panel input[type=range]')]
+        .map(s => [document.querySelector(`label[for="${s.id}"]`).textContent,
+                   s.getAttribute('aria-valuetext')])""")
+    assert labels == [["assumed k (N m/rad)", "8.0 N m/rad"], ["true k (N m/rad)", "8.0 N m/rad"],
+                      ["shaper", "ZV"]]
+    assert "0.7139 / 0.2861" in _readouts(page) and "0.1463" in _readouts(page)
+
+    # one arrow key on the true stiffness: 8.0 -> 8.5 N m/rad
+    before = _chart_pixels(page)
+    frame = int(page.locator(".fj-panel .fj-live").get_attribute("data-frame"))
+    page.locator(".fj-panel .fj-slider-k_true input").focus()
+    page.keyboard.press("ArrowRight")
+    joint = fj.Joint(k=8.0, c=0.2)
+    share = fj.fmt(100 * float(fj.shaper_sensitivity(joint, "zv", 8.5 / 8.0)), 2)
+    _wait_for_readout(page, fj.fmt(fj.Joint(k=8.5, c=0.2).damped_frequency_hz, 4))
+    _wait_for_readout(page, share)
+    page.wait_for_function(
+        "(n) => Number(document.querySelector('.fj-panel .fj-live').dataset.frame) > n",
+        arg=frame, timeout=15_000)
+    assert page.locator(".fj-panel .fj-slider-k_true input").get_attribute(
+        "aria-valuetext") == "8.5 N m/rad"
+    assert "k = 8.5 N m/rad" in page.locator(".fj-panel .fj-description").first.inner_text()
+    assert _chart_pixels(page) != before
+
+    # the shaper slider steps through its named options
+    page.locator(".fj-panel .fj-slider-kind input").focus()
+    page.keyboard.press("ArrowRight")
+    page.wait_for_function("() => document.querySelector('.fj-panel .fj-slider-kind input')"
+                           ".getAttribute('aria-valuetext') === 'ZVD'", timeout=15_000)
+    _wait_for_readout(page, "0.5097 / 0.4085 / 0.0818")
+    assert "0.2927" in _readouts(page)
+    assert not page.page_errors, page.page_errors
