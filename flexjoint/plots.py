@@ -1339,10 +1339,15 @@ def servo_move_figure(move: ServoMove) -> Chart:
                   "Time (s)", "Angle (rad)", cursor=T, cursor_label="motor arrives")
     torque = Plot([Curve("torque", "Motor torque u of the servo", t, move.torque, "motor_work")],
                   "Time (s)", "Torque (N m)", cursor=T)
+    j = move.joint
+    zeta_a = j.c / (2.0 * math.sqrt(j.k * j.Jl))     # the load on the spring, motor held
+    ring = (f"at {fmt(j.antiresonance_hz * math.sqrt(1.0 - zeta_a ** 2), 2)} Hz, just below the "
+            f"antiresonance {fmt(j.antiresonance_hz, 2)} Hz," if zeta_a < 1.0 else
+            "without swinging back,")
     desc = (f"A motor servo moves θ by {_num(move.distance)} rad in {_num(T)} s and holds it: "
             f"the encoder reads the target from {_num(T)} s on, while the load still swings up "
-            f"to {fmt(np.degrees(swing), 1)}° about it at about "
-            f"{fmt(move.joint.antiresonance_hz, 2)} Hz, and the servo's torque swings with it.")
+            f"to {fmt(np.degrees(swing), 1)}° about it {ring} and the servo's torque swings "
+            f"with it.")
     return chart([angles, torque], desc)
 
 

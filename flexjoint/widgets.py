@@ -1181,7 +1181,7 @@ def shaping_view(k_assumed=8.0, k_true=8.0, kind=1.0, *, c=0.2, u=1.0) -> View:
         ("Impulse times (s)", " / ".join(fmt(s, 4) for s in times)),
         ("Command complete after (s)", fmt(times[-1], 4)),
         ("Residual vibration R (rad)", fmt(R)),
-        ("R / R of the plain step (%)", fmt(100.0 * R / R0, 2)),
+        ("R relative to the plain step (%)", fmt(100.0 * R / R0, 2)),
         ("Twist within ±5 % of δ_eq from (s)",
          fmt(settle, 3) if math.isfinite(settle) else f"> {t[-1]:g}"),
     ]

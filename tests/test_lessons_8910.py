@@ -320,13 +320,13 @@ def test_shaping_panel_reads_out_the_course_shaper_and_follows_its_sliders():
     assert got["Impulse times (s)"] == "0.0000 / 0.1463"
     assert got["Command complete after (s)"] == "0.1463"
     assert got["Designed for fd (Hz)"] == got["True fd (Hz)"] == "3.4170"
-    assert got["R / R of the plain step (%)"] == "0.00"
+    assert got["R relative to the plain step (%)"] == "0.00"
     spec = next(c for c in p.widget.spec["controls"] if c["name"] == "kind")
     assert spec["options"] == ["none", "ZV", "ZVD"] and spec["values"] == [0.0, 1.0, 2.0]
     p.set(k_true=10.0)                                   # the joint is 25 % stiffer
     got = p.readout_values()
     v = float(fj.shaper_sensitivity(JOINT, "zv", 1.25))
-    assert got["R / R of the plain step (%)"] == fj.fmt(100 * v, 2)
+    assert got["R relative to the plain step (%)"] == fj.fmt(100 * v, 2)
     true = fj.Joint(k=10.0, c=0.2)
     steps = fj.shaper(JOINT, "zv").shape_step(1.0)
     assert got["Residual vibration R (rad)"] == fj.fmt(fj.residual_vibration(true, steps))
@@ -341,9 +341,9 @@ def test_shaping_panel_reads_out_the_course_shaper_and_follows_its_sliders():
     got = p.readout_values()
     assert got["Impulse amplitudes"] == "0.5097 / 0.4085 / 0.0818"
     assert got["Impulse times (s)"] == "0.0000 / 0.1463 / 0.2927"
-    assert got["R / R of the plain step (%)"] == fj.fmt(100 * v * v, 2)
+    assert got["R relative to the plain step (%)"] == fj.fmt(100 * v * v, 2)
     p.set(kind=0.0)
-    assert p.readout_values()["R / R of the plain step (%)"] == "100.00"
+    assert p.readout_values()["R relative to the plain step (%)"] == "100.00"
     assert p.widget.spec["plots"][0]["series"][1]["label"] == "plain step (no shaper)"
     with pytest.raises(ValueError, match=r"shaper slider value must be one of"):
         p.set(kind=0.5)
