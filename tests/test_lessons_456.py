@@ -14,6 +14,8 @@ import pytest
 import flexjoint as fj
 from flexjoint import plots, widgets
 
+from chart_checks import convention_problems
+
 UNIT = re.compile(r"\(.+\)\s*$")
 MU = 0.02 * 0.08 / 0.10          # reduced inertia of the course joint, kg m^2
 
@@ -37,24 +39,8 @@ def charts():
 
 
 def test_every_chart_has_units_legend_colours_and_one_line_description(charts):
-    from matplotlib.colors import to_hex
-
-    from flexjoint.style import OKABE_ITO
-
-    allowed = {v.lower() for v in OKABE_ITO.values()}
     for chart in charts:
-        for ax in chart.axes:
-            assert UNIT.search(ax.get_xlabel()), ax.get_xlabel()
-            assert UNIT.search(ax.get_ylabel()), ax.get_ylabel()
-            legend = ax.get_legend()
-            assert legend is not None
-            drawn = {ln.get_label() for ln in ax.get_lines() if not ln.get_label().startswith("_")}
-            assert {t.get_text() for t in legend.get_texts()} == drawn
-            for line in ax.get_lines():
-                assert to_hex(line.get_color()) in allowed
-        assert chart.description and "\n" not in chart.description
-        assert chart._repr_mimebundle_()[0]["text/plain"] == chart.description
-        assert "0x" not in repr(chart)
+        assert convention_problems(chart) == [], chart.description
 
 
 def test_nothing_is_clipped_and_legends_fit(charts, layout_problems):

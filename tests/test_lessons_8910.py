@@ -9,35 +9,17 @@ with the chart code under test.
 """
 
 import math
-import re
 
 import numpy as np
 import pytest
 
 import flexjoint as fj
 from flexjoint import plots, widgets
-from flexjoint.live import unpack
 
-UNIT = re.compile(r"\(.+\)\s*$")
+from chart_checks import convention_problems, curve, sent
+
 JOINT = fj.Joint(k=8.0, c=0.2)
 MU = 0.02 * 0.08 / 0.10          # reduced inertia of the course joint, kg m^2
-
-
-def _curve(plot_list, key):
-    """``(x, y)`` of the curve `key` among `plot_list`, float64, broadcast."""
-    found = [c for p in plot_list for c in p.curves if c.key == key]
-    assert len(found) == 1, key
-    x, y = np.broadcast_arrays(np.asarray(found[0].x, float), np.asarray(found[0].y, float))
-    return np.atleast_1d(x), np.atleast_1d(y)
-
-
-def _sent(panel, key):
-    """``(x, y)`` of the curve `key` as the browser receives it (float32)."""
-    keys = [[c.key for c in p.curves] for p in panel.current.plots]
-    for plot_keys, cols in zip(keys, unpack(panel.widget.data, panel.widget.frame["index"])):
-        if key in plot_keys:
-            return cols[plot_keys.index(key)]
-    raise KeyError(key)
 
 
 def _tap_trace(noise=0.0005, duration=1.0, joint=JOINT):
@@ -71,26 +53,8 @@ def charts():
 
 
 def test_every_chart_has_units_legend_colours_and_one_line_description(charts):
-    from matplotlib.colors import to_hex
-
-    from flexjoint.style import OKABE_ITO
-
-    allowed = {v.lower() for v in OKABE_ITO.values()}
     for chart in charts:
-        for ax in chart.axes:
-            assert UNIT.search(ax.get_xlabel()), ax.get_xlabel()
-            assert UNIT.search(ax.get_ylabel()), ax.get_ylabel()
-            legend = ax.get_legend()
-            assert legend is not None
-            drawn = {ln.get_label() for ln in ax.get_lines() if not ln.get_label().startswith("_")}
-            assert {t.get_text() for t in legend.get_texts()} == drawn
-            for line in ax.get_lines():
-                assert to_hex(line.get_color()) in allowed
-        assert chart.description and "\n" not in chart.description
-        bundle, metadata = chart._repr_mimebundle_()
-        assert bundle["text/plain"] == chart.description
-        assert metadata == {"image/png": {"alt": chart.description}}
-        assert not re.search(r"\bnan\b", chart.description) and "0x" not in repr(chart)
+        assert convention_problems(chart) == [], chart.description
 
 
 def test_nothing_is_clipped_and_legends_fit(charts, layout_problems):
@@ -107,24 +71,24 @@ def test_no_pyplot_state_left_behind(charts):
 # -- lesson 08 --------------------------------------------------------------------------
 def test_bode_curves_are_the_frequency_response():
     magnitude, phase = plots.bode_plots(JOINT)
-    w, theta_db = _curve([magnitude], "theta_mag")
+    w, theta_db = curve([magnitude], "theta_mag")
     fr = fj.frequency_response(JOINT, w)
     np.testing.assert_array_equal(theta_db, fr.magnitude_db("theta"))
-    np.testing.assert_array_equal(_curve([magnitude], "q_mag")[1], fr.magnitude_db("q"))
-    np.testing.assert_array_equal(_curve([phase], "theta_phase")[1], fr.phase_deg("theta"))
-    np.testing.assert_array_equal(_curve([phase], "q_phase")[1], fr.phase_deg("q"))
+    np.testing.assert_array_equal(curve([magnitude], "q_mag")[1], fr.magnitude_db("q"))
+    np.testing.assert_array_equal(curve([phase], "theta_phase")[1], fr.phase_deg("theta"))
+    np.testing.assert_array_equal(curve([phase], "q_phase")[1], fr.phase_deg("q"))
     # ...which are the transfer functions written out: (Jl s^2 + c s + k)/(s^2 D), (c s + k)/(s^2 D)
     s = 1j * w
     D = 0.02 * 0.08 * s**2 + 0.2 * 0.1 * s + 8.0 * 0.1
     np.testing.assert_allclose(theta_db, 20 * np.log10(abs((0.08 * s**2 + 0.2 * s + 8) / (s**2 * D))),
                                rtol=0, atol=1e-9)
-    np.testing.assert_allclose(_curve([magnitude], "q_mag")[1],
+    np.testing.assert_allclose(curve([magnitude], "q_mag")[1],
                                20 * np.log10(abs((0.2 * s + 8) / (s**2 * D))), rtol=0, atol=1e-9)
     # the grid samples the dip and the peak where they are, and the markers sit on them
     assert 10.0 in w and JOINT.natural_frequency in w
-    x, y = _curve([magnitude], "antiresonance")
+    x, y = curve([magnitude], "antiresonance")
     assert x[0] == 10.0 and y[0] == pytest.approx(theta_db[w == 10.0][0], abs=0)
-    x, y = _curve([magnitude], "resonance")
+    x, y = curve([magnitude], "resonance")
     assert x[0] == pytest.approx(22.360680, abs=5e-7)
     assert y[0] == theta_db[w == JOINT.natural_frequency][0]
     assert magnitude.xscale == phase.xscale == "log"
@@ -171,9 +135,9 @@ def test_encoder_panel_reads_out_the_course_figures_and_follows_its_sliders():
     assert got["ωn/ωa = √(1 + Jl/Jm)"] == fj.fmt(math.sqrt(2), 4)
     assert p.widget.data != data
     joint = fj.Joint(k=16.0, c=0.2, Jm=0.08, Jl=0.08)
-    w, y = _curve(p.current.plots, "theta_mag")
+    w, y = curve(p.current.plots, "theta_mag")
     np.testing.assert_array_equal(y, fj.frequency_response(joint, w).magnitude_db("theta"))
-    w32, y32 = _sent(p, "q_phase")                    # what the browser draws
+    w32, y32 = sent(p, "q_phase")                    # what the browser draws
     np.testing.assert_allclose(y32, fj.frequency_response(joint, w32.astype(float)).phase_deg("q"),
                                rtol=1e-5, atol=1e-3)
     assert "14.142 rad/s" in p.widget.frame["description"]
@@ -232,20 +196,20 @@ def test_ringdown_panel_reads_out_the_fit_of_identify_ringdown():
     assert got["Log decrement δ_log, fit"] == fj.fmt(fit.log_decrement, 4)
     assert got["Error of k (%)"] == fj.fmt(100 * (fit.k / 8 - 1), 2)
     assert abs(fit.k / 8 - 1) < 0.01 and abs(fit.c / 0.2 - 1) < 0.01
-    x, y = _curve(p.current.plots, "fit")
+    x, y = curve(p.current.plots, "fit")
     np.testing.assert_array_equal(y, fit.decay(t))
     sigma = fit.zeta * fit.natural_frequency
-    np.testing.assert_allclose(_curve(p.current.plots, "upper")[1],
+    np.testing.assert_allclose(curve(p.current.plots, "upper")[1],
                                fit.offset + fit.amplitude * np.exp(-sigma * t), rtol=1e-12)
-    tx, ty = _curve(p.current.plots, "turns")
+    tx, ty = curve(p.current.plots, "turns")
     np.testing.assert_array_equal(tx, t[fit.peaks])
     # a trace the fit refuses: the fit's curves are empty, the readouts dashes, the note says why
     p.set(noise=5.0)
     got = p.readout_values()
     assert got["Stiffness k, fit (N m/rad)"] == fj.fmt(None) == "—"
     assert p.current.note.startswith("The fit refused the trace: found")
-    assert _curve(p.current.plots, "fit")[0].size == 0
-    assert _sent(p, "fit")[0].size == 0 and _sent(p, "measured")[0].size == 1001
+    assert curve(p.current.plots, "fit")[0].size == 0
+    assert sent(p, "fit")[0].size == 0 and sent(p, "measured")[0].size == 1001
     with pytest.raises(ValueError, match="turning point"):
         fj.identify_ringdown(*_tap_trace(0.005), Jm=0.02, Jl=0.08)
     p.set(noise=0.0, duration=2.0, c=0.05)
@@ -330,11 +294,11 @@ def test_shaping_panel_reads_out_the_course_shaper_and_follows_its_sliders():
     true = fj.Joint(k=10.0, c=0.2)
     steps = fj.shaper(JOINT, "zv").shape_step(1.0)
     assert got["Residual vibration R (rad)"] == fj.fmt(fj.residual_vibration(true, steps))
-    t, y = _curve(p.current.plots, "shaped")
+    t, y = curve(p.current.plots, "shaped")
     np.testing.assert_array_equal(y, fj.solve_piecewise(true, t, steps).twist)
-    x, y = _curve(p.current.plots, "now")
+    x, y = curve(p.current.plots, "now")
     assert x[0] == 10.0 and y[0] == pytest.approx(100 * v, rel=1e-12)
-    x, y = _curve(p.current.plots, "zv")             # over every true k the slider offers
+    x, y = curve(p.current.plots, "zv")             # over every true k the slider offers
     assert x[0] == pytest.approx(2.0) and x[-1] == pytest.approx(32.0)
     np.testing.assert_allclose(y, 100 * fj.shaper_sensitivity(JOINT, "zv", x / 8.0), rtol=1e-12)
     p.set(kind=2.0)

@@ -15,7 +15,8 @@ import pytest
 import flexjoint as fj
 from flexjoint import plots, widgets
 
-UNIT = re.compile(r"\(.+\)\s*$")
+from chart_checks import UNIT, curve, sent
+
 
 
 def _charts():
@@ -152,25 +153,6 @@ def test_import_flexjoint_stays_light():
 
 
 # -- live panels -----------------------------------------------------------------------
-def curve(panel, key):
-    """``(x, y)`` of the curve `key` in the panel's current view, float64."""
-    found = [c for plot in panel.current.plots for c in plot.curves if c.key == key]
-    assert len(found) == 1, key
-    x, y = np.broadcast_arrays(np.asarray(found[0].x, float), np.asarray(found[0].y, float))
-    return np.atleast_1d(x), np.atleast_1d(y)
-
-
-def sent(panel, key):
-    """``(x, y)`` of the curve `key` as the browser receives it (float32 bytes)."""
-    from flexjoint.live import unpack
-
-    keys = [[c.key for c in plot.curves] for plot in panel.current.plots]
-    for plot_keys, cols in zip(keys, unpack(panel.widget.data, panel.widget.frame["index"])):
-        if key in plot_keys:
-            return cols[plot_keys.index(key)]
-    raise KeyError(key)
-
-
 def test_release_panel_matches_the_seed_default():
     p = widgets.release_panel()
     got = p.readout_values()
