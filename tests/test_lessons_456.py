@@ -16,7 +16,6 @@ from flexjoint import plots, widgets
 
 from chart_checks import convention_problems
 
-UNIT = re.compile(r"\(.+\)\s*$")
 MU = 0.02 * 0.08 / 0.10          # reduced inertia of the course joint, kg m^2
 
 
