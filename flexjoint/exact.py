@@ -33,11 +33,17 @@ relative accuracy at small ``t``) and ``Q = E*S``::
     x(t)  - x0 = x0*P + (v0 + sigma*x0)*Q
     x'(t) - v0 = v0*P - (sigma*v0 + omega_n**2*x0)*Q
 
-Both vanish exactly at ``t = 0``, so the response is exact there. The four
-states, with the twist and the transmitted torque beside them, are then one
-small matrix product of the coefficients with the rows ``[1, t, t**2, P, Q]``
-(``P`` and ``Q`` are computed once per response and shared by every field),
-and the stored energy follows from three of its rows.
+Both vanish exactly at ``t = 0``, so the response is exact there. ``P`` and
+``Q`` are fixed combinations of two or three basis rows chosen to cost few
+numpy calls (``_TwistMode.basis``: ``[E - 1, T**2 G, T G]`` with ``T =
+tan(wd t/2)`` when the twist oscillates), computed once per response and
+shared by every field. The response is linear in the inputs ``[theta0, q0,
+theta_dot0, q_dot0, twist0, twist_rate0, x0, u, load]`` (each term taken from
+its own input: ``x0 = 0`` gives exactly no oscillation), so one small
+matrix-vector product with a map the joint keeps gives an experiment's
+coefficients; one matrix product of those with the rows ``[1, t, (t**2),
+*basis]`` then gives the four states, the twist, the transmitted torque and
+three root-weighted states whose squares sum to the stored energy.
 No factor grows with time, so heavy damping and long times neither overflow
 nor lose accuracy, and both branches tend to
 ``exp(-sigma t)(x0 + ...t)`` as ``zeta -> 1``: the response is continuous
@@ -75,6 +81,7 @@ class _cached(cached_property):
 #: Longest Simpson interval used for the lab-style damper-loss ledger, s.
 DEFAULT_QUADRATURE_STEP = 0.002
 _minimum, _maximum = np.minimum.reduce, np.maximum.reduce
+_ONE = np.array(1.0)
 #: Keyword inputs of :func:`solve` besides the joint and the times.
 _INPUTS = ("theta0", "q0", "theta_dot0", "q_dot0", "u", "load", "quadrature_step")
 
@@ -93,60 +100,121 @@ class _TwistMode:
             self.gamma = 0.0
             # Eigenvalues -sigma +- i wd: both of modulus omega_n.
             self.rates = (self.wn, self.wn)
-            self.half_wd = 0.5 * self.wd
+            mix = ((1.0, -2.0, 0.0), (0.0, 0.0, 2.0 / self.wd))
         else:
             self.wd = 0.0
             self.gamma = math.sqrt((self.sigma - self.wn) * (self.sigma + self.wn))
             self.s1 = self.wn2 / (self.sigma + self.gamma)  # slow rate, stable form
             self.s2 = self.sigma + self.gamma  # fast rate
             self.rates = (self.s1, self.s2)
+            mix = ((1.0, 0.0), (0.0, 1.0)) if self.gamma == 0.0 else (
+                (1.0, 0.5), (0.0, -0.5 / self.gamma))
+        # The constants of basis() as 0-d arrays: a ufunc takes those faster
+        # than Python floats (about 0.6 us a call), with the same result.
+        self._rate = np.array(-self.s1 if not self.oscillatory else -self.sigma)
+        self._half_wd = np.array(0.5 * self.wd)
+        self._fast = np.array(-2.0 * self.gamma)
+        #: ``[P, Q] = mix @ basis``, shape (2, size): see :meth:`basis`.
+        self.mix = np.array(mix)
+        self.size = len(mix[0])
+        #: ``[1, t, t**2, P, Q] = fold[3] @ [1, t, t**2, *basis]``, shape (5, 3 + size);
+        #: ``fold[2]`` for the rows ``[1, t, *basis]`` (no ``t**2``), shape (5, 2 + size).
+        full = np.zeros((5, 3 + self.size))
+        full[:3, :3] = np.eye(3)
+        full[3:, 3:] = self.mix
+        self.fold = {3: full, 2: np.delete(full, 2, axis=1)}
+        #: ``sqrt([Jm, Jl, k] / 2)``: the stored energy is the sum of the squares
+        #: of these times ``[theta_dot, q_dot, twist]``.
+        self.root_weights = tuple(math.sqrt(0.5 * v) for v in (joint.Jm, joint.Jl, joint.k))
+        # The response is linear in the inputs [theta0, q0, theta_dot0, q_dot0,
+        # twist0, twist_rate0, x0, u, load]: column i of this map is the
+        # coefficient matrix (raveled) of the unit input i, so an experiment's
+        # coefficients are one matrix-vector product (_Experiment.coefficients).
+        units = np.eye(9)
+        self.response_map = {
+            poly: np.stack([(np.array(_coefficient_rows(joint, self, *e)).reshape(10, 5)
+                             @ fold).ravel() for e in units], axis=1)
+            for poly, fold in self.fold.items()}
 
-    def changes(self, t, out=None):
-        """Return ``(P, Q) = (E*C - 1, E*S)`` at times `t` (arrays of t's shape).
+    def basis(self, t, out):
+        """Fill the rows of `out` (shape ``(nb, n)``) with the basis at times `t` (shape (n,)).
 
-        ``C - 1`` and ``E - 1`` are formed without cancellation (half-angle
-        tangent, ``expm1``), so ``P`` is accurate to a few ulps even where it
-        is tiny. numpy vectorises ``tan`` with SIMD but evaluates float64
-        ``cos`` and ``sin`` one element at a time, hence the half-angle form
-        ``C = (1 - T**2)/(1 + T**2)``, ``sin = 2T/(1 + T**2)``, ``T = tan(wd t/2)``.
-        `out`, if given, is a pair of arrays of t's shape that receive P and Q.
+        ``P`` and ``Q`` are the fixed combinations :attr:`mix` of these rows,
+        chosen so that each row costs few ufunc calls and none cancels:
+
+        * oscillatory: ``[E - 1, T**2 G, T G]`` with ``T = tan(wd t/2)`` and
+          ``G = E/(1 + T**2)``; then ``P = (E - 1) - 2 T**2 G`` (as ``C - 1 =
+          -2T**2/(1 + T**2)``) and ``Q = (2/wd) T G`` (as ``sin = 2T/(1 + T**2)``).
+          numpy vectorises ``tan`` with SIMD but evaluates float64 ``cos`` and
+          ``sin`` one element at a time, hence the half-angle form;
+        * critical: ``[E - 1, E t]``;
+        * overdamped: ``[E - 1, E m]`` with ``m = expm1(-2 gamma t)``.
+
+        ``E - 1`` comes from ``expm1``, so ``P`` keeps its relative accuracy
+        where it is tiny.
         """
-        if out is None:  # work on 1-d buffers (ufuncs return scalars for 0-d input)
-            flat = t.reshape(-1)
-            P, Q = self.changes(flat, out=(np.empty_like(flat), np.empty_like(flat)))
-            return P.reshape(t.shape), Q.reshape(t.shape)
-        P, Q = out
+        rate, one = self._rate, _ONE
         if self.oscillatory:
-            T = np.multiply(t, self.half_wd, out=Q)
-            np.tan(T, out=T)
-            T2 = np.multiply(T, T, out=P)
-            dE = T2 + 1.0  # becomes E/(1 + T**2)
-            if self.sigma:
-                Em1 = np.multiply(t, -self.sigma)
-                np.expm1(Em1, out=Em1)
-                np.divide(Em1 + 1.0, dE, out=dE)
-            else:
-                Em1 = None
-                np.divide(1.0, dE, out=dE)
-            np.multiply(T2, dE, out=P)
-            P *= -2.0
-            if Em1 is not None:
-                P += Em1
-            np.multiply(T, dE, out=Q)
-            Q *= 2.0 / self.wd
-            return P, Q
-        np.multiply(t, -self.s1, out=P)
-        np.expm1(P, out=P)
+            Em1, T2G, TG = out[0], out[1], out[2]  # (indexing is cheaper than unpacking)
+            np.multiply(t, rate, Em1)
+            np.expm1(Em1, Em1)
+            T = np.tan(np.multiply(t, self._half_wd, TG), TG)
+            T2 = np.multiply(T, T, T2G)
+            G = np.add(T2, one)
+            np.divide(np.add(Em1, one), G, G)
+            np.multiply(T2, G, T2G)
+            np.multiply(T, G, TG)
+            return out
+        Em1, R = out[0], out[1]
+        np.expm1(np.multiply(t, rate, Em1), Em1)
         if self.gamma == 0.0:
-            np.add(P, 1.0, out=Q)
-            Q *= t
-            return P, Q
-        m = np.multiply(t, -2.0 * self.gamma, out=Q)
-        np.expm1(m, out=m)
-        m *= P + 1.0  # E*m
-        P += 0.5 * m  # E*(1 + m/2) - 1
-        m *= -0.5 / self.gamma
-        return P, Q
+            np.multiply(np.add(Em1, one, R), t, R)
+        else:
+            np.expm1(np.multiply(t, self._fast, R), R)
+            np.multiply(R, np.add(Em1, one), R)
+        return out
+
+    def basis_at(self, t):
+        """The basis at times `t` of any shape, shape ``(size, t.size)``."""
+        flat = np.asarray(t, dtype=float).reshape(-1)
+        return self.basis(flat, np.empty((self.size, flat.size)))
+
+
+def _coefficient_rows(joint, mode, theta0, q0, theta_dot0, q_dot0, twist0, twist_rate0, x0, u,
+                      load):
+    """The ten coefficient rows of one experiment in the rows ``[1, t, t**2, P, Q]``.
+
+    Returns 50 floats, row by row: theta, q, theta_dot, q_dot, the twist
+    ``theta - q``, the transmitted torque ``k*twist + c*twist_rate``,
+    ``sqrt(Jm/2) theta_dot``, ``sqrt(Jl/2) q_dot``, ``sqrt(k/2) twist`` (the
+    stored energy is the sum of their squares) and the twist rate
+    ``theta_dot - q_dot``, from the split into the
+    mean angle ``alpha`` (constant acceleration) and the twist oscillator
+    (module docstring): ``theta = alpha + motor_share*twist``, ``q = alpha -
+    load_share*twist``. The twist, its rate and its offset from the relative
+    equilibrium ``x0 = twist0 - (Jl*u + Jm*load)/(J*k)`` are inputs of their
+    own (computed by the caller), used wherever they appear: so a common
+    rotation gives exactly zero twist terms, and a start at the equilibrium
+    exactly no oscillation.
+    """
+    J = joint.total_inertia
+    a = (u - load) / J
+    ad = (joint.Jm * theta_dot0 + joint.Jl * q_dot0) / J
+    v0 = twist_rate0
+    tq, rq = v0 + mode.sigma * x0, mode.sigma * v0 + mode.wn2 * x0
+    ms, ls, k, c, tw0, ha = joint.motor_share, joint.load_share, joint.k, joint.c, twist0, 0.5 * a
+    r0, r1, r2 = mode.root_weights
+    msv, msr, lsv, lsr = ms * v0, ms * rq, ls * v0, ls * rq
+    return (theta0, ad, ha, ms * x0, ms * tq,
+            q0, ad, ha, -ls * x0, -ls * tq,
+            theta_dot0, a, 0.0, msv, -msr,
+            q_dot0, a, 0.0, -lsv, lsr,
+            tw0, 0.0, 0.0, x0, tq,
+            k * tw0 + c * v0, 0.0, 0.0, k * x0 + c * v0, k * tq - c * rq,
+            r0 * theta_dot0, r0 * a, 0.0, r0 * msv, -r0 * msr,
+            r1 * q_dot0, r1 * a, 0.0, -r1 * lsv, r1 * lsr,
+            r2 * tw0, 0.0, 0.0, r2 * x0, r2 * tq,
+            v0, 0.0, 0.0, v0, -rq)
 
 
 @lru_cache(maxsize=64)
@@ -160,12 +228,18 @@ class _Experiment:
 
     def __init__(self, joint, theta0, q0, theta_dot0, q_dot0, u, load, quadrature_step):
         self.joint = require_joint(joint)
-        self.theta0 = _checks.real(theta0, "theta0", "rad")
-        self.q0 = _checks.real(q0, "q0", "rad")
-        self.theta_dot0 = _checks.real(theta_dot0, "theta_dot0", "rad/s")
-        self.q_dot0 = _checks.real(q_dot0, "q_dot0", "rad/s")
-        self.u = _checks.real(u, "u", "N m")
-        self.load = _checks.real(load, "load", "N m")
+        if not (type(theta0) is type(q0) is type(theta_dot0) is type(q_dot0) is type(u)
+                is type(load) is float
+                and math.isfinite(theta0 + q0 + theta_dot0 + q_dot0 + u + load)):
+            # anything but six finite floats (the usual case): check and convert each
+            theta0 = _checks.real(theta0, "theta0", "rad")
+            q0 = _checks.real(q0, "q0", "rad")
+            theta_dot0 = _checks.real(theta_dot0, "theta_dot0", "rad/s")
+            q_dot0 = _checks.real(q_dot0, "q_dot0", "rad/s")
+            u = _checks.real(u, "u", "N m")
+            load = _checks.real(load, "load", "N m")
+        self.theta0, self.q0, self.theta_dot0, self.q_dot0 = theta0, q0, theta_dot0, q_dot0
+        self.u, self.load = u, load
         self.quadrature_step = _checks.positive(quadrature_step, "quadrature_step", "s")
 
         J = joint.total_inertia
@@ -178,18 +252,9 @@ class _Experiment:
         self.twist_rate0 = self.theta_dot0 - self.q_dot0
         self.x0 = self.twist0 - self.relative_equilibrium_twist
         self.v0 = self.twist_rate0
-        # x*x, not x**2: float ** raises OverflowError where * gives inf. The
-        # order of operations is the one Response.stored_energy uses.
-        self.energy_weights = (0.5 * joint.Jm, 0.5 * joint.Jl, 0.5 * joint.k)
-        w0, w1, w2 = self.energy_weights
-        self.initial_energy = (w0 * (self.theta_dot0 * self.theta_dot0)
-                               + w1 * (self.q_dot0 * self.q_dot0)
-                               + w2 * (self.twist0 * self.twist0))
-
-        sigma, wn2 = self.mode.sigma, self.mode.wn2
-        #: ``x - x0 = x0*P + twist_q*Q`` and ``x' - v0 = v0*P - rate_q*Q``.
-        self.twist_q = self.v0 + sigma * self.x0
-        self.rate_q = sigma * self.v0 + wn2 * self.x0
+        #: Polynomial rows of the product, ``[1, t]`` or ``[1, t, t**2]``: the
+        #: ``t**2`` row only under a net torque (it has zero coefficients otherwise).
+        self.poly = 3 if self.common_acceleration else 2
 
     #: Latest time already shown to stay inside floating-point range, s.
     checked_until = 0.0
@@ -218,37 +283,55 @@ class _Experiment:
                 "the time t (s)")
         self.checked_until = T
 
-    # Both functions return the change since t = 0, which is exactly 0 at t = 0.
-    def twist_change(self, P, Q):
-        return self.x0 * P + self.twist_q * Q
+    @_cached
+    def change_weights(self):
+        """Weights on the mode's basis of the twist's and the twist rate's change since t = 0.
 
-    def twist_rate_change(self, P, Q):
-        return self.v0 * P - self.rate_q * Q
+        Shape (2, nb): ``twist - twist0 = change_weights[0] @ basis`` and
+        ``twist_rate - twist_rate0 = change_weights[1] @ basis`` (both exactly
+        0 at ``t = 0``, where the basis vanishes).
+        """
+        return self.coefficients[4::5, self.poly:]  # the twist and twist-rate rows
 
     def twist_rate_at(self, t):
-        """Twist rate at arbitrary times (used by the quadratures)."""
-        return self.twist_rate0 + self.twist_rate_change(*self.mode.changes(t))
+        """Twist rate at times `t` (any shape), rad/s (used by the quadratures)."""
+        t = np.asarray(t, dtype=float)
+        change = np.dot(self.change_weights[1], self.mode.basis_at(t))
+        return self.twist_rate0 + change.reshape(t.shape)
 
     @_cached
     def coefficients(self):
-        """``coefficients @ [1, t, t**2, P, Q]``: theta, q, theta_dot, q_dot, twist, tau_s.
+        """``coefficients @ [1, t, (t**2), *basis]``: the rows of :attr:`Response._products`.
 
-        Shape (6, 5). The twist row is ``theta - q`` and the last row the
-        transmitted torque ``k*twist + c*twist_rate``, both linear in the
-        same rows, so the lab's torque and energy come out of the one
-        matrix product that gives the state.
+        Shape (10, poly + nb): ``poly`` polynomial rows (:attr:`poly`) and the
+        ``nb`` rows of the mode's basis (:meth:`_TwistMode.basis`). The rows
+        are theta, q, theta_dot, q_dot, the twist ``theta - q``, the
+        transmitted torque ``k*twist + c*twist_rate``, ``sqrt(Jm/2)
+        theta_dot``, ``sqrt(Jl/2) q_dot``, ``sqrt(k/2) twist`` (the stored
+        energy is the sum of their squares) and the twist rate: all linear in
+        the same rows, so the lab's torque and energy come out of the one
+        matrix product (of the first nine) that gives the state. They are
+        linear in the inputs too: one product of the joint's
+        :attr:`_TwistMode.response_map` (which has the mode's mix ``[P, Q] =
+        mix @ basis`` folded in) with ``[theta0, q0,
+        theta_dot0, q_dot0, twist0, twist_rate0, x0, u, load]``, ``x0`` the
+        twist's offset from the relative equilibrium.
         """
-        j, a, ad = self.joint, self.common_acceleration, self.alpha_dot0
-        ms, ls, x0, v0, tq, rq = (j.motor_share, j.load_share, self.x0, self.v0,
-                                  self.twist_q, self.rate_q)
-        k, c, tw0, ha = j.k, j.c, self.twist0, 0.5 * a
-        return np.array((self.theta0, ad, ha, ms * x0, ms * tq,
-                         self.q0, ad, ha, -ls * x0, -ls * tq,
-                         self.theta_dot0, a, 0.0, ms * v0, -ms * rq,
-                         self.q_dot0, a, 0.0, -ls * v0, ls * rq,
-                         tw0, 0.0, 0.0, x0, tq,
-                         k * tw0 + c * v0, 0.0, 0.0, k * x0 + c * v0, k * tq - c * rq,
-                         )).reshape(6, 5)
+        inputs = np.array((self.theta0, self.q0, self.theta_dot0, self.q_dot0, self.twist0,
+                           self.twist_rate0, self.x0, self.u, self.load))
+        return np.dot(self.mode.response_map[self.poly], inputs).reshape(10, -1)
+
+    @_cached
+    def initial_energy(self):
+        """Stored energy at ``t = 0``, J.
+
+        The sum of the squares of the root-weighted rows at ``t = 0`` (the
+        first column of :attr:`coefficients`, as every basis row vanishes
+        there), in the order :attr:`Response.stored_energy` adds them: the
+        two are equal at ``t = 0``, exactly.
+        """
+        e0, e1, e2 = self.coefficients[6:9, 0].tolist()
+        return e0 * e0 + e1 * e1 + e2 * e2
 
 
 class Response:
@@ -405,40 +488,48 @@ class Response:
     initial_energy = property(lambda self: self._x.initial_energy)
 
     # -- kinematics --------------------------------------------------------------
+    def _shaped(self, flat):
+        """A row of length ``t.size`` in the shape of ``t`` (a float for a scalar ``t``)."""
+        return flat if self.t.ndim == 1 else flat.reshape(self.t.shape)[()]
+
     @_cached
     def _rows(self):
-        """``[1, t, t**2, P, Q]`` at the flattened times, shape (5, n).
+        """``[1, t, (t**2), *basis]`` at the flattened times, shape (poly + nb, n).
 
-        ``P`` and ``Q`` (rows 3 and 4) are filled here and shared by every
-        field; rows 0-2 only when the state is asked for (:attr:`_products`),
-        so the twist alone touches two rows.
+        The mode's basis (the last ``nb`` rows, :meth:`_TwistMode.basis`) is
+        filled here and shared by every field; the polynomial rows
+        (:attr:`_Experiment.poly`) only when the state is asked for
+        (:attr:`_products`), so the twist alone skips them.
         """
-        flat = self.t.reshape(-1)
-        rows = np.empty((5, flat.size))
-        self._x.mode.changes(flat, out=(rows[3], rows[4]))
+        flat, x = self.t.reshape(-1), self._x
+        rows = np.empty((x.poly + x.mode.size, flat.size))
+        x.mode.basis(flat, rows[x.poly:])
         return rows
 
-    @_cached
-    def _changes(self):
-        rows, shape = self._rows, self.t.shape
-        return rows[3].reshape(shape), rows[4].reshape(shape)
 
     @_cached
     def _products(self):
-        """``coefficients @ rows``: theta, q, theta_dot, q_dot, twist, tau_s; shape (6, n)."""
+        """``coefficients @ rows``, shape (9, n): see :attr:`_Experiment.coefficients`.
+
+        Rows: theta, q, theta_dot, q_dot, twist, tau_s and the three
+        root-weighted states whose squares sum to the stored energy.
+        """
         rows, flat = self._rows, self.t.reshape(-1)
-        rows[0] = 1.0
+        rows[0].fill(1.0)
         rows[1] = flat
-        np.multiply(flat, flat, out=rows[2])
-        return self._x.coefficients @ rows
+        if self._x.poly == 3:
+            np.multiply(flat, flat, rows[2])
+        return np.dot(self._x.coefficients[:9], rows)
 
     @_cached
     def _twist_change(self):
-        return self._x.twist_change(*self._changes)
+        x = self._x
+        return np.dot(x.change_weights[0], self._rows[x.poly:]).reshape(self.t.shape)
 
     @_cached
     def _twist_rate_change(self):
-        return self._x.twist_rate_change(*self._changes)
+        x = self._x
+        return np.dot(x.change_weights[1], self._rows[x.poly:]).reshape(self.t.shape)
 
     @_cached
     def _state(self):
@@ -527,7 +618,7 @@ class Response:
         A row of the matrix product that gives the state (equal to
         ``spring_torque + damper_torque`` up to rounding).
         """
-        return self._products[5].reshape(self.t.shape)[()]
+        return self._shaped(self._products[5])
 
     # -- energy ----------------------------------------------------------------------
     @_cached
@@ -549,12 +640,12 @@ class Response:
         :attr:`initial_energy` (so the two are equal at ``t = 0``); equal to
         ``kinetic_energy + spring_energy`` up to rounding.
         """
-        w0, w1, w2 = self._x.energy_weights  # [Jm, Jl, k] / 2
-        square = self._products[2:5] ** 2  # theta_dot, q_dot, twist
-        energy = np.multiply(square[0], w0)
-        energy += np.multiply(square[1], w1, out=square[1])
-        energy += np.multiply(square[2], w2, out=square[2])
-        return energy.reshape(self.t.shape)[()]
+        # sqrt([Jm, Jl, k]/2) * [theta_dot, q_dot, twist]: rows read by nothing
+        # else, so squared and summed in place.
+        square = self._products[6:9]
+        np.multiply(square, square, square)
+        energy = np.add(square[0], square[1], square[0])
+        return self._shaped(np.add(energy, square[2], energy))
 
     @_cached
     def motor_work(self):

@@ -40,3 +40,29 @@ def test_lab_fields_agree_with_their_parts(seed):
         energy = r.kinetic_energy + r.spring_energy
         np.testing.assert_allclose(r.stored_energy, energy, rtol=0,
                                    atol=1e-13 * np.abs(energy).max())
+
+
+@pytest.mark.parametrize("c", [0.0, 0.2, 2 * np.sqrt(8.0 * 0.5 * 0.25 / 0.75), 10.0])
+def test_a_common_rotation_has_exactly_no_twist(c):
+    # The coefficients come from one linear map of the inputs; the twist terms
+    # must come from the twist inputs alone, so that equal angles and speeds
+    # give exactly zero twist and torque (not rounding left from theta0 - q0).
+    j = fj.Joint(k=8.0, c=c, Jm=0.5, Jl=0.25)
+    assert j.regime in {"undamped", "underdamped", "critical", "overdamped"}
+    t = np.linspace(0.0, 3.0, 301)
+    r = fj.solve(j, t, theta0=1e6 + 0.1, q0=1e6 + 0.1, theta_dot0=3.7, q_dot0=3.7)
+    assert not r.twist.any() and not r.twist_rate.any() and not r.transmitted_torque.any()
+    np.testing.assert_array_equal(r.theta, r.q)
+    assert np.all(r.stored_energy == r.initial_energy)
+
+
+@pytest.mark.parametrize("c", [0.0, 0.2, 10.0])
+def test_a_start_at_the_relative_equilibrium_does_not_oscillate_at_all(c):
+    # The twist's offset from equilibrium is an input of the linear map of its
+    # own, so a start exactly there (as the "held" preset's) stays exactly there.
+    j = fj.Joint(k=8.0, c=c)
+    torques = {"u": 0.3, "load": 0.5}
+    twist_eq = fj.solve(j, 0.0, **torques).relative_equilibrium_twist
+    r = fj.solve(j, np.linspace(0.0, 3.0, 301), theta0=twist_eq, **torques)
+    assert np.all(r.twist == twist_eq) and not r.twist_rate.any()
+    np.testing.assert_allclose(r.theta - r.q, r.twist, rtol=0, atol=1e-15)
