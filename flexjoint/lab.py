@@ -612,13 +612,14 @@ class Lab:
             self.apply_preset(name)
 
     def _push(self):
-        """Send the state to the browser: readouts and regime line first (small),
-        then the curves, cursor and acknowledgement together in one message."""
-        self.widget.readouts = readout_html(self.state)
+        """Send the state to the browser: readouts and regime line first, in one
+        small message, then the curves, cursor and acknowledgement together in one."""
         regime = self.state.joint.regime
-        self.widget.status = (f'<p class="fj-regime-line" data-regime="{regime}" '
-                              f'style="border-left:6px solid {COLORS[regime]};padding-left:6px">'
-                              f'{html.escape(self.state.regime_text())}</p>')
+        with self.widget.hold_sync():
+            self.widget.readouts = readout_html(self.state)
+            self.widget.status = (f'<p class="fj-regime-line" data-regime="{regime}" '
+                                  f'style="border-left:6px solid {COLORS[regime]};'
+                                  f'padding-left:6px">{html.escape(self.state.regime_text())}</p>')
         values = self._values()
         if self.widget.values != values:      # a preset or Reset moved the sliders
             self._quiet = True
