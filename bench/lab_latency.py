@@ -10,16 +10,20 @@ each of N key presses on a focused slider, times from the ``keydown`` event to
 * the chart: the live view's canvases redrawn (its ``data-frame`` counter moves);
 * the readout: the readout HTML replaced by the kernel's answer.
 
-The lab's and the panel's stiffness sliders are measured in alternation, so
-both see the same machine load. The stiffness starts a new experiment on
-every step (solve, float32 curves, readouts); the lab's replay-time slider
-only moves the cursor and the readouts. Then 20 fast presses check that the
-final view matches the final value. The last line is::
+The lab's and the panel's stiffness sliders and the peer are pressed in turn,
+press by press, so all three see the same machine load; each readout is also
+divided by the peer's time in the same round. The stiffness starts a new
+experiment on every step (solve, float32 curves, readouts); the lab's
+replay-time slider only moves the cursor and the readouts. Then 20 fast
+presses check that the final view matches the final value. The last line is::
 
     lesson-panel median N ms, lab median M ms
 
 (key press to changed chart, stiffness sliders). Targets: the panel at most
-60 ms and at most 1.3x the lab; readouts at most 30 ms.
+60 ms and at most 1.3x the lab; readouts at most 30 ms, and at most 1.3x the
+peer's round trip in the same round (a readout cannot beat the round trip, so
+where the peer alone takes longer than 30 ms -- a slow or busy machine -- the
+ratio is the target that says whether the readouts add anything to it).
 Run: ``python bench/lab_latency.py [--samples 20]``. Needs /usr/bin/chromium.
 """
 
@@ -150,29 +154,40 @@ def main(argv=None) -> int:
             page.locator(".peer-out").first.wait_for()
             servers.settle(page)
             lab_live, panel_live = ".fj-lab .fj-live", ".fj-panel .fj-live"
-            both = _alternate(page, {
+            turns = _alternate(page, {
                 "lab": (".fj-lab .fj-slider-k input", lab_live, ".fj-lab .fj-readout-box"),
                 "panel": (".fj-panel .fj-slider-k input", panel_live,
-                          ".fj-panel .fj-readout-box")}, args.samples)
-            k_chart, k_text = both["lab"]
-            p_chart, p_text = both["panel"]
+                          ".fj-panel .fj-readout-box"),
+                "peer": (".peer-slider .noUi-handle", None, ".peer-out")}, args.samples)
+            k_chart, k_text = turns["lab"]
+            p_chart, p_text = turns["panel"]
+            floor = turns["peer"][1]
             t_chart, t_text = _measure(page, ".fj-lab .fj-slider-time input", lab_live,
                                        ".fj-lab .fj-readout-box", args.samples)
-            _, floor = _measure(page, ".peer-slider .noUi-handle", None, ".peer-out",
-                                args.samples)
             ok, k_final, freq = _burst(page)
     med = statistics.median
+
+    def paired(texts):  # median over rounds of readout / the peer's time in that round
+        return med(a / b for a, b in zip(texts, floor))
+
+    def verdict(ok):
+        return "PASS" if ok else "FAIL"
+
     print(f"samples per slider: {args.samples} (key press -> changed page content, ms)")
     print(f"peer (bare slider -> kernel -> HTML label) median {med(floor):.1f} ms")
     print(f"replay-time slider: chart median {med(t_chart):.1f} ms, readout median "
           f"{med(t_text):.1f} ms")
     print(f"lab stiffness slider: chart {med(k_chart):.1f} ms = {med(k_chart) / med(floor):.2f}x "
-          f"peer, readout {med(k_text):.1f} ms = {med(k_text) / med(floor):.2f}x peer "
+          f"peer, readout {med(k_text):.1f} ms = {paired(k_text):.2f}x peer "
           f"(max chart {max(k_chart):.1f} ms)")
     ratio = med(p_chart) / med(k_chart)
     print(f"lesson 03 panel stiffness slider: chart {med(p_chart):.1f} ms = {ratio:.2f}x the lab "
-          f"(target <= 60 ms and <= 1.3x: {'PASS' if med(p_chart) <= 60 and ratio <= 1.3 else 'FAIL'}), "
-          f"readout {med(p_text):.1f} ms (target <= 30 ms: {'PASS' if med(p_text) <= 30 else 'FAIL'})")
+          f"(target <= 60 ms and <= 1.3x: {verdict(med(p_chart) <= 60 and ratio <= 1.3)}), "
+          f"readout {med(p_text):.1f} ms = {paired(p_text):.2f}x peer")
+    for name, texts in (("lab", k_text), ("lesson-panel", p_text)):
+        print(f"{name} readouts: <= 30 ms: {verdict(med(texts) <= 30)} ({med(texts):.1f} ms, "
+              f"the peer alone {med(floor):.1f} ms); <= 1.3x the peer in the same round: "
+              f"{verdict(paired(texts) <= 1.3)} ({paired(texts):.2f}x)")
     print(f"burst of 20 presses: final k = {k_final:g} N m/rad, natural frequency {freq} Hz, "
           f"final chart identical to a fresh render: {'yes' if ok else 'NO'}")
     print(f"requests leaving 127.0.0.1: {len(blocked)}")
