@@ -130,11 +130,12 @@ class _TwistMode:
         # twist0, twist_rate0, x0, u, load]: column i of this map is the
         # coefficient matrix (raveled) of the unit input i, so an experiment's
         # coefficients are one matrix-vector product (_Experiment.coefficients).
-        units = np.eye(9)
-        self.response_map = {
-            poly: np.stack([(np.array(_coefficient_rows(joint, self, *e)).reshape(10, 5)
-                             @ fold).ravel() for e in units], axis=1)
-            for poly, fold in self.fold.items()}
+        # All nine unit inputs go through the formula at once, as the rows of
+        # the identity (every new stiffness in the lab builds a mode).
+        columns = np.broadcast_arrays(*_coefficient_rows(joint, self, *np.eye(9)))
+        base = np.array(columns).reshape(10, 5, 9)  # [row, 1 t t**2 P Q, input]
+        self.response_map = {poly: np.einsum("rbi,bk->rki", base, fold).reshape(-1, 9)
+                             for poly, fold in self.fold.items()}
 
     def basis(self, t, out):
         """Fill the rows of `out` (shape ``(nb, n)``) with the basis at times `t` (shape (n,)).
@@ -505,7 +506,6 @@ class Response:
         rows = np.empty((x.poly + x.mode.size, flat.size))
         x.mode.basis(flat, rows[x.poly:])
         return rows
-
 
     @_cached
     def _products(self):

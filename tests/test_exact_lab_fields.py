@@ -42,13 +42,16 @@ def test_lab_fields_agree_with_their_parts(seed):
                                    atol=1e-13 * np.abs(energy).max())
 
 
-@pytest.mark.parametrize("c", [0.0, 0.2, 2 * np.sqrt(8.0 * 0.5 * 0.25 / 0.75), 10.0])
-def test_a_common_rotation_has_exactly_no_twist(c):
+@pytest.mark.parametrize("c, regime", [(0.0, "undamped"), (0.2, "underdamped"),
+                                       (2 * np.sqrt(8.0 * 0.5 * 0.25 / 0.75), "critical"),
+                                       (10.0, "overdamped")])
+def test_a_common_rotation_has_exactly_no_twist(c, regime):
     # The coefficients come from one linear map of the inputs; the twist terms
     # must come from the twist inputs alone, so that equal angles and speeds
     # give exactly zero twist and torque (not rounding left from theta0 - q0).
+    # Every regime's basis is used (c_crit = 2*sqrt(k*mu)).
     j = fj.Joint(k=8.0, c=c, Jm=0.5, Jl=0.25)
-    assert j.regime in {"undamped", "underdamped", "critical", "overdamped"}
+    assert j.regime == regime
     t = np.linspace(0.0, 3.0, 301)
     r = fj.solve(j, t, theta0=1e6 + 0.1, q0=1e6 + 0.1, theta_dot0=3.7, q_dot0=3.7)
     assert not r.twist.any() and not r.twist_rate.any() and not r.transmitted_torque.any()
