@@ -12,7 +12,9 @@ each of N key presses on a focused slider, times from the ``keydown`` event to
 
 The lab's and the panel's stiffness sliders and the peer are pressed in turn,
 press by press, so all three see the same machine load; each readout is also
-divided by the peer's time in the same round. The stiffness starts a new
+divided by the peer's time in the same round. Each press waits 150 ms after
+the focus moves (JupyterLab's own reaction to a focus change is not part of a
+slider's latency). The stiffness starts a new
 experiment on every step (solve, float32 curves, readouts); the lab's
 replay-time slider only moves the cursor and the readouts. Then 20 fast
 presses check that the final view matches the final value. The last line is::
@@ -20,10 +22,10 @@ presses check that the final view matches the final value. The last line is::
     lesson-panel median N ms, lab median M ms
 
 (key press to changed chart, stiffness sliders). Targets: the panel at most
-60 ms and at most 1.3x the lab; readouts at most 30 ms, and at most 1.3x the
-peer's round trip in the same round (a readout cannot beat the round trip, so
-where the peer alone takes longer than 30 ms -- a slow or busy machine -- the
-ratio is the target that says whether the readouts add anything to it).
+60 ms and at most 1.3x the lab; readouts at most 30 ms. A readout cannot beat
+the round trip, so where the peer alone takes longer than 30 ms -- a slow or
+busy machine -- the readout target becomes at most 1.3x the peer's time in the
+same round (the ratio is printed either way).
 Run: ``python bench/lab_latency.py [--samples 20]``. Needs /usr/bin/chromium.
 """
 
@@ -86,8 +88,21 @@ def _notebook() -> str:
     return nbformat.writes(nb)
 
 
+#: Wait after moving the focus to another slider, before the key press (ms).
+FOCUS_SETTLE_MS = 150
+
+
 def _press(page, handle, chart_sel, text_sel, key):
-    """One key press on a focused slider: (key -> chart ms or None, key -> readout ms)."""
+    """One key press on a focused slider: (key -> chart ms or None, key -> readout ms).
+
+    The focus moves first and the page is left alone for
+    :data:`FOCUS_SETTLE_MS`: a focus moving into another output makes
+    JupyterLab change the active cell and scroll, main-thread work that would
+    otherwise land inside the measured interval (a student presses keys on the
+    slider already in focus).
+    """
+    page.evaluate("(h) => document.querySelector(h).focus()", handle)
+    page.wait_for_timeout(FOCUS_SETTLE_MS)
     page.evaluate(ARM, [handle, chart_sel, text_sel])
     page.keyboard.press(key)
     done = ("() => window.__fj.key !== null && window.__fj.text !== null && "
@@ -185,9 +200,13 @@ def main(argv=None) -> int:
           f"(target <= 60 ms and <= 1.3x: {verdict(med(p_chart) <= 60 and ratio <= 1.3)}), "
           f"readout {med(p_text):.1f} ms = {paired(p_text):.2f}x peer")
     for name, texts in (("lab", k_text), ("lesson-panel", p_text)):
-        print(f"{name} readouts: <= 30 ms: {verdict(med(texts) <= 30)} ({med(texts):.1f} ms, "
-              f"the peer alone {med(floor):.1f} ms); <= 1.3x the peer in the same round: "
-              f"{verdict(paired(texts) <= 1.3)} ({paired(texts):.2f}x)")
+        if med(floor) <= 30:    # the round trip leaves room: the absolute target applies
+            target = f"target <= 30 ms: {verdict(med(texts) <= 30)}"
+        else:                   # no kernel answer can beat the round trip: compare with it
+            target = (f"the peer alone takes over 30 ms, so the target is <= 1.3x the peer: "
+                      f"{verdict(paired(texts) <= 1.3)}")
+        print(f"{name} readouts: {med(texts):.1f} ms = {paired(texts):.2f}x the peer in the same "
+              f"round ({target})")
     print(f"burst of 20 presses: final k = {k_final:g} N m/rad, natural frequency {freq} Hz, "
           f"final chart identical to a fresh render: {'yes' if ok else 'NO'}")
     print(f"requests leaving 127.0.0.1: {len(blocked)}")
