@@ -437,12 +437,13 @@ def readout_html(state: LabState) -> str:
     values = state.readouts()
     t = fmt(state.settings.time, 2)
     cells = "".join(
-        f'<div class="fj-readout"><span class="fj-label">{html.escape(label)}'
+        f'<div class="fj-readout" aria-atomic="true"><span class="fj-label">{html.escape(label)}'
         f'{f" ({html.escape(unit)})" if unit else ""}</span>'
         f'<span class="fj-value" data-key="{key}">{fmt(values[key])}</span></div>'
         for key, label, unit in _READOUT_ROWS)
     rows = "".join(
-        f'<tr><th scope="row">{label}</th><td data-key="{key}">{fmt(values[key])}</td></tr>'
+        f'<tr aria-atomic="true"><th scope="row">{label}</th><td data-key="{key}">'
+        f'{fmt(values[key])}</td></tr>'
         for key, label in _ENERGY_ROWS)
     regime = state.joint.regime
     return (

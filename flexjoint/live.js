@@ -109,10 +109,47 @@ function buildControls(spec, id, onChange) {
 function showValue(row, v) {
   const { ctl, input, output, number } = row;
   const pos = ctl.options ? String(Math.max(0, ctl.values.indexOf(v))) : String(v);
+  // write only what differs: every write invalidates style and layout
   if (input.value !== pos) input.value = pos;
-  input.setAttribute("aria-valuetext", valueText(ctl, v));
-  output.textContent = shownValue(ctl, v);
-  if (number && document.activeElement !== number) number.value = String(v);
+  const said = valueText(ctl, v), shown = shownValue(ctl, v);
+  if (input.getAttribute("aria-valuetext") !== said) input.setAttribute("aria-valuetext", said);
+  if (output.textContent !== shown) output.textContent = shown;
+  if (number && document.activeElement !== number && number.value !== String(v)) number.value = String(v);
+}
+
+// -- readouts ------------------------------------------------------------------------
+// The readouts sit in an aria-live region. Rewriting the whole box on every
+// move would make a screen reader read all of it again (labels and notes
+// included) and lay it all out again; instead the new HTML is parsed aside and
+// only the text and attributes that differ are changed in place. Where the
+// structure differs (an error message, another set of rows) the children are
+// replaced.
+function sameKind(a, b) { return a.nodeType === b.nodeType && a.nodeName === b.nodeName; }
+
+function morphNode(old, next) {
+  if (old.nodeType !== Node.ELEMENT_NODE) {
+    if (old.nodeValue !== next.nodeValue) old.nodeValue = next.nodeValue;
+    return;
+  }
+  for (const { name, value } of Array.from(next.attributes)) {
+    if (old.getAttribute(name) !== value) old.setAttribute(name, value);
+  }
+  for (const { name } of Array.from(old.attributes)) {
+    if (!next.hasAttribute(name)) old.removeAttribute(name);
+  }
+  morphChildren(old, next);
+}
+
+function morphChildren(old, next) {
+  const a = Array.from(old.childNodes), b = Array.from(next.childNodes);
+  if (a.length !== b.length || a.some((n, i) => !sameKind(n, b[i]))) { old.replaceChildren(...b); return; }
+  a.forEach((n, i) => morphNode(n, b[i]));
+}
+
+function morphHTML(box, html) {
+  const parsed = document.createElement("template");
+  parsed.innerHTML = html;
+  morphChildren(box, parsed.content);
 }
 
 // -- charts --------------------------------------------------------------------------
@@ -323,8 +360,8 @@ function render({ model, el: host }) {
 
   function showText() {
     const readouts = model.get("readouts") || "", status = model.get("status") || "";
-    if (readoutBox.dataset.html !== readouts) { readoutBox.innerHTML = readouts; readoutBox.dataset.html = readouts; }
-    if (statusBox.dataset.html !== status) { statusBox.innerHTML = status; statusBox.dataset.html = status; }
+    if (readoutBox.dataset.html !== readouts) { morphHTML(readoutBox, readouts); readoutBox.dataset.html = readouts; }
+    if (statusBox.dataset.html !== status) { morphHTML(statusBox, status); statusBox.dataset.html = status; }
   }
 
   function showAll() { showValues(); showText(); }

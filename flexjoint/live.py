@@ -14,7 +14,9 @@ computes; the browser draws:
 * the sliders are native ``<input type="range">`` elements, each with its
   ``<label>``, an ``aria-valuetext`` holding the formatted value and unit
   (or the option's label) and one Tab stop; the readouts sit in an
-  ``aria-live="polite"`` region;
+  ``aria-live="polite"`` region, updated in place (only the text that
+  changed is rewritten, so a screen reader announces the changed rows --
+  each row is ``aria-atomic``, read with its label -- not the whole box);
 * one change is in flight at a time: the browser sends the slider values
   with a sequence number (``request``) and sends the latest values only
   after the kernel has answered (``frame["ack"]``), so a burst of key presses

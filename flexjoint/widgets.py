@@ -123,7 +123,8 @@ def readout_html(view: View) -> str:
         value cells, then the note as a ``<p>``.
     """
     rows = "".join(
-        f'<tr><th scope="row">{html.escape(label)}</th><td>{html.escape(value)}</td></tr>'
+        f'<tr aria-atomic="true"><th scope="row">{html.escape(label)}</th>'
+        f'<td>{html.escape(value)}</td></tr>'
         for label, value in view.readouts)
     note = f'<p class="fj-readout-note">{html.escape(view.note)}</p>' if view.note else ""
     return f'<table class="fj-readout-table">{rows}</table>{note}'

@@ -165,6 +165,12 @@ def test_readout_html_shows_what_readouts_computes():
     assert "Undamped twist" in page
 
 
+def test_every_lab_readout_row_is_read_with_its_label():
+    page = readout_html(LabState())
+    rows = re.findall(r'<div class="fj-readout"[^>]*>|<tr[^>]*>', page)
+    assert len(rows) > 10 and all('aria-atomic="true"' in row for row in rows), rows
+
+
 def test_controls_cover_the_seed_defaults():
     defaults = Settings()
     for ctl in CONTROLS:

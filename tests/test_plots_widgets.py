@@ -247,6 +247,14 @@ def test_panel_set_rejects_unknown_controls_and_shows_errors_as_text():
     assert q.widget.frame["ack"] == q.widget.request         # the browser is not left waiting
 
 
+def test_every_readout_row_is_read_with_its_label():
+    # In the live view's aria-live region a screen reader announces what
+    # changed; an atomic row makes it say the label with the new value.
+    html = widgets.readout_html(widgets.modal_panel().current)
+    rows = re.findall(r"<tr[^>]*>", html)
+    assert rows and all('aria-atomic="true"' in row for row in rows), rows
+
+
 def test_panel_and_snapshot_reprs_are_stable():
     p = widgets.hold_panel()
     assert repr(p) == "LivePanel(load = 0.5, k = 8)"

@@ -105,6 +105,39 @@ def test_burst_of_key_presses_ends_on_the_final_value(jupyterlab, page):
     assert image == again
 
 
+def test_a_move_rewrites_only_the_readouts_that_change(jupyterlab, page):
+    # The readouts box is an aria-live region: replacing all of it on every key
+    # press makes a screen reader read the whole box (note included) again.
+    open_lab_in_jupyterlab(page, jupyterlab)
+    settle(page)
+    before = page.evaluate("""() => {
+        const box = document.querySelector('.fj-lab .fj-readout-box');
+        const nodes = [...box.querySelectorAll('*')];
+        nodes.forEach((n, i) => { n.__fjMark = i; });
+        return {count: nodes.length, note: box.querySelector('.fj-note').textContent,
+                texts: nodes.map(n => n.children.length ? null : n.textContent)};
+    }""")
+    page.locator(".fj-lab .fj-slider-k input").first.focus()
+    page.keyboard.press("ArrowRight")
+    expected = fj.fmt(fj.Joint(k=8.5).natural_frequency_hz)
+    page.wait_for_function(
+        "(v) => document.querySelector('.fj-lab .fj-readouts [data-key=natural_frequency_hz]')"
+        ".textContent.trim() === v", arg=expected, timeout=10_000)
+    settle(page)
+    after = page.evaluate("""() => {
+        const box = document.querySelector('.fj-lab .fj-readout-box');
+        const nodes = [...box.querySelectorAll('*')];
+        return {marks: nodes.map(n => n.__fjMark), atomic: [...box.querySelectorAll(
+                    '.fj-readout, tr')].map(r => r.getAttribute('aria-atomic')),
+                texts: nodes.map(n => n.children.length ? null : n.textContent)};
+    }""")
+    assert after["marks"] == list(range(before["count"])), "readout elements were replaced"
+    changed = [i for i, (a, b) in enumerate(zip(before["texts"], after["texts"])) if a != b]
+    assert changed and len(changed) < before["count"] // 2, changed   # the values, not the labels
+    assert set(after["atomic"]) == {"true"}       # a changed value is read with its label
+    assert not page.page_errors, page.page_errors
+
+
 def test_lab_as_voila_page_offline(voila_server, browser, page):
     _, blocked = browser
     page.goto(f"{voila_server.url}?token={voila_server.token}")
