@@ -251,6 +251,7 @@ function render({ model, el: host }) {
   const state = { cursors: [], limits: [], plots: [] };
   let rows = {};
   let readoutBox = null, statusBox = null, descBox = null, chartBox = null;
+  let shownText = { readouts: null, status: null };   // the HTML the boxes hold now
   let frames = 0;
   let inflight = 0, pending = null, watchdog = 0, sent = 0;
 
@@ -281,6 +282,7 @@ function render({ model, el: host }) {
     for (const p of state.plots) p.u.destroy();
     state.plots = [];
     root.textContent = "";
+    shownText = { readouts: null, status: null };
     const spec = model.get("spec") || {};
     root.className = "fj-live fj-layout-" + (spec.layout || "panel");
     if (spec.title) root.appendChild(el("h3", "fj-title", spec.title));
@@ -360,8 +362,8 @@ function render({ model, el: host }) {
 
   function showText() {
     const readouts = model.get("readouts") || "", status = model.get("status") || "";
-    if (readoutBox.dataset.html !== readouts) { morphHTML(readoutBox, readouts); readoutBox.dataset.html = readouts; }
-    if (statusBox.dataset.html !== status) { morphHTML(statusBox, status); statusBox.dataset.html = status; }
+    if (shownText.readouts !== readouts) { morphHTML(readoutBox, readouts); shownText.readouts = readouts; }
+    if (shownText.status !== status) { morphHTML(statusBox, status); shownText.status = status; }
   }
 
   function showAll() { showValues(); showText(); }
