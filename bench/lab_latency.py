@@ -14,10 +14,10 @@ The lab's and the panel's stiffness sliders and the peer are pressed in turn,
 press by press, so all three see the same machine load; each readout is also
 divided by the peer's time in the same round. Each press waits 150 ms after
 the focus moves (JupyterLab's own reaction to a focus change is not part of a
-slider's latency). The stiffness starts a new
-experiment on every step (solve, float32 curves, readouts); the lab's
-replay-time slider only moves the cursor and the readouts. Then 20 fast
-presses check that the final view matches the final value. The last line is::
+slider's latency). The stiffness starts a new experiment on every step
+(solve, float32 curves, readouts); the lab's replay-time slider only moves the
+cursor and the readouts. Then 20 fast presses check that the final view
+matches the final value. The last line is::
 
     lesson-panel median N ms, lab median M ms
 
@@ -54,7 +54,7 @@ peer_out.add_class("peer-out")
 peer.observe(lambda ch: setattr(peer_out, "value", f"{ch['new']:.2f}"), names="value")
 w.VBox([peer, peer_out])'''
 
-ARM = """([handle, chartSel, textSel]) => {
+ARM = """([chartSel, textSel]) => {
     const charts = document.querySelector(chartSel);
     const text = document.querySelector(textSel);
     const r = window.__fj = {key: null, chart: null, text: null};
@@ -73,7 +73,6 @@ ARM = """([handle, chartSel, textSel]) => {
     r.stop = () => stop.forEach(o => o.disconnect());
     document.addEventListener('keydown', () => { r.key = performance.now(); },
                               {capture: true, once: true});
-    document.querySelector(handle).focus();
 }"""
 
 
@@ -103,7 +102,7 @@ def _press(page, handle, chart_sel, text_sel, key):
     """
     page.evaluate("(h) => document.querySelector(h).focus()", handle)
     page.wait_for_timeout(FOCUS_SETTLE_MS)
-    page.evaluate(ARM, [handle, chart_sel, text_sel])
+    page.evaluate(ARM, [chart_sel, text_sel])
     page.keyboard.press(key)
     done = ("() => window.__fj.key !== null && window.__fj.text !== null && "
             + ("window.__fj.chart !== null" if chart_sel else "true"))

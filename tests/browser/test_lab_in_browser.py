@@ -46,6 +46,17 @@ def _static_copy_hidden(page) -> dict:
     }""")
 
 
+def _step_stiffness(page) -> str:
+    """Press -> on the lab's k slider (8 -> 8.5 N m/rad); wait for and return the new frequency."""
+    page.locator(".fj-lab .fj-slider-k input").first.focus()
+    page.keyboard.press("ArrowRight")
+    expected = fj.fmt(fj.Joint(k=8.5).natural_frequency_hz)
+    page.wait_for_function(
+        "(v) => document.querySelector('.fj-lab .fj-readouts [data-key=natural_frequency_hz]')"
+        ".textContent.trim() === v", arg=expected, timeout=10_000)
+    return expected
+
+
 def _student_checks(page):
     settle(page)
     # The live lab replaces its static copy: the PNG in its own output is not drawn,
@@ -68,12 +79,7 @@ def _student_checks(page):
     assert page.locator(".fj-lab .fj-live").first.get_attribute("data-cursor") == "0.10"
 
     before = readout(page, "natural_frequency_hz")
-    page.locator(".fj-lab .fj-slider-k input").first.focus()
-    page.keyboard.press("ArrowRight")
-    expected = fj.fmt(fj.Joint(k=8.5).natural_frequency_hz)
-    page.wait_for_function(
-        "(v) => document.querySelector('.fj-lab .fj-readouts [data-key=natural_frequency_hz]')"
-        ".textContent.trim() === v", arg=expected, timeout=10_000)
+    expected = _step_stiffness(page)
     assert before == "3.558813" and readout(page, "natural_frequency_hz") == expected
     assert not page.page_errors, page.page_errors
 
@@ -114,15 +120,10 @@ def test_a_move_rewrites_only_the_readouts_that_change(jupyterlab, page):
         const box = document.querySelector('.fj-lab .fj-readout-box');
         const nodes = [...box.querySelectorAll('*')];
         nodes.forEach((n, i) => { n.__fjMark = i; });
-        return {count: nodes.length, note: box.querySelector('.fj-note').textContent,
+        return {count: nodes.length,
                 texts: nodes.map(n => n.children.length ? null : n.textContent)};
     }""")
-    page.locator(".fj-lab .fj-slider-k input").first.focus()
-    page.keyboard.press("ArrowRight")
-    expected = fj.fmt(fj.Joint(k=8.5).natural_frequency_hz)
-    page.wait_for_function(
-        "(v) => document.querySelector('.fj-lab .fj-readouts [data-key=natural_frequency_hz]')"
-        ".textContent.trim() === v", arg=expected, timeout=10_000)
+    _step_stiffness(page)
     settle(page)
     after = page.evaluate("""() => {
         const box = document.querySelector('.fj-lab .fj-readout-box');
