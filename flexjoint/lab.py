@@ -35,7 +35,7 @@ from .readouts import READOUT_KEYS, fmt, readouts, status
 from .style import COLORS
 
 __all__ = ["Control", "CONTROLS", "DURATION", "GRID", "CHART_STRIDE", "Settings", "LabState",
-           "readout_html", "lab_chart", "lab_figure", "STATIC_NOTE", "INTRO", "Lab"]
+           "readout_html", "status_html", "lab_chart", "lab_figure", "STATIC_NOTE", "INTRO", "Lab"]
 
 #: Length of every lab experiment, s.
 DURATION = 1.0
@@ -459,6 +459,23 @@ def readout_html(state: LabState) -> str:
         'rounding, nothing else.</p></div>')
 
 
+def status_html(state: LabState) -> str:
+    """The regime line above the lab's buttons, as HTML (marked by the regime's colour).
+
+    Parameters
+    ----------
+    state : LabState
+
+    Returns
+    -------
+    str
+    """
+    regime = state.joint.regime
+    return (f'<p class="fj-regime-line" data-regime="{regime}" '
+            f'style="border-left:6px solid {COLORS[regime]};padding-left:6px">'
+            f'{html.escape(state.regime_text())}</p>')
+
+
 def lab_chart(state: LabState):
     """The lab's three charts in the course chart style, for saved notebooks.
 
@@ -580,7 +597,14 @@ class Lab:
         self.buttons = {name: ButtonHandle(self.widget, name) for name in (*PRESETS, "reset")}
         self.widget.on_button(self._on_button)
         self.widget.observe(self._on_values, names="values")
+        self.widget.look_ahead(self._look_ahead)
         self._push()
+
+    def _look_ahead(self, values: dict) -> tuple[str, str]:
+        """The readouts and regime line `values` would show (:meth:`LiveView.look_ahead`)."""
+        state = LabState(self.state.settings)
+        state.update(**values)
+        return readout_html(state), status_html(state)
 
     def _values(self) -> dict:
         s = self.state.settings
@@ -615,12 +639,9 @@ class Lab:
     def _push(self):
         """Send the state to the browser: readouts and regime line first, in one
         small message, then the curves, cursor and acknowledgement together in one."""
-        regime = self.state.joint.regime
         with self.widget.hold_sync():
             self.widget.readouts = readout_html(self.state)
-            self.widget.status = (f'<p class="fj-regime-line" data-regime="{regime}" '
-                                  f'style="border-left:6px solid {COLORS[regime]};'
-                                  f'padding-left:6px">{html.escape(self.state.regime_text())}</p>')
+            self.widget.status = status_html(self.state)
         values = self._values()
         if self.widget.values != values:      # a preset or Reset moved the sliders
             self._quiet = True

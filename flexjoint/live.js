@@ -9,10 +9,17 @@
 //   frame     {index, cursors, limits, description, ack} for `data`
 //   readouts  HTML of the readouts (written into an aria-live region)
 //   status    HTML of a status line (e.g. the lab's regime line)
+//   ahead     {name, entries: [{values, readouts, status}]}: the readouts one
+//             step either side along one slider, sent before they are asked for
 //
 // One change is in flight at a time: a key press sends `values` at once, and
 // later changes wait until the kernel has answered (frame.ack), then only the
 // latest is sent. A burst of presses ends on the final value, never queued.
+//
+// A key press that lands on an entry of `ahead` shows that entry's readouts in
+// the same frame; the kernel's answer to the press follows and is what stays.
+// When a slider gains focus the browser tells the kernel, which then looks
+// ahead along it.
 
 let uid = 0;
 
@@ -59,7 +66,7 @@ function snap(ctl, raw) {
   return Number(v.toFixed(ctl.decimals + 2));
 }
 
-function buildControls(spec, id, onChange) {
+function buildControls(spec, id, onChange, onFocus) {
   const box = el("div", "fj-controls");
   // Several columns where they fit, one where they do not (each slider keeps >= 250 px).
   if (spec.columns > 1) box.style.gridTemplateColumns = `repeat(auto-fit, minmax(min(100%, ${spec.layout === "lab" ? 22 : 37}em), 1fr))`;
@@ -100,6 +107,7 @@ function buildControls(spec, id, onChange) {
       });
     }
     input.addEventListener("input", () => onChange(ctl, snap(ctl, Number(input.value))));
+    input.addEventListener("focus", () => onFocus(ctl));
     box.appendChild(row);
     rows[ctl.name] = { ctl, input, output, number };
   }
@@ -144,6 +152,16 @@ function morphChildren(old, next) {
   const a = Array.from(old.childNodes), b = Array.from(next.childNodes);
   if (a.length !== b.length || a.some((n, i) => !sameKind(n, b[i]))) { old.replaceChildren(...b); return; }
   a.forEach((n, i) => morphNode(n, b[i]));
+}
+
+// The same slider values, up to float rounding (the kernel's neighbours are
+// made in Python, the browser's values here).
+function sameValues(a, b) {
+  for (const name in a) {
+    const x = a[name], y = b[name];
+    if (!(Math.abs(x - y) <= 1e-9 * Math.max(1, Math.abs(x), Math.abs(y)))) return false;
+  }
+  return true;
 }
 
 function morphHTML(box, html) {
@@ -253,12 +271,15 @@ function render({ model, el: host }) {
   let readoutBox = null, statusBox = null, descBox = null, chartBox = null;
   let shownText = { readouts: null, status: null };   // the HTML the boxes hold now
   let frames = 0;
-  let inflight = 0, pending = null, watchdog = 0, sent = 0;
+  let inflight = 0, inflightValues = null, pending = null, watchdog = 0, sent = 0;
+  let ahead = model.get("ahead") || {};
+  let early = null;      // the values whose readouts show before the kernel has answered them
 
   function sendValues(values) {
     if (inflight) { pending = values; return; }
     sent += 1;
     inflight = sent;
+    inflightValues = values;
     model.set("values", values);
     model.set("request", sent);
     model.save_changes();
@@ -275,7 +296,28 @@ function render({ model, el: host }) {
     const values = Object.assign({}, pending || model.get("values"));
     values[ctl.name] = v;
     showValue(rows[ctl.name], v);
+    if (!showAhead(values)) early = null;
     sendValues(values);
+  }
+
+  function onFocus(ctl) {
+    if (ahead.name !== ctl.name) model.send({ event: "focus", name: ctl.name });
+  }
+
+  // Show the readouts of `values` from `ahead`, if it holds them.
+  function showAhead(values) {
+    const hit = (ahead.entries || []).find((e) => sameValues(e.values, values));
+    if (!hit) return false;
+    setText(hit.readouts, hit.status);
+    early = values;
+    return true;
+  }
+
+  function onAhead() {
+    ahead = model.get("ahead") || {};
+    root.dataset.ahead = ahead.name || "";
+    const unanswered = pending || (inflight ? inflightValues : null);
+    if (unanswered && early !== unanswered) showAhead(unanswered);
   }
 
   function build() {
@@ -283,11 +325,13 @@ function render({ model, el: host }) {
     state.plots = [];
     root.textContent = "";
     shownText = { readouts: null, status: null };
+    early = null;
+    root.dataset.ahead = ahead.name || "";
     const spec = model.get("spec") || {};
     root.className = "fj-live fj-layout-" + (spec.layout || "panel");
     if (spec.title) root.appendChild(el("h3", "fj-title", spec.title));
     if (spec.intro) { const intro = el("div", "fj-intro"); intro.innerHTML = spec.intro; root.appendChild(intro); }
-    const controls = buildControls(spec, id, onChange);
+    const controls = buildControls(spec, id, onChange, onFocus);
     rows = controls.rows;
     const controlArea = el("div", "fj-control-area");
     controlArea.appendChild(controls.box);
@@ -360,10 +404,17 @@ function render({ model, el: host }) {
     if (!pending) for (const name in rows) if (name in values) showValue(rows[name], values[name]);
   }
 
-  function showText() {
-    const readouts = model.get("readouts") || "", status = model.get("status") || "";
+  function setText(readouts, status) {
     if (shownText.readouts !== readouts) { morphHTML(readoutBox, readouts); shownText.readouts = readouts; }
     if (shownText.status !== status) { morphHTML(statusBox, status); shownText.status = status; }
+  }
+
+  // The kernel's readouts answer the values in flight; where the page already
+  // shows those of newer values (from `ahead`), they wait for their own answer.
+  function showText() {
+    if (pending && early === pending) return;
+    setText(model.get("readouts") || "", model.get("status") || "");
+    early = null;
   }
 
   function showAll() { showValues(); showText(); }
@@ -402,6 +453,7 @@ function render({ model, el: host }) {
   model.on("change:values", onValues);
   model.on("change:readouts", onText);
   model.on("change:status", onText);
+  model.on("change:ahead", onAhead);
   build();
   return () => {
     model.off("change:spec", build);
@@ -409,6 +461,7 @@ function render({ model, el: host }) {
     model.off("change:values", onValues);
     model.off("change:readouts", onText);
     model.off("change:status", onText);
+    model.off("change:ahead", onAhead);
     clearTimeout(watchdog);
     for (const p of state.plots) p.u.destroy();
   };

@@ -20,7 +20,13 @@ computes; the browser draws:
 * one change is in flight at a time: the browser sends the slider values
   with a sequence number (``request``) and sends the latest values only
   after the kernel has answered (``frame["ack"]``), so a burst of key presses
-  ends on the final value and never queues.
+  ends on the final value and never queues;
+* a key press need not wait for the kernel to see its readouts: when a
+  slider gains focus, and after each answer, the kernel sends the readouts
+  one step either side along the focused (or last moved) slider
+  (``ahead``, see :meth:`LiveView.look_ahead`), and the browser shows them
+  in the same frame as the key press. The kernel's own answer follows and is
+  what stays.
 
 :class:`flexjoint.widgets.LivePanel` (the lessons) and
 :class:`flexjoint.lab.Lab` (the lab) build on it; ``docs/lab-internals.md``
@@ -50,8 +56,8 @@ from .plots import Plot
 from .style import DASHED, hex_color
 
 __all__ = ["UPLOT_VERSION", "Slider", "ControlHandle", "ButtonHandle", "LiveView",
-           "plot_spec", "pack", "unpack", "static_bundle", "StaticView", "STATIC_CLASS",
-           "NOTEBOOK_ONLY_CLASS"]
+           "neighbours", "plot_spec", "pack", "unpack", "static_bundle", "StaticView",
+           "STATIC_CLASS", "NOTEBOOK_ONLY_CLASS"]
 
 #: Version of the vendored uPlot (``flexjoint/vendor/uPlot.iife.min.js``).
 UPLOT_VERSION = "1.6.32"
@@ -228,6 +234,10 @@ class LiveView(anywidget.AnyWidget):
         (one line) and ``ack`` (the ``request`` answered).
     readouts, status : str
         HTML of the readouts and of a status line.
+    ahead : dict
+        ``{"name": slider, "entries": [{"values", "readouts", "status"}, ...]}``:
+        the readouts and status one step either side along one slider
+        (:meth:`look_ahead`); ``{}`` until a slider gains focus or moves.
 
     Notes
     -----
@@ -245,10 +255,14 @@ class LiveView(anywidget.AnyWidget):
     frame = traitlets.Dict().tag(sync=True)
     readouts = traitlets.Unicode("").tag(sync=True)
     status = traitlets.Unicode("").tag(sync=True)
+    ahead = traitlets.Dict().tag(sync=True)
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._on_button: Callable[[str], None] | None = None
+        self._answer: Callable[[dict], tuple[str, str]] | None = None
+        self._focus: str | None = None        # the slider looked ahead along
+        self._shown_values = dict(self.values)
         self.on_msg(self._on_custom_msg)
 
     def on_button(self, callback: Callable[[str], None]) -> None:
@@ -261,9 +275,56 @@ class LiveView(anywidget.AnyWidget):
         """
         self._on_button = callback
 
+    def look_ahead(self, answer: Callable[[dict], tuple[str, str]]) -> None:
+        """Send the readouts one key press away, so the browser need not wait for them.
+
+        Whenever a slider gains focus (the browser says so) and after each
+        :meth:`show`, the view calls `answer` for the values one step either
+        side of the current ones along that slider -- the slider last moved
+        on its own, else the one in focus (:func:`neighbours`) -- and sends
+        the results as ``ahead``. A key press that lands on one of them shows
+        its readouts at once; the kernel's answer to the press follows and
+        replaces them.
+
+        Parameters
+        ----------
+        answer : callable
+            ``answer(values) -> (readouts_html, status_html)`` for a full
+            ``{name: value}`` dict of slider values, exactly what the view
+            would show for them. Raise ``ValueError`` or ``TypeError``
+            where they cannot be computed; that neighbour is left out.
+        """
+        self._answer = answer
+
+    def _send_ahead(self) -> None:
+        if self._answer is None or self._focus is None:
+            return
+        control = next((c for c in self.spec.get("controls", []) if c["name"] == self._focus),
+                       None)
+        if control is None or self._focus not in self.values:
+            return
+        values = dict(self.values)
+        entries = []
+        for value in neighbours(control, values[self._focus]):
+            moved = {**values, self._focus: value}
+            try:
+                readouts, status = self._answer(moved)
+            except (ValueError, TypeError):
+                continue
+            entries.append({"values": moved, "readouts": readouts, "status": status})
+        self.ahead = {"name": self._focus, "entries": entries}
+
     def _on_custom_msg(self, _widget, content, _buffers):
-        if isinstance(content, dict) and content.get("event") == "button" and self._on_button:
+        if not isinstance(content, dict):
+            return
+        if content.get("event") == "button" and self._on_button:
             self._on_button(str(content.get("name")))
+        elif content.get("event") == "focus":
+            name = content.get("name")
+            names = [c["name"] for c in self.spec.get("controls", [])]
+            if isinstance(name, str) and name in names and name in self.values:
+                self._focus = name
+                self._send_ahead()
 
     def show(self, plots: Sequence[Plot], description: str, *, ack: int | None = None) -> None:
         """Send new curves, cursors, limits and description in one message.
@@ -284,6 +345,11 @@ class LiveView(anywidget.AnyWidget):
             self.frame = {"index": index, "cursors": cursors, "limits": limits,
                           "description": description,
                           "ack": self.request if ack is None else int(ack)}
+        moved = [n for n, v in self.values.items() if self._shown_values.get(n) != v]
+        self._shown_values = dict(self.values)
+        if len(moved) == 1:
+            self._focus = moved[0]
+        self._send_ahead()
 
     def acknowledge(self) -> None:
         """Answer the latest ``request`` without new curves (e.g. after an error)."""
@@ -291,6 +357,45 @@ class LiveView(anywidget.AnyWidget):
 
     def __repr__(self) -> str:
         return f"LiveView(plots={[p.get('key') for p in self.spec.get('plots', [])]})"
+
+
+def neighbours(control: dict, value: float) -> list:
+    """The values one key press (ArrowRight, then ArrowLeft) moves a slider to.
+
+    Made as ``live.js`` makes them from the browser's stepped value: the
+    next step of the range, clamped to it and rounded to the slider's
+    decimals plus two; for a choice slider, the options beside `value`.
+
+    Parameters
+    ----------
+    control : dict
+        One slider of a spec (:meth:`Slider.spec`): ``min``, ``max``,
+        ``step``, ``decimals``, or ``options`` and ``values``.
+    value : float
+        The slider's value now, in its unit.
+
+    Returns
+    -------
+    list of float
+        Up, then down; none where the slider is at that end, has no step,
+        or `value` is not one of its options.
+    """
+    if control.get("options"):
+        options = list(control["values"])
+        if value not in options:
+            return []
+        i = options.index(value)
+        return [options[j] for j in (i + 1, i - 1) if 0 <= j < len(options)]
+    low, high, step = control["min"], control["max"], control["step"]
+    if not step > 0:
+        return []
+    n = round((value - low) / step)
+    out = []
+    for m in (n + 1, n - 1):
+        moved = round(min(high, max(low, low + m * step)), int(control["decimals"]) + 2)
+        if moved != value and moved not in out:
+            out.append(moved)
+    return out
 
 
 def _dash(curve) -> list | None:

@@ -381,6 +381,7 @@ class LivePanel:
         self.controls = {key: ControlHandle(self.widget, s) for key, s in self.sliders.items()}
         self.widget.show(self.current.plots, self.current.description)
         self.widget.observe(self._on_values, names="values")
+        self.widget.look_ahead(lambda values: (readout_html(self._view(**values)), ""))
 
     def _spec(self, view: View) -> dict:
         from .live import plot_spec

@@ -275,3 +275,26 @@ def settle(page, quiet_ms=400, timeout_ms=10_000):
             function done() { obs.disconnect(); resolve(true); }
             obs.observe(lab, {subtree: true, childList: true, attributes: true, characterData: true});
         })""", [quiet_ms, timeout_ms])
+
+
+def readouts_during_key_press(page, root, name, key="ArrowRight") -> dict:
+    """Press `key` on slider `name` of the live view under `root`; the readouts' text seen
+    inside the slider's ``input`` event (before any kernel message can be handled), before
+    the press, and once the view has settled on the kernel's answer."""
+    handle = page.locator(f"{root} .fj-slider-{name} input").first
+    handle.focus()
+    page.wait_for_selector(f'{root} .fj-live[data-ahead="{name}"]', state="attached",
+                           timeout=10_000)
+    before = page.evaluate("""([root, name]) => {
+        const input = document.querySelector(`${root} .fj-slider-${name} input`);
+        const box = document.querySelector(`${root} .fj-readout-box`);
+        window.__fjSeen = null;
+        // added after the view's own listener, so it runs right after it, in the same task
+        input.addEventListener('input', () => { window.__fjSeen = box.textContent; },
+                               {once: true});
+        return box.textContent;
+    }""", [root, name])
+    page.keyboard.press(key)
+    page.wait_for_function("() => window.__fjSeen !== null", timeout=10_000)
+    during = page.evaluate("() => window.__fjSeen")
+    return {"before": before, "during": during}

@@ -9,7 +9,8 @@ from __future__ import annotations
 import pytest
 
 import flexjoint as fj
-from servers import open_lab_in_jupyterlab, readout, settle, wait_for_lab
+from servers import (open_lab_in_jupyterlab, readout, readouts_during_key_press, settle,
+                     wait_for_lab)
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(240)]
 
@@ -136,6 +137,28 @@ def test_a_move_rewrites_only_the_readouts_that_change(jupyterlab, page):
     changed = [i for i, (a, b) in enumerate(zip(before["texts"], after["texts"])) if a != b]
     assert changed and len(changed) < before["count"] // 2, changed   # the values, not the labels
     assert set(after["atomic"]) == {"true"}       # a changed value is read with its label
+    assert not page.page_errors, page.page_errors
+
+
+def test_a_key_press_shows_its_readouts_without_waiting_for_the_kernel(jupyterlab, page):
+    # The kernel has sent the readouts one step either side of the focused slider,
+    # so the press shows them in its own event; the kernel's answer then agrees.
+    open_lab_in_jupyterlab(page, jupyterlab)
+    settle(page)
+    seen = readouts_during_key_press(page, ".fj-lab", "k")
+    expected = fj.fmt(fj.Joint(k=8.5).natural_frequency_hz)
+    assert "3.558813" in seen["before"]
+    assert expected in seen["during"], seen["during"]
+    settle(page)
+    assert readout(page, "natural_frequency_hz") == expected
+    final = page.locator(".fj-lab .fj-readout-box").first.text_content()
+    assert final == seen["during"]
+    # the replay time, and back down along it
+    seen = readouts_during_key_press(page, ".fj-lab", "time", "ArrowLeft")
+    settle(page)
+    assert seen["during"] != seen["before"]
+    assert page.locator(".fj-lab .fj-readout-box").first.text_content() == seen["during"]
+    assert "Readouts at 0.09 s" in seen["during"]
     assert not page.page_errors, page.page_errors
 
 

@@ -16,7 +16,8 @@ import re
 import pytest
 
 import flexjoint as fj
-from servers import open_lab_in_jupyterlab, settle, wait_for_lab, wait_for_panel
+from servers import (open_lab_in_jupyterlab, readouts_during_key_press, settle,
+                     wait_for_lab, wait_for_panel)
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(240)]
 
@@ -96,6 +97,17 @@ def test_lesson_panel_fits_the_screen_and_is_accessible(jupyterlab, page):
         return {id: e.id, outline: s.outlineStyle, width: parseFloat(s.outlineWidth)}; }""")
     assert focused["id"].endswith("-u"), focused                 # one Tab stop per slider
     assert focused["outline"] != "none" and focused["width"] >= 2, focused   # visible focus ring
+    assert not page.page_errors, page.page_errors
+
+
+def test_a_key_press_on_a_panel_shows_its_readouts_without_waiting(jupyterlab, page):
+    _open_lesson(page, jupyterlab)
+    name = page.evaluate("() => document.querySelector('.fj-panel .fj-control')"
+                         ".className.match(/fj-slider-(\\S+)/)[1]")
+    seen = readouts_during_key_press(page, ".fj-panel", name)
+    settle_panel(page)
+    assert seen["during"] != seen["before"]
+    assert page.locator(".fj-panel .fj-readout-box").first.text_content() == seen["during"]
     assert not page.page_errors, page.page_errors
 
 

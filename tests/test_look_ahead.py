@@ -1,0 +1,141 @@
+"""The readouts one step either side of the focused slider, sent before they are asked for.
+
+A key press on a focused slider moves it one step. The kernel sends, after
+each answer and when a slider gains focus, the readouts (and status line) of
+the values one step either side along that slider, so the browser can show
+them in the same frame as the key press; the kernel's own answer follows and
+is what stays. Each entry here is checked against a second view moved to
+those values the ordinary way (``ControlHandle.value``, what a drag does).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from flexjoint import widgets
+from flexjoint.lab import Lab
+from flexjoint.live import neighbours
+from flexjoint.plots import Curve, Plot
+
+
+def _focus(view, name):
+    view.widget._on_custom_msg(view.widget, {"event": "focus", "name": name}, [])
+
+
+def _moved(make, **values):
+    """A fresh view moved to `values` one slider at a time, as a student would."""
+    other = make()
+    handles = other.sliders if isinstance(other, Lab) else other.controls
+    for name, value in values.items():
+        handles[name].value = value
+    return other.widget
+
+
+def _check_entries(view, make, name, expected_values):
+    ahead = view.widget.ahead
+    assert ahead["name"] == name
+    got = [entry["values"][name] for entry in ahead["entries"]]
+    assert got == pytest.approx(expected_values, rel=1e-12, abs=1e-12)
+    for entry in ahead["entries"]:
+        others = {n: v for n, v in entry["values"].items() if n != name}
+        assert others == {n: v for n, v in view.widget.values.items() if n != name}
+        truth = _moved(make, **{name: entry["values"][name]})
+        assert entry["readouts"] == truth.readouts
+        assert entry["status"] == truth.status
+
+
+def test_focusing_a_lab_slider_sends_the_readouts_one_step_either_side():
+    lab = Lab()
+    assert lab.widget.ahead == {}              # nothing is computed before it can be used
+    _focus(lab, "k")
+    _check_entries(lab, Lab, "k", [8.5, 7.5])
+    assert "3.558813" not in lab.widget.ahead["entries"][0]["readouts"]
+
+
+def test_after_a_move_the_moved_slider_is_looked_ahead_at_its_new_value():
+    lab = Lab()
+    _focus(lab, "k")
+    lab.sliders["time"].value = 0.2
+    ahead = lab.widget.ahead
+    assert ahead["name"] == "time"
+    assert [e["values"]["time"] for e in ahead["entries"]] == pytest.approx([0.21, 0.19])
+    for entry in ahead["entries"]:
+        truth = _moved(Lab, time=entry["values"]["time"])
+        assert entry["readouts"] == truth.readouts and entry["status"] == truth.status
+
+
+def test_a_preset_keeps_looking_ahead_along_the_focused_slider():
+    lab = Lab()
+    _focus(lab, "c")
+    lab.buttons["damped"].click()              # moves several sliders at once
+    ahead = lab.widget.ahead
+    c = lab.widget.values["c"]
+    assert ahead["name"] == "c"
+    step = lab.widget.spec["controls"][[s["name"] for s in lab.widget.spec["controls"]]
+                                       .index("c")]["step"]
+    assert [e["values"]["c"] for e in ahead["entries"]] == pytest.approx([c + step, c - step])
+
+
+def test_at_the_end_of_its_range_a_slider_has_one_neighbour():
+    lab = Lab()
+    top = lab.sliders["k"].slider.max
+    lab.sliders["k"].value = top
+    assert [e["values"]["k"] for e in lab.widget.ahead["entries"]] == pytest.approx(
+        [top - lab.sliders["k"].slider.step])
+
+
+def test_a_lesson_panel_looks_ahead_too():
+    panel = widgets.modal_panel()
+    name = next(iter(panel.controls))
+    _focus(panel, name)
+    s = panel.controls[name].slider
+    v = panel.controls[name].value
+    _check_entries(panel, widgets.modal_panel, name,
+                   [x for x in (v + s.step, v - s.step) if s.min <= x <= s.max])
+
+
+def test_a_choice_slider_looks_at_the_options_beside_it():
+    panel = widgets.rk4_step_panel()
+    options = [v for _, v in panel.controls["h"].slider.options]
+    i = options.index(panel.controls["h"].value)
+    _focus(panel, "h")
+    expected = [options[j] for j in (i + 1, i - 1) if 0 <= j < len(options)]
+    _check_entries(panel, widgets.rk4_step_panel, "h", expected)
+
+
+def test_values_that_cannot_be_computed_are_left_out():
+    def view(x):
+        if x > 1.0:
+            raise ValueError(f"x (m) must be at most 1, got {x}")
+        t = np.linspace(0.0, 1.0, 5)
+        return widgets.View([Plot([Curve("y", "y", t, x * t)], xlabel="t (s)", ylabel="y (m)")],
+                            "A line.", [("x (m)", f"{x:.2f}")])
+
+    panel = widgets.LivePanel(view, {"x": widgets.slider("x", 1.0, 0.0, 2.0, 0.5, "m")})
+    _focus(panel, "x")
+    assert [e["values"]["x"] for e in panel.widget.ahead["entries"]] == [0.5]
+
+
+@pytest.mark.parametrize("message", [
+    {"event": "focus", "name": "no-such-slider"}, {"event": "focus"},
+    {"event": "focus", "name": ["k"]}, {"event": "focus", "name": None}])
+def test_a_focus_message_naming_no_slider_is_ignored(message):
+    lab = Lab()
+    lab.widget._on_custom_msg(lab.widget, message, [])
+    assert lab.widget.ahead == {}
+
+
+@pytest.mark.parametrize("control, value, expected", [
+    ({"min": 1.0, "max": 20.0, "step": 0.5, "decimals": 1}, 8.0, [8.5, 7.5]),
+    ({"min": 0.0, "max": 1.0, "step": 0.01, "decimals": 2}, 0.1, [0.11, 0.09]),
+    ({"min": 0.0, "max": 1.0, "step": 0.01, "decimals": 2}, 1.0, [0.99]),
+    ({"min": 0.0, "max": 1.0, "step": 0.01, "decimals": 2}, 0.0, [0.01]),
+    ({"min": -0.2, "max": 0.2, "step": 0.01, "decimals": 2}, -0.01, [0.0, -0.02]),
+    ({"min": 0.0, "max": 1.0, "step": 0.0, "decimals": 2}, 0.5, []),
+    ({"options": ["a", "b", "c"], "values": [0.1, 0.2, 0.4]}, 0.2, [0.4, 0.1]),
+    ({"options": ["a", "b", "c"], "values": [0.1, 0.2, 0.4]}, 0.3, []),
+])
+def test_neighbours_are_the_values_a_key_press_gives(control, value, expected):
+    # What live.js's snap() makes of the browser's value after ArrowRight / ArrowLeft.
+    assert neighbours(control, value) == pytest.approx(expected, rel=1e-12, abs=1e-12)
