@@ -95,6 +95,7 @@ function buildControls(spec, id, onChange, onFocus) {
     if (ctl.box) {
       number = el("input", "fj-number");
       number.type = "number";
+      number.id = inputId + "-typed";
       number.setAttribute("data-lm-suppress-shortcuts", "true");
       number.step = String(ctl.step);
       number.min = String(ctl.min);
@@ -321,6 +322,10 @@ function render({ model, el: host }) {
   }
 
   function build() {
+    // A new spec (e.g. another chart key) lays the view out again; the control that
+    // had the focus gets it back, so a keyboard user goes on where they were.
+    const active = document.activeElement;
+    const refocus = active && root.contains(active) && active.id ? active.id : null;
     for (const p of state.plots) p.u.destroy();
     state.plots = [];
     root.textContent = "";
@@ -345,6 +350,7 @@ function render({ model, el: host }) {
       for (const b of spec.buttons) {
         const button = el("button", "fj-button fj-preset-" + b.name, b.label);
         button.type = "button";
+        button.id = `${id}-button-${b.name}`;
         button.setAttribute("data-lm-suppress-shortcuts", "true");
         if (b.title) button.title = b.title;
         button.addEventListener("click", () => model.send({ event: "button", name: b.name }));
@@ -397,6 +403,8 @@ function render({ model, el: host }) {
     root.appendChild(body);
     showAll();
     draw();
+    const again = refocus && document.getElementById(refocus);
+    if (again) again.focus({ preventScroll: true });
   }
 
   function showValues() {

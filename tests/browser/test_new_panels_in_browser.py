@@ -5,7 +5,8 @@ The lesson runs top to bottom in a JupyterLab of its own (served beside the lab,
 sliders are named by their labels and read out with their units (the shaper slider
 reads "ZV", not a number); an arrow key on the true stiffness changes the readouts to
 the core's figures for the new joint and redraws the chart; the shaper slider steps to
-ZVD and the readouts show its three impulses.
+ZVD and the readouts show its three impulses, and the focus stays on it while the
+panel is laid out again for ZVD's chart.
 """
 
 from __future__ import annotations
@@ -89,4 +90,11 @@ def test_shaping_panel_slider_changes_chart_and_readouts(lesson_lab, page):
                            ".getAttribute('aria-valuetext') === 'ZVD'", timeout=15_000)
     _wait_for_readout(page, "0.5097 / 0.4085 / 0.0818")
     assert "0.2927" in _readouts(page)
+    # ZVD has another chart key, so the view was laid out again: the focus stays on
+    # the slider, and the next arrow key goes on from there
+    assert page.evaluate("() => document.activeElement.closest('.fj-slider-kind') !== null")
+    page.keyboard.press("ArrowLeft")
+    page.wait_for_function("() => document.querySelector('.fj-panel .fj-slider-kind input')"
+                           ".getAttribute('aria-valuetext') === 'ZV'", timeout=15_000)
+    _wait_for_readout(page, "0.7139 / 0.2861")
     assert not page.page_errors, page.page_errors
