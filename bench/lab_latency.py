@@ -8,7 +8,13 @@ the round-trip floor -- runs it in headless Chromium (Playwright) and, for
 each of N key presses on a focused slider, times from the ``keydown`` event to
 
 * the chart: the live view's canvases redrawn (its ``data-frame`` counter moves);
-* the readout: the readout HTML replaced by the kernel's answer.
+* the readout: the first change of the readouts box.
+
+An arrow key moves a slider one step, and the kernel has already sent the
+readouts one step either side of the focused slider (``LiveView.look_ahead``),
+so those show in the key press's own frame. A jump (PageUp / PageDown, a
+tenth of the range) lands on no such entry and waits for the kernel's
+answer; it is measured too, against the peer in the same round.
 
 The lab's and the panel's stiffness sliders and the peer are pressed in turn,
 press by press, so all three see the same machine load; each readout is also
@@ -123,11 +129,15 @@ def _measure(page, handle, chart_sel, text_sel, samples, keys=("ArrowRight", "Ar
 
 
 def _alternate(page, targets, samples, keys=("ArrowRight", "ArrowLeft")):
-    """Measure several sliders press by press in turn: {name: (charts, texts)}."""
+    """Measure several sliders press by press in turn: {name: (charts, texts)}.
+
+    A target is ``(handle, chart selector, readout selector)``, optionally
+    followed by its own keys (default `keys`)."""
     out = {name: ([], []) for name in targets}
     for i in range(samples):
-        for name, (handle, chart_sel, text_sel) in targets.items():
-            chart, text = _press(page, handle, chart_sel, text_sel, keys[i % len(keys)])
+        for name, (handle, chart_sel, text_sel, *own) in targets.items():
+            these = own[0] if own else keys
+            chart, text = _press(page, handle, chart_sel, text_sel, these[i % len(these)])
             out[name][0].append(chart)
             out[name][1].append(text)
     return out
@@ -178,10 +188,17 @@ def main(argv=None) -> int:
             floor = turns["peer"][1]
             t_chart, t_text = _measure(page, ".fj-lab .fj-slider-time input", lab_live,
                                        ".fj-lab .fj-readout-box", args.samples)
+            jumps = ("PageUp", "PageDown")
+            leaps = _alternate(page, {
+                "lab": (".fj-lab .fj-slider-k input", lab_live, ".fj-lab .fj-readout-box",
+                        jumps),
+                "panel": (".fj-panel .fj-slider-k input", panel_live,
+                          ".fj-panel .fj-readout-box", jumps),
+                "peer": (".peer-slider .noUi-handle", None, ".peer-out")}, args.samples)
             ok, k_final, freq = _burst(page)
     med = statistics.median
 
-    def paired(texts):  # median over rounds of readout / the peer's time in that round
+    def paired(texts, floor=floor):  # median over rounds of readout / the peer's, same round
         return med(a / b for a, b in zip(texts, floor))
 
     def verdict(ok):
@@ -206,6 +223,12 @@ def main(argv=None) -> int:
                       f"{verdict(paired(texts) <= 1.3)}")
         print(f"{name} readouts: {med(texts):.1f} ms = {paired(texts):.2f}x the peer in the same "
               f"round ({target})")
+    leap_floor = leaps["peer"][1]
+    for name, label in (("lab", "lab"), ("panel", "lesson-panel")):
+        texts = leaps[name][1]
+        print(f"{label} readouts after a jump (PageUp/PageDown, no entry ahead: a kernel round "
+              f"trip): {med(texts):.1f} ms = {paired(texts, leap_floor):.2f}x the peer in the "
+              f"same round ({med(leap_floor):.1f} ms)")
     print(f"burst of 20 presses: final k = {k_final:g} N m/rad, natural frequency {freq} Hz, "
           f"final chart identical to a fresh render: {'yes' if ok else 'NO'}")
     print(f"requests leaving 127.0.0.1: {len(blocked)}")
