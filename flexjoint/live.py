@@ -249,11 +249,8 @@ class LiveView(anywidget.AnyWidget):
     _css = ((_HERE / "vendor" / "uPlot.min.css").read_text(encoding="utf-8") + "\n"
             + (_HERE / "live.css").read_text(encoding="utf-8"))
     spec = traitlets.Dict().tag(sync=True)
-    # Not echoed: the browser that sent them knows them, and the kernel's answer
-    # (readouts, frame) is what it waits for; an echo is one more message to handle
-    # before that answer (a second window on the same kernel does not see the slider move).
-    values = traitlets.Dict().tag(sync=True, echo_update=False)
-    request = traitlets.Int(0).tag(sync=True, echo_update=False)
+    values = traitlets.Dict().tag(sync=True)
+    request = traitlets.Int(0).tag(sync=True)
     data = traitlets.Bytes(b"").tag(sync=True)
     frame = traitlets.Dict().tag(sync=True)
     readouts = traitlets.Unicode("").tag(sync=True)

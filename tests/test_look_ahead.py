@@ -141,17 +141,14 @@ def test_neighbours_are_the_values_a_key_press_gives(control, value, expected):
     assert neighbours(control, value) == pytest.approx(expected, rel=1e-12, abs=1e-12)
 
 
-def test_slider_values_from_the_browser_are_not_echoed_back():
-    # Every kernel message costs the page 1-3 ms before it reaches the answer; the
-    # browser that sent the values has them, so only the answer comes back.
+def test_slider_values_from_the_browser_are_echoed_back():
+    # The echo is what moves the sliders back to the values the kernel took last when a
+    # preset's update crosses a key press in flight (the kernel answers the press after it).
     lab = Lab()
     sent = []
     lab.widget._send = lambda msg, buffers=None: sent.append(msg)
     values = {**lab.widget.values, "k": 8.5}
     lab.widget.set_state({"values": values, "request": 1})
-    methods = [m.get("method") for m in sent]
-    assert "echo_update" not in methods, methods
-    states = [m["state"] for m in sent if m.get("method") == "update"]
-    assert any("readouts" in s for s in states) and any("frame" in s for s in states)
-    assert not any("values" in s or "request" in s for s in states)
+    echoes = [m["state"] for m in sent if m.get("method") == "echo_update"]
+    assert echoes and echoes[0]["values"] == values and echoes[0]["request"] == 1
     assert lab.state.settings.k == 8.5
