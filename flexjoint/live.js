@@ -165,6 +165,11 @@ function sameValues(a, b) {
   return true;
 }
 
+function equalValues(a, b) {
+  const names = Object.keys(a);
+  return names.length === Object.keys(b).length && names.every((n) => a[n] === b[n]);
+}
+
 function morphHTML(box, html) {
   const parsed = document.createElement("template");
   parsed.innerHTML = html;
@@ -278,6 +283,12 @@ function render({ model, el: host }) {
 
   function sendValues(values) {
     if (inflight) { pending = values; return; }
+    if (equalValues(values, model.get("values") || {})) {
+      // A burst that came back to the values the kernel has: nothing to ask (a request
+      // alone would never be answered), and its answer to them is what to show.
+      showText();
+      return;
+    }
     sent += 1;
     inflight = sent;
     inflightValues = values;
@@ -407,9 +418,11 @@ function render({ model, el: host }) {
     if (again) again.focus({ preventScroll: true });
   }
 
+  // The newest values: a change still waiting to go out beats the model's (the kernel's
+  // update, or the values in flight).
   function showValues() {
-    const values = model.get("values") || {};
-    if (!pending) for (const name in rows) if (name in values) showValue(rows[name], values[name]);
+    const values = pending || model.get("values") || {};
+    for (const name in rows) if (name in values) showValue(rows[name], values[name]);
   }
 
   function setText(readouts, status) {
