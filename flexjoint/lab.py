@@ -620,7 +620,7 @@ class Lab:
         if self._quiet:
             return
         if change["new"] == self._values():
-            self.widget.acknowledge()
+            self._push()              # nothing to solve; clears an earlier "Cannot compute"
             return
         try:
             self.state.update(**change["new"])

@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import base64
 import html
+import math
 import numbers
 from dataclasses import dataclass
 from pathlib import Path
@@ -304,12 +305,20 @@ class LiveView(anywidget.AnyWidget):
         if control is None or self._focus not in self.values:
             return
         values = dict(self.values)
+        value = values[self._focus]
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) \
+                or not math.isfinite(value):
+            return                           # a value the view refused: nothing to look at
+        try:
+            steps = neighbours(control, value)
+        except (ArithmeticError, ValueError):   # e.g. far outside the range
+            return
         entries = []
-        for value in neighbours(control, values[self._focus]):
+        for value in steps:
             moved = {**values, self._focus: value}
             try:
                 readouts, status = self._answer(moved)
-            except (ValueError, TypeError):
+            except (ValueError, TypeError, ArithmeticError):
                 continue
             entries.append({"values": moved, "readouts": readouts, "status": status})
         self.ahead = {"name": self._focus, "entries": entries}

@@ -152,3 +152,23 @@ def test_slider_values_from_the_browser_are_echoed_back():
     echoes = [m["state"] for m in sent if m.get("method") == "echo_update"]
     assert echoes and echoes[0]["values"] == values and echoes[0]["request"] == 1
     assert lab.state.settings.k == 8.5
+
+
+@pytest.mark.parametrize("bad", ["x", None, float("nan"), float("inf"), 1e308, True, [8.0]])
+def test_a_focus_after_values_the_lab_refused_raises_nothing(bad):
+    lab = Lab()
+    lab.widget.values = {**lab.widget.values, "k": bad}      # what a tampered page could send
+    assert "Cannot compute" in lab.widget.readouts
+    before = dict(lab.widget.ahead)
+    lab.widget._on_custom_msg(lab.widget, {"event": "focus", "name": "k"}, [])
+    assert lab.widget.ahead == before
+
+
+def test_moving_back_to_the_lab_state_clears_an_error():
+    lab = Lab()
+    good = dict(lab.widget.values)
+    readouts = lab.widget.readouts
+    lab.widget.values = {**good, "k": -1.0}
+    assert "Cannot compute" in lab.widget.readouts
+    lab.widget.values = good                    # the state never left these values
+    assert lab.widget.readouts == readouts
