@@ -292,8 +292,9 @@ class LiveView(anywidget.AnyWidget):
         answer : callable
             ``answer(values) -> (readouts_html, status_html)`` for a full
             ``{name: value}`` dict of slider values, exactly what the view
-            would show for them. Raise ``ValueError`` or ``TypeError``
-            where they cannot be computed; that neighbour is left out.
+            would show for them. Raise ``ValueError``, ``TypeError`` or an
+            ``ArithmeticError`` where they cannot be computed; that
+            neighbour is left out.
         """
         self._answer = answer
 
