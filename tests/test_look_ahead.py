@@ -6,6 +6,8 @@ the values one step either side along that slider, so the browser can show
 them in the same frame as the key press; the kernel's own answer follows and
 is what stays. Each entry here is checked against a second view moved to
 those values the ordinary way (``ControlHandle.value``, what a drag does).
+Also: the kernel still echoes the browser's values, and values a view refused
+neither break the look-ahead nor leave an error on screen once undone.
 """
 
 from __future__ import annotations
@@ -72,8 +74,7 @@ def test_a_preset_keeps_looking_ahead_along_the_focused_slider():
     ahead = lab.widget.ahead
     c = lab.widget.values["c"]
     assert ahead["name"] == "c"
-    step = lab.widget.spec["controls"][[s["name"] for s in lab.widget.spec["controls"]]
-                                       .index("c")]["step"]
+    step = lab.sliders["c"].slider.step
     assert [e["values"]["c"] for e in ahead["entries"]] == pytest.approx([c + step, c - step])
 
 
