@@ -232,7 +232,8 @@ class LiveView(anywidget.AnyWidget):
         Little-endian float32 curves (:func:`pack`).
     frame : dict
         ``index``, ``cursors``, ``limits`` (from :func:`pack`), ``description``
-        (one line) and ``ack`` (the ``request`` answered).
+        (one line), ``ack`` (the ``request`` answered) and ``serial`` (one more
+        on every frame, so each one is sent and redrawn).
     readouts, status : str
         HTML of the readouts and of a status line.
     ahead : dict
@@ -354,7 +355,8 @@ class LiveView(anywidget.AnyWidget):
                 self.data = data
             self.frame = {"index": index, "cursors": cursors, "limits": limits,
                           "description": description,
-                          "ack": self.request if ack is None else int(ack)}
+                          "ack": self.request if ack is None else int(ack),
+                          "serial": self._next_serial()}
         moved = [n for n, v in self.values.items() if self._shown_values.get(n) != v]
         self._shown_values = dict(self.values)
         if len(moved) == 1:
@@ -363,7 +365,13 @@ class LiveView(anywidget.AnyWidget):
 
     def acknowledge(self) -> None:
         """Answer the latest ``request`` without new curves (e.g. after an error)."""
-        self.frame = {**self.frame, "ack": self.request}
+        self.frame = {**self.frame, "ack": self.request, "serial": self._next_serial()}
+
+    def _next_serial(self) -> int:
+        # Every frame differs from the last, so it is always sent: new curves under an
+        # unchanged index and description (Reset after moving only a speed), or a second
+        # view's request number equal to the one answered last, still reach the browser.
+        return int(self.frame.get("serial", 0)) + 1
 
     def __repr__(self) -> str:
         return f"LiveView(plots={[p.get('key') for p in self.spec.get('plots', [])]})"

@@ -173,3 +173,37 @@ def test_moving_back_to_the_lab_state_clears_an_error():
     assert "Cannot compute" in lab.widget.readouts
     lab.widget.values = good                    # the state never left these values
     assert lab.widget.readouts == readouts
+
+
+def _updates(widget):
+    """Record the names every update message of the widget carries from now on."""
+    sent = []
+    widget._send = lambda msg, buffers=None: sent.append(
+        set(msg.get("state", {})) | {path[0] for path in msg.get("buffer_paths", [])})
+    return sent
+
+
+def test_every_answer_tells_the_browser_to_redraw():
+    # The browser redraws on a new `frame`; Reset after moving only an initial speed gives
+    # new curves with the same index, cursors, limits, description and ack.
+    lab = Lab()
+    lab.sliders["theta_dot0"].value = 1.0
+    sent = _updates(lab.widget)
+    lab.buttons["reset"].click()
+    assert any("data" in s for s in sent)
+    assert all("frame" in s for s in sent if "data" in s), sent
+    assert any("frame" in s for s in sent)
+
+
+def test_an_answer_to_the_same_request_number_still_reaches_the_browser():
+    # A second view of the same widget (or a reloaded page) numbers its requests from 1
+    # too; its first request must still get a frame back, or it waits for its watchdog.
+    lab = Lab()
+    lab.widget.set_state({"values": {**lab.widget.values, "theta_dot0": 1.0}, "request": 1})
+    sent = _updates(lab.widget)
+    lab.widget.set_state({"values": {**lab.widget.values, "theta_dot0": 2.0}, "request": 1})
+    assert any("frame" in s for s in sent), sent
+    sent.clear()
+    lab.widget.acknowledge()
+    assert any("frame" in s for s in sent), sent
+

@@ -162,6 +162,26 @@ def test_a_key_press_shows_its_readouts_without_waiting_for_the_kernel(jupyterla
     assert not page.page_errors, page.page_errors
 
 
+def test_reset_after_moving_only_a_speed_redraws_the_charts(jupyterlab, page):
+    # New curves under the same description and cursor: the charts must still be redrawn.
+    open_lab_in_jupyterlab(page, jupyterlab)
+    settle(page)
+    start = page.evaluate("() => document.querySelector('.fj-lab canvas').toDataURL()")
+    page.locator(".fj-lab .fj-slider-theta_dot0 input").first.focus()
+    page.keyboard.press("ArrowRight")
+    settle(page)
+    moved = page.evaluate("() => document.querySelector('.fj-lab canvas').toDataURL()")
+    frame = int(page.locator(".fj-lab .fj-live").first.get_attribute("data-frame"))
+    page.locator(".fj-lab .fj-preset-reset").first.click()
+    page.wait_for_function(
+        "(n) => Number(document.querySelector('.fj-lab .fj-live').dataset.frame) > n",
+        arg=frame, timeout=10_000)
+    settle(page)
+    assert moved != start
+    assert page.evaluate("() => document.querySelector('.fj-lab canvas').toDataURL()") == start
+    assert not page.page_errors, page.page_errors
+
+
 def test_lab_as_voila_page_offline(voila_server, browser, page):
     _, blocked = browser
     page.goto(f"{voila_server.url}?token={voila_server.token}")
