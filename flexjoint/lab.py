@@ -624,7 +624,7 @@ class Lab:
             return
         try:
             self.state.update(**change["new"])
-        except (ValueError, TypeError) as err:
+        except (ValueError, TypeError, ArithmeticError) as err:
             self.widget.readouts = f"<p><b>Cannot compute:</b> {html.escape(str(err))}</p>"
             self.widget.acknowledge()
             return

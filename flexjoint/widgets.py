@@ -407,7 +407,7 @@ class LivePanel:
         """Recompute the view for the current values and send readouts, then curves."""
         try:
             view = self._view(**self.values)
-        except (ValueError, TypeError) as err:   # out-of-range input: say so, keep the chart
+        except (ValueError, TypeError, ArithmeticError) as err:   # say so, keep the chart
             self.widget.readouts = f"<p><b>Cannot compute:</b> {html.escape(str(err))}</p>"
             self.widget.acknowledge()
             return

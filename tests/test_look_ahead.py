@@ -207,3 +207,15 @@ def test_an_answer_to_the_same_request_number_still_reaches_the_browser():
     lab.widget.acknowledge()
     assert any("frame" in s for s in sent), sent
 
+
+def test_a_view_that_fails_with_an_arithmetic_error_still_answers():
+    def view(x):
+        inverse = 1.0 / x                        # ZeroDivisionError at x = 0
+        t = np.linspace(0.0, 1.0, 5)
+        return widgets.View([Plot([Curve("y", "y", t, t * inverse)], xlabel="t (s)",
+                                  ylabel="y (1/m)")], "A line.", [("1/x (1/m)", f"{inverse:.2f}")])
+
+    panel = widgets.LivePanel(view, {"x": widgets.slider("x", 1.0, 0.0, 2.0, 0.5, "m")})
+    panel.widget.set_state({"values": {"x": 0.0}, "request": 1})
+    assert "Cannot compute" in panel.widget.readouts
+    assert panel.widget.frame["ack"] == 1
