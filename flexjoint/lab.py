@@ -617,6 +617,8 @@ class Lab:
 
     # -- reacting to the controls -----------------------------------------------------
     def _on_values(self, change):
+        from .live import CANNOT_COMPUTE
+
         if self._quiet:
             return
         if change["new"] == self._values():
@@ -624,9 +626,8 @@ class Lab:
             return
         try:
             self.state.update(**change["new"])
-        except (ValueError, TypeError, ArithmeticError) as err:
-            self.widget.readouts = f"<p><b>Cannot compute:</b> {html.escape(str(err))}</p>"
-            self.widget.acknowledge()
+        except CANNOT_COMPUTE as err:
+            self.widget.refuse(err)
             return
         self._push()
 

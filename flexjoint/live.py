@@ -56,12 +56,16 @@ import traitlets
 from .plots import Plot
 from .style import DASHED, hex_color
 
-__all__ = ["UPLOT_VERSION", "Slider", "ControlHandle", "ButtonHandle", "LiveView",
-           "neighbours", "plot_spec", "pack", "unpack", "static_bundle", "StaticView",
+__all__ = ["UPLOT_VERSION", "CANNOT_COMPUTE", "Slider", "ControlHandle", "ButtonHandle",
+           "LiveView", "neighbours", "plot_spec", "pack", "unpack", "static_bundle", "StaticView",
            "STATIC_CLASS", "NOTEBOOK_ONLY_CLASS"]
 
 #: Version of the vendored uPlot (``flexjoint/vendor/uPlot.iife.min.js``).
 UPLOT_VERSION = "1.6.32"
+#: What a view raises for slider values it cannot compute: the lab and the panels
+#: answer it with "Cannot compute" (:meth:`LiveView.refuse`), the look-ahead leaves
+#: such values out.
+CANNOT_COMPUTE = (ValueError, TypeError, ArithmeticError)
 #: Class of the static copy's HTML; ``live.css`` hides it once a live view runs.
 STATIC_CLASS = "fj-static-view"
 #: Class of notebook-only text (cells, kernels, links to sheets); hidden on a Voila page.
@@ -293,9 +297,8 @@ class LiveView(anywidget.AnyWidget):
         answer : callable
             ``answer(values) -> (readouts_html, status_html)`` for a full
             ``{name: value}`` dict of slider values, exactly what the view
-            would show for them. Raise ``ValueError``, ``TypeError`` or an
-            ``ArithmeticError`` where they cannot be computed; that
-            neighbour is left out.
+            would show for them. Raise one of :data:`CANNOT_COMPUTE` where
+            they cannot be computed; that neighbour is left out.
         """
         self._answer = answer
 
@@ -313,14 +316,14 @@ class LiveView(anywidget.AnyWidget):
             return                           # a value the view refused: nothing to look at
         try:
             steps = neighbours(control, value)
-        except (ArithmeticError, ValueError):   # e.g. far outside the range
+        except CANNOT_COMPUTE:                  # e.g. far outside the range
             return
         entries = []
-        for value in steps:
-            moved = {**values, self._focus: value}
+        for near in steps:
+            moved = {**values, self._focus: near}
             try:
                 readouts, status = self._answer(moved)
-            except (ValueError, TypeError, ArithmeticError):
+            except CANNOT_COMPUTE:
                 continue
             entries.append({"values": moved, "readouts": readouts, "status": status})
         self.ahead = {"name": self._focus, "entries": entries}
@@ -366,6 +369,19 @@ class LiveView(anywidget.AnyWidget):
     def acknowledge(self) -> None:
         """Answer the latest ``request`` without new curves (e.g. after an error)."""
         self.frame = {**self.frame, "ack": self.request, "serial": self._next_serial()}
+
+    def refuse(self, err: Exception) -> None:
+        """Answer the latest ``request`` with "Cannot compute" and `err`'s message.
+
+        The charts keep the last curves that could be computed.
+
+        Parameters
+        ----------
+        err : Exception
+            One of :data:`CANNOT_COMPUTE`; its message names the slider and its unit.
+        """
+        self.readouts = f"<p><b>Cannot compute:</b> {html.escape(str(err))}</p>"
+        self.acknowledge()
 
     def _next_serial(self) -> int:
         # Every frame differs from the last, so it is always sent: new curves under an

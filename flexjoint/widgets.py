@@ -405,11 +405,12 @@ class LivePanel:
 
     def refresh(self) -> None:
         """Recompute the view for the current values and send readouts, then curves."""
+        from .live import CANNOT_COMPUTE
+
         try:
             view = self._view(**self.values)
-        except (ValueError, TypeError, ArithmeticError) as err:   # say so, keep the chart
-            self.widget.readouts = f"<p><b>Cannot compute:</b> {html.escape(str(err))}</p>"
-            self.widget.acknowledge()
+        except CANNOT_COMPUTE as err:        # say so, keep the chart
+            self.widget.refuse(err)
             return
         self.current = view
         self.widget.readouts = readout_html(view)
