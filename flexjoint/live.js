@@ -165,6 +165,7 @@ function sameValues(a, b) {
   return true;
 }
 
+// Exactly the same values: what Backbone sees as no change (nothing would be sent).
 function equalValues(a, b) {
   const names = Object.keys(a);
   return names.length === Object.keys(b).length && names.every((n) => a[n] === b[n]);
