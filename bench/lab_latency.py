@@ -1,7 +1,7 @@
 """How fast the lab and a lesson panel answer a slider, measured in one real browser run.
 
 Starts JupyterLab on 127.0.0.1 (random port and token, temporary config),
-opens a notebook holding the lab, lesson 03's panel (``widgets.modal_panel``,
+opens a notebook holding the lab, lesson 03's panel (``modal.panel``,
 the slowest panel before it moved to the browser) and a peer -- a bare
 ipywidgets slider whose kernel callback writes its value into an HTML label,
 the round-trip floor -- runs it in headless Chromium (Playwright) and, for
@@ -44,9 +44,8 @@ import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "browser"))
-import servers  # noqa: E402
-
 import nbformat  # noqa: E402
+import servers  # noqa: E402
 
 import flexjoint as fj  # noqa: E402
 
@@ -84,9 +83,9 @@ ARM = """([chartSel, textSel]) => {
 
 def _notebook() -> str:
     nb = nbformat.v4.new_notebook()
-    nb.cells = [nbformat.v4.new_code_cell("from flexjoint.lab import Lab\nlab = Lab()\nlab"),
+    nb.cells = [nbformat.v4.new_code_cell("from flexjoint.lessons.lab import Lab\nlab = Lab()\nlab"),
                 nbformat.v4.new_code_cell("from flexjoint import widgets\n"
-                                          "panel = widgets.modal_panel()\npanel"),
+                                          "panel = modal.panel()\npanel"),
                 nbformat.v4.new_code_cell(PEER)]
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
                                  "language": "python"}

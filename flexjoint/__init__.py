@@ -4,9 +4,11 @@ A motor inertia ``Jm`` and a load inertia ``Jl`` joined by a torsional spring
 ``k`` and damper ``c``. Conventions (signs, units, state order, shapes) are
 in ``docs/conventions.md``; every docstring follows them.
 
-Importing :mod:`flexjoint` loads numpy only. Plotting, widgets, the RK4
-check's scipy comparisons, exercises and grading live in submodules that
-import their heavy dependencies when used.
+Importing :mod:`flexjoint` loads numpy only: these names are the core
+(:mod:`flexjoint.core`). The lessons' figures and panels
+(:mod:`flexjoint.lessons`), the view machinery (:mod:`flexjoint.view`), the
+exercises and grading live in sub-packages that import their heavy
+dependencies when used (``docs/architecture.md``).
 
 >>> import flexjoint as fj
 >>> r = fj.solve(fj.Joint(k=8), 0.1, theta0=0.1)
@@ -14,11 +16,17 @@ import their heavy dependencies when used.
 -0.061727 -0.493818
 """
 
-from .energy import energy_ledger
-from .exact import DEFAULT_QUADRATURE_STEP, Response, solve
-from .frequency import FrequencyResponse, frequency_response
-from .identify import RingdownFit, identify_ringdown
-from .model import (
+from .core.energy import damper_loss_study, energy_ledger
+from .core.exact import DEFAULT_QUADRATURE_STEP, Response, solve
+from .core.frequency import FrequencyResponse, frequency_response, load_per_motor
+from .core.identify import (
+    RingdownFit,
+    decrement_estimate,
+    identify_ringdown,
+    ringdown_measurement,
+    ringdown_noise_study,
+)
+from .core.model import (
     CouplingTorque,
     Joint,
     StaticHold,
@@ -32,11 +40,20 @@ from .model import (
     rotor_angle,
     static_hold,
 )
-from .numeric import Trajectory, simulate
-from .piecewise import PiecewiseResponse, solve_piecewise
-from .presets import DEFAULT_PRESET, PRESETS, Preset, preset
-from .readouts import fmt, format_readouts, readouts, status
-from .shaping import Shaper, residual_vibration, shaper, shaper_sensitivity
+from .core.numeric import Trajectory, fitted_order, rk4_study, simulate, solve_ivp_state
+from .core.piecewise import PiecewiseResponse, solve_piecewise
+from .core.presets import DEFAULT_PRESET, PRESETS, Preset, preset
+from .core.readouts import fmt, format_readouts, readouts, status
+from .core.servo import ServoMove, servo_move
+from .core.shaping import (
+    Shaper,
+    residual_vibration,
+    settling_time,
+    shaped_step,
+    shaper,
+    shaper_sensitivity,
+    tolerance_band,
+)
 
 __version__ = "0.1.0"
 
@@ -49,5 +66,8 @@ __all__ = [
     "readouts", "status", "format_readouts", "fmt",
     "frequency_response", "FrequencyResponse", "identify_ringdown", "RingdownFit",
     "solve_piecewise", "PiecewiseResponse", "shaper", "Shaper", "residual_vibration",
-    "shaper_sensitivity",
+    "shaper_sensitivity", "shaped_step", "settling_time", "tolerance_band",
+    "damper_loss_study", "rk4_study", "fitted_order", "solve_ivp_state", "load_per_motor",
+    "servo_move", "ServoMove", "decrement_estimate", "ringdown_measurement",
+    "ringdown_noise_study",
 ]

@@ -21,18 +21,18 @@ import os
 import re
 import sys
 
-from . import _checks
-from ._checks import UsageError
+from .core import validate
+from .core.validate import UsageError
 
 __all__ = ["main", "COMMANDS", "UsageError"]
 
 #: Subcommand name -> (module implementing it, one-line help).
 COMMANDS: dict[str, tuple[str, str]] = {
     "readouts": ("flexjoint.cli", "print the lab's readouts for one experiment"),
-    "build-exercises": ("flexjoint.sheets", "write the student sheets (exercises/) from solutions/"),
-    "grade": ("flexjoint.grading", "grade submitted sheets in fresh kernels and write a CSV"),
-    "key": ("flexjoint.gradebook:KEY", "write the instructor's answer key of each student's variant"),
-    "export": ("flexjoint.gradebook:EXPORT", "turn a grades CSV into a gradebook (Canvas or plain)"),
+    "build-exercises": ("flexjoint.exercises.sheets", "write the student sheets (exercises/) from solutions/"),
+    "grade": ("flexjoint.grading.batch", "grade submitted sheets in fresh kernels and write a CSV"),
+    "key": ("flexjoint.grading.key", "write the instructor's answer key of each student's variant"),
+    "export": ("flexjoint.grading.export", "turn a grades CSV into a gradebook (Canvas or plain)"),
 }
 
 
@@ -51,19 +51,19 @@ class _Parser(argparse.ArgumentParser):
 # -- readouts --------------------------------------------------------------------
 #: option -> (attribute, unit, check)
 _NUMBERS = {
-    "--k": ("k", "N m/rad", _checks.positive),
-    "--c": ("c", "N m s/rad", _checks.nonnegative),
-    "--jm": ("Jm", "kg m^2", _checks.positive),
-    "--jl": ("Jl", "kg m^2", _checks.positive),
-    "--theta0": ("theta0", "rad", _checks.real),
-    "--q0": ("q0", "rad", _checks.real),
-    "--twist": ("twist", "rad", _checks.real),
-    "--theta-dot0": ("theta_dot0", "rad/s", _checks.real),
-    "--q-dot0": ("q_dot0", "rad/s", _checks.real),
-    "--u": ("u", "N m", _checks.real),
-    "--load": ("load", "N m", _checks.real),
-    "--time": ("time", "s", _checks.nonnegative),
-    "--quadrature-step": ("quadrature_step", "s", _checks.positive),
+    "--k": ("k", "N m/rad", validate.positive),
+    "--c": ("c", "N m s/rad", validate.nonnegative),
+    "--jm": ("Jm", "kg m^2", validate.positive),
+    "--jl": ("Jl", "kg m^2", validate.positive),
+    "--theta0": ("theta0", "rad", validate.real),
+    "--q0": ("q0", "rad", validate.real),
+    "--twist": ("twist", "rad", validate.real),
+    "--theta-dot0": ("theta_dot0", "rad/s", validate.real),
+    "--q-dot0": ("q_dot0", "rad/s", validate.real),
+    "--u": ("u", "N m", validate.real),
+    "--load": ("load", "N m", validate.real),
+    "--time": ("time", "s", validate.nonnegative),
+    "--quadrature-step": ("quadrature_step", "s", validate.positive),
 }
 
 
@@ -76,7 +76,7 @@ def add_arguments(parser):
         The ``readouts`` subparser; gets ``--preset``, one option per number
         (SI units, see ``docs/conventions.md``) and ``--json``.
     """
-    from .presets import PRESETS
+    from .core.presets import PRESETS
 
     parser.add_argument("--preset", default="free", metavar="NAME",
                         help=f"start from a preset: {', '.join(PRESETS)} (default free)")
@@ -111,10 +111,10 @@ def run(args) -> int:
     int
         0. Bad input raises :class:`UsageError` (printed by :func:`main`).
     """
-    from .exact import solve
-    from .model import Joint
-    from .presets import preset
-    from .readouts import format_readouts, readouts
+    from .core.exact import solve
+    from .core.model import Joint
+    from .core.presets import preset
+    from .core.readouts import format_readouts, readouts
 
     try:
         base = preset(args.preset)
@@ -177,11 +177,6 @@ def _stdout_to_devnull() -> None:
     os.close(devnull)
 
 
-def _command(spec: str):
-    """What implements a subcommand: the module ``spec`` names, or ``module:NAME`` in it."""
-    module, _, name = spec.partition(":")
-    found = importlib.import_module(module)
-    return getattr(found, name) if name else found
 
 
 def _main(argv) -> int:
@@ -195,7 +190,7 @@ def _main(argv) -> int:
         p.error = parser.error  # keep one-line errors in subcommands too
         # Import a subcommand's module only when it is the one being run.
         if argv[:1] == [name]:
-            modules[name] = _command(module)
+            modules[name] = importlib.import_module(module)
             modules[name].add_arguments(p)
     try:
         args = parser.parse_args(argv)

@@ -16,7 +16,7 @@ UNIT = re.compile(r"\(.+\)\s*$")
 
 
 def convention_problems(chart) -> list[str]:
-    """What in a :class:`flexjoint.plots.Chart` breaks the course's figure conventions.
+    """What in a :class:`flexjoint.view_chart.Chart` breaks the course's figure conventions.
 
     Every axis labelled with a unit, a legend naming exactly the lines drawn,
     Okabe-Ito colours, a one-line description that is the figure's text and
@@ -25,7 +25,7 @@ def convention_problems(chart) -> list[str]:
     """
     from matplotlib.colors import to_hex
 
-    from flexjoint.style import OKABE_ITO
+    from flexjoint.view.style import OKABE_ITO
 
     allowed = {v.lower() for v in OKABE_ITO.values()}
     out = []
@@ -65,7 +65,7 @@ def curve(source, key):
 
 def sent(panel, key):
     """``(x, y)`` of curve `key` as the browser receives it (float32 bytes)."""
-    from flexjoint.live import unpack
+    from flexjoint.view.live import unpack
 
     keys = [[c.key for c in p.curves] for p in panel.current.plots]
     for plot_keys, cols in zip(keys, unpack(panel.widget.data, panel.widget.frame["index"])):

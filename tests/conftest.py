@@ -50,7 +50,7 @@ def augmented():
 
 
 def chart_layout_problems(chart):
-    """What is cut off or overlapping in a :class:`flexjoint.plots.Chart`, as sentences.
+    """What is cut off or overlapping in a :class:`flexjoint.view_chart.Chart`, as sentences.
 
     Checks, in pixels of the rendered PNG: every artist lies inside the
     canvas; each legend is no wider than its axes and overlaps neither its

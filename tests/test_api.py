@@ -8,12 +8,12 @@ import doctest
 import importlib
 
 import pytest
-
-import flexjoint as fj
 from test_import_light import loaded_after
 
-MODULES = ("flexjoint.frequency", "flexjoint.identify", "flexjoint.piecewise",
-           "flexjoint.shaping", "flexjoint.model", "flexjoint.readouts")
+import flexjoint as fj
+
+MODULES = ("flexjoint.core.frequency", "flexjoint.core.identify", "flexjoint.core.piecewise",
+           "flexjoint.core.shaping", "flexjoint.core.model", "flexjoint.core.readouts")
 
 
 @pytest.mark.parametrize("name", MODULES)

@@ -30,8 +30,8 @@ import flexjoint
 #: Third-party packages a submodule may need that the core does not.
 OPTIONAL = {"matplotlib", "ipywidgets", "scipy", "IPython", "ipympl", "anywidget", "nbclient",
             "nbformat", "nbconvert", "playwright", "voila", "jupyterlab", "traitlets", "pandas"}
-CORE = ("flexjoint", "flexjoint.model", "flexjoint.exact", "flexjoint.energy",
-        "flexjoint.numeric", "flexjoint.presets", "flexjoint.readouts", "flexjoint.cli")
+CORE = ("flexjoint", "flexjoint.core.model", "flexjoint.core.exact", "flexjoint.core.energy",
+        "flexjoint.core.numeric", "flexjoint.core.presets", "flexjoint.core.readouts", "flexjoint.cli")
 ENTRY = re.compile(r"^(\*{0,2}\w+(?:\s*,\s*\*{0,2}\w+)*)\s*(?::.*)?$")
 
 

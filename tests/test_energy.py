@@ -10,7 +10,11 @@ import numpy as np
 import pytest
 
 import flexjoint as fj
-from flexjoint.quadrature import exact_damper_loss, simpson_damper_loss, simpson_intervals
+from flexjoint.core.quadrature import (
+    exact_damper_loss,
+    simpson_damper_loss,
+    simpson_intervals,
+)
 
 X0 = {"theta0": 0.1, "q0": -0.02, "theta_dot0": 1.5, "q_dot0": -0.7}
 TORQUES = {"u": 0.3, "load": -0.2}
@@ -161,8 +165,8 @@ def test_energy_ledger_is_the_lab_table():
 def test_damper_loss_study_converges_at_fourth_order(expm_reference):
     from scipy.integrate import quad
 
-    from flexjoint.energy import QUADRATURE_INTERVALS, damper_loss_study
-    from flexjoint.numeric import fitted_order
+    from flexjoint.core.energy import QUADRATURE_INTERVALS, damper_loss_study
+    from flexjoint.core.numeric import fitted_order
 
     damped = fj.preset("damped").solve()
     study = damper_loss_study(damped)
@@ -183,7 +187,7 @@ def test_damper_loss_study_converges_at_fourth_order(expm_reference):
 
 
 def test_damper_loss_study_rejects_bad_input():
-    from flexjoint.energy import damper_loss_study
+    from flexjoint.core.energy import damper_loss_study
 
     with pytest.raises(ValueError, match="one time"):
         damper_loss_study(fj.preset("damped").solve([0.1, 0.2]))

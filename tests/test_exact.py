@@ -346,7 +346,8 @@ def test_grid_covers_every_regime():
 
 
 # -- properties (hypothesis) ---------------------------------------------------------------------
-from hypothesis import given, settings, strategies as st  # noqa: E402
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st
 
 finite = dict(allow_nan=False, allow_infinity=False)
 experiments = st.fixed_dictionaries({

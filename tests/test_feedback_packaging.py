@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from flexjoint.feedback import Feedback, feedback
+from flexjoint.view.verdict import Feedback, feedback
 
 ROOT = Path(__file__).resolve().parents[1]
 

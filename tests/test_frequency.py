@@ -63,7 +63,7 @@ def test_no_damped_frequency_without_oscillation(zeta):
 
 @pytest.mark.parametrize("zeta", [1 - 1e-15, 1 - 1e-12, 1.0, 1 + 1e-15])
 def test_damped_frequency_and_solver_agree_on_oscillation(zeta):
-    from flexjoint.exact import _TwistMode
+    from flexjoint.core.exact import _TwistMode
 
     j = joint_at(zeta, 0.03, 0.05)
     assert np.isnan(j.damped_frequency) == (not _TwistMode(j).oscillatory)
@@ -149,7 +149,7 @@ def test_zero_frequency_is_the_rigid_body_pole():
     hold = fj.solve(COURSE, 0.0, u=1.0).relative_equilibrium_twist
     assert fr.twist[0] == pytest.approx(hold, rel=1e-15, abs=0)
     # wrapped and unwrapped phases at 0 are the limits from above
-    for name in fj.frequency.OUTPUTS:
+    for name in fj.core.frequency.OUTPUTS:
         assert fr.phase(name)[0] == pytest.approx(fr.phase(name)[1], abs=1e-5), name
         assert fr.phase(name, unwrapped=True)[0] == pytest.approx(
             fr.phase(name, unwrapped=True)[1], abs=1e-5), name
@@ -161,7 +161,7 @@ def test_extreme_frequencies_give_no_nan_and_no_warning(joint):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         fr = fj.frequency_response(joint, omega)
-        for name in fj.frequency.OUTPUTS:
+        for name in fj.core.frequency.OUTPUTS:
             for v in (getattr(fr, name), fr.magnitude_db(name), fr.phase(name),
                       fr.phase_deg(name)):
                 assert not np.isnan(v).any(), (name, v)
@@ -180,7 +180,7 @@ def test_shapes_are_kept(shape):
     omega = np.linspace(0.5, 50.0, int(np.prod(shape))).reshape(shape)
     fr = fj.frequency_response(COURSE, omega)
     assert fr.omega.shape == shape
-    for name in fj.frequency.OUTPUTS:
+    for name in fj.core.frequency.OUTPUTS:
         assert getattr(fr, name).shape == shape and getattr(fr, name).dtype == complex
         assert fr.magnitude(name).shape == fr.phase_deg(name).shape == shape
     flat = fj.frequency_response(COURSE, omega.reshape(-1))
@@ -211,14 +211,14 @@ def test_unwrapped_phase_is_continuous_and_agrees_with_the_values(joint):
         omega = omega[np.abs(omega - joint.natural_frequency) > 1e-2 * joint.natural_frequency]
         omega = omega[np.abs(omega - joint.antiresonance) > 1e-2 * joint.antiresonance]
     fr = fj.frequency_response(joint, omega)
-    for name in fj.frequency.OUTPUTS:
+    for name in fj.core.frequency.OUTPUTS:
         value = getattr(fr, name)
         phase = fr.phase(name, unwrapped=True)
         np.testing.assert_allclose(np.exp(1j * phase), value / np.abs(value), rtol=0, atol=1e-12)
         np.testing.assert_allclose(np.angle(value), fr.phase(name), rtol=0, atol=0)
         if joint.c:
             assert np.abs(np.diff(fr.phase_deg(name))).max() < 10.0, name
-    deg = {name: fr.phase_deg(name) for name in fj.frequency.OUTPUTS}
+    deg = {name: fr.phase_deg(name) for name in fj.core.frequency.OUTPUTS}
     assert deg["theta"][0] == pytest.approx(-180.0, abs=0.1)
     assert deg["q"][0] == pytest.approx(-180.0, abs=0.1)
     assert deg["twist"][0] == pytest.approx(0.0, abs=0.1)

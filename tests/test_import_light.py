@@ -36,5 +36,7 @@ def test_readouts_command_stays_light():
 
 
 def test_core_modules_import_light():
-    core = ("model", "exact", "energy", "numeric", "presets", "readouts", "cli", "style")
+    core = ("core.model", "core.exact", "core.energy", "core.numeric", "core.presets",
+            "core.readouts", "core.frequency", "core.identify", "core.shaping", "core.servo",
+            "cli", "view.style", "checks")
     assert loaded_after("\n".join(f"import flexjoint.{m}" for m in core)) == ["numpy"]

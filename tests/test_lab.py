@@ -12,14 +12,23 @@ import re
 
 import numpy as np
 import pytest
+from seed_figures import DEFAULT_READOUTS as SEED_DEFAULT  # free release at 0.10 s
 
 import flexjoint as fj
-from flexjoint.energy import cumulative_damper_loss
-from flexjoint.lab import (CHART_STRIDE, CONTROLS, GRID, PANELS, STATIC_NOTE, Lab, LabState,
-                           Settings, lab_figure, readout_html)
-from flexjoint.live import STATIC_CLASS, LiveView, unpack
-
-from seed_figures import DEFAULT_READOUTS as SEED_DEFAULT  # free release at 0.10 s
+from flexjoint.core.energy import cumulative_damper_loss
+from flexjoint.lessons.lab import (
+    CHART_STRIDE,
+    CONTROLS,
+    GRID,
+    PANELS,
+    STATIC_NOTE,
+    Lab,
+    LabState,
+    Settings,
+    lab_figure,
+    readout_html,
+)
+from flexjoint.view.live import STATIC_CLASS, LiveView, unpack
 
 
 def shown(state, *keys):
@@ -300,8 +309,9 @@ def test_static_view_is_the_report_in_a_block_the_live_lab_hides():
 
 
 def test_saved_lab_notebook_reads_without_a_kernel():
-    import nbformat
     from pathlib import Path
+
+    import nbformat
 
     nb = nbformat.read(Path(__file__).resolve().parents[1] / "notebooks" / "07_lab.ipynb", 4)
     outputs = [out for cell in nb.cells if cell.cell_type == "code" for out in cell.outputs]

@@ -10,26 +10,26 @@ import re
 
 import numpy as np
 import pytest
+from chart_checks import convention_problems
 
 import flexjoint as fj
-from flexjoint import plots, widgets
-
-from chart_checks import convention_problems
+from flexjoint.lessons import common, damping, energy, numerical
+from flexjoint.view import chart as view_chart
 
 MU = 0.02 * 0.08 / 0.10          # reduced inertia of the course joint, kg m^2
 
 
 def _l2_charts():
     damped_at = fj.preset("damped").solve()
-    yield plots.damping_regimes_figure()
-    yield plots.common_rotation_figure(fj.Joint(k=8, c=0.2))
-    yield plots.stiffness_figure()
-    yield plots.energy_ledger_figure(fj.preset("damped").solve(plots.LESSON_TIMES), cursor=0.1)
-    yield plots.damper_loss_convergence_figure(damped_at)
-    yield plots.rk4_convergence_figure(fj.Joint(k=8), 0.1, theta0=0.1)
-    yield plots.agreement_figure("damped", duration=0.2)
-    for view in (widgets.damping_view(), widgets.energy_view(), widgets.rk4_step_view()):
-        yield plots.chart(view.plots, view.description)
+    yield damping.damping_regimes_figure()
+    yield damping.common_rotation_figure(fj.Joint(k=8, c=0.2))
+    yield damping.stiffness_figure()
+    yield energy.energy_ledger_figure(fj.preset("damped").solve(common.LESSON_TIMES), cursor=0.1)
+    yield energy.damper_loss_convergence_figure(damped_at)
+    yield numerical.rk4_convergence_figure(fj.Joint(k=8), 0.1, theta0=0.1)
+    yield numerical.agreement_figure("damped", duration=0.2)
+    for view in (damping.panel_view(), energy.panel_view(), numerical.panel_view()):
+        yield view_chart.chart(view.plots, view.description)
 
 
 @pytest.fixture(scope="module")
@@ -55,18 +55,18 @@ def test_no_pyplot_state_left_behind(charts):
 
 # -- lesson 04 ------------------------------------------------------------------------
 def test_damping_cases_cover_the_four_regimes_with_the_seed_values():
-    joints = plots.damping_cases(fj.Joint(k=8))
+    joints = damping.damping_cases(fj.Joint(k=8))
     assert [j.regime for j in joints] == ["undamped", "underdamped", "critical", "overdamped"]
     assert joints[1].c == 0.2
     assert round(joints[1].damping_ratio, 6) == 0.279508            # seed
     assert round(joints[2].c, 6) == 0.715542                        # seed
     # a stiffness so low that 0.2 is no longer underdamped still gets an underdamped case
-    soft = plots.damping_cases(fj.Joint(k=0.1))
+    soft = damping.damping_cases(fj.Joint(k=0.1))
     assert [j.regime for j in soft] == ["undamped", "underdamped", "critical", "overdamped"]
 
 
 def test_regime_curves_match_closed_forms():
-    c = plots.damping_regimes_figure(k=8.0, twist=0.1)
+    c = damping.damping_regimes_figure(k=8.0, twist=0.1)
     wn = math.sqrt(8.0 / MU)
     t, free = c.lines["undamped"].get_data()
     np.testing.assert_allclose(free, 0.1 * np.cos(wn * t), rtol=0, atol=1e-12)
@@ -84,7 +84,7 @@ def test_regime_curves_match_closed_forms():
 
 def test_common_rotation_keeps_the_shared_speed(expm_reference):
     joint = fj.Joint(k=8, c=0.2)
-    c = plots.common_rotation_figure(joint, spin=1.0, twist=0.1)
+    c = damping.common_rotation_figure(joint, spin=1.0, twist=0.1)
     t, mean_speed = c.lines["mean_speed"].get_data()
     np.testing.assert_allclose(mean_speed, 1.0, rtol=0, atol=1e-12)
     ref = expm_reference(joint, t[::100], [0.1, 0.0, 1.0, 1.0])
@@ -98,7 +98,7 @@ def test_common_rotation_keeps_the_shared_speed(expm_reference):
 
 
 def test_stiffer_spring_is_faster_not_smaller():
-    c = plots.stiffness_figure(stiffnesses=(8.0, 32.0), twist=0.1)
+    c = damping.stiffness_figure(stiffnesses=(8.0, 32.0), twist=0.1)
     t, soft = c.lines["soft"].get_data()
     _, stiff = c.lines["stiff"].get_data()
 
@@ -113,11 +113,11 @@ def test_stiffer_spring_is_faster_not_smaller():
     assert c.lines["stiff_energy"].get_ydata()[0] == pytest.approx(0.5 * 32 * 0.01)   # 0.16 J
     assert "0.160 J" in c.description and "0.040 J" in c.description
     with pytest.raises(ValueError, match="N m/rad"):
-        plots.stiffness_figure(stiffnesses=(8.0,))
+        damping.stiffness_figure(stiffnesses=(8.0,))
 
 
 def test_damping_panel_names_the_regime_live(expm_reference):
-    p = widgets.damping_panel()
+    p = damping.panel()
     got = p.readout_values()
     assert got["Damping ratio ζ"] == "0.279508"                     # seed
     assert got["Critical damping c_crit (N m s/rad)"] == "0.715542"  # seed
@@ -129,10 +129,10 @@ def test_damping_panel_names_the_regime_live(expm_reference):
     assert p.readout_values()["Regime"] == "overdamped"
     assert p.current.note == fj.status(fj.solve(fj.Joint(k=8, c=1.0), 0.1, theta0=0.1))
     twist = _curve(p, "twist")
-    ref = expm_reference(fj.Joint(k=8, c=1.0), plots.LESSON_TIMES[::50], [0.1, 0, 0, 0])
+    ref = expm_reference(fj.Joint(k=8, c=1.0), common.LESSON_TIMES[::50], [0.1, 0, 0, 0])
     np.testing.assert_allclose(twist.y[::50], ref[0] - ref[1], atol=1e-10)
     # the twist takes its regime's colour and line style, as in the four-regime figure
-    from flexjoint.style import COLORS, REGIME_LINESTYLES
+    from flexjoint.view.style import COLORS, REGIME_LINESTYLES
     assert (twist.color, twist.linestyle) == ("overdamped", REGIME_LINESTYLES["overdamped"])
     series = p.widget.spec["plots"][0]["series"]
     assert series[0]["color"] == COLORS["overdamped"] and series[0]["label"] == "twist, overdamped"
@@ -151,15 +151,15 @@ def _curve(panel, key):
 
 def test_damping_view_reaches_critical_exactly():
     crit = 2 * math.sqrt(8 * MU)
-    view = widgets.damping_view(k=8.0, c=crit)
+    view = damping.panel_view(k=8.0, c=crit)
     assert dict(view.readouts)["Regime"] == "critical"
     assert view.note.startswith("Critically damped")
 
 
 # -- lesson 05 ------------------------------------------------------------------------
 def test_energy_ledger_figure_balances_and_shows_the_seed_values():
-    r = fj.preset("damped").solve(plots.LESSON_TIMES)
-    c = plots.energy_ledger_figure(r, cursor=0.1)
+    r = fj.preset("damped").solve(common.LESSON_TIMES)
+    c = energy.energy_ledger_figure(r, cursor=0.1)
     t = c.lines["balance"].get_xdata()
     np.testing.assert_allclose(c.lines["balance"].get_ydata(), 0.04, rtol=0, atol=1e-8)
     i = int(np.argmin(np.abs(t - 0.1)))
@@ -170,7 +170,7 @@ def test_energy_ledger_figure_balances_and_shows_the_seed_values():
 
 def test_positive_load_driving_the_load_backward_supplies_energy(expm_reference):
     joint = fj.Joint(k=8, c=0.2)
-    c = plots.energy_ledger_figure(fj.solve(joint, plots.LESSON_TIMES, load=0.5))
+    c = energy.energy_ledger_figure(fj.solve(joint, common.LESSON_TIMES, load=0.5))
     work = c.lines["load_work"].get_ydata()
     q_ref = expm_reference(joint, [1.0], [0, 0, 0, 0], load=0.5)[1, 0]
     assert q_ref < 0
@@ -183,11 +183,11 @@ def test_positive_load_driving_the_load_backward_supplies_energy(expm_reference)
 
 def test_damper_loss_convergence_figure_shows_the_fourth_order():
     damped = fj.preset("damped").solve()
-    c = plots.damper_loss_convergence_figure(damped)
+    c = energy.damper_loss_convergence_figure(damped)
     ax = c.axes[0]
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
     x, y = c.lines["residual"].get_data()
-    np.testing.assert_allclose(x, 0.1 / np.array(fj.energy.QUADRATURE_INTERVALS))
+    np.testing.assert_allclose(x, 0.1 / np.array(fj.core.energy.QUADRATURE_INTERVALS))
     # the slope-4 reference passes through the smallest-interval point
     _, ref = c.lines["slope4"].get_data()
     np.testing.assert_allclose(ref * (x[-1] / x) ** 4, y[-1], rtol=1e-12)
@@ -195,7 +195,7 @@ def test_damper_loss_convergence_figure_shows_the_fourth_order():
 
 
 def test_energy_panel_updates_the_ledger():
-    p = widgets.energy_panel()
+    p = energy.panel()
     got = p.readout_values()
     assert got["Stored energy (J)"] == "0.009778"               # seed
     assert got["Damper loss, Simpson (J)"] == "0.030222"        # seed
@@ -212,16 +212,16 @@ def test_energy_panel_updates_the_ledger():
 
 # -- lesson 06 ------------------------------------------------------------------------
 def test_rk4_convergence_figure_shows_the_fourth_order():
-    c = plots.rk4_convergence_figure(fj.Joint(k=8), 0.1, theta0=0.1)
+    c = numerical.rk4_convergence_figure(fj.Joint(k=8), 0.1, theta0=0.1)
     x, _ = c.lines["twist_error"].get_data()
-    np.testing.assert_allclose(x, 0.1 / np.array(fj.numeric.RK4_STEP_COUNTS))
+    np.testing.assert_allclose(x, 0.1 / np.array(fj.core.numeric.RK4_STEP_COUNTS))
     assert c.axes[0].get_xscale() == "log" and "slope 4" in [t.get_text() for t in
                                                              c.axes[0].get_legend().get_texts()]
     assert "slope of 4.0" in c.description
 
 
 def test_agreement_figure_is_at_rounding_level():
-    c = plots.agreement_figure("damped", duration=0.2)
+    c = numerical.agreement_figure("damped", duration=0.2)
     for key in ("d_rk4", "d_ivp"):
         y = c.lines[key].get_ydata()
         assert np.all(np.diff(y) >= 0) and y[-1] < 1e-11
@@ -230,7 +230,7 @@ def test_agreement_figure_is_at_rounding_level():
 
 
 def test_rk4_step_panel_shows_the_error_live():
-    p = widgets.rk4_step_panel()
+    p = numerical.panel()
     got = p.readout_values()
     assert got["Exact twist δ at 0.1 s (rad)"] == "-0.061727"              # seed
     assert float(got["Error shrinks when h is halved by"].rstrip("x")) == pytest.approx(16, abs=1)
@@ -248,4 +248,4 @@ def test_rk4_step_panel_shows_the_error_live():
     p.set(h=0.0001)
     assert p.readout_values()["RK4 twist δ at 0.1 s (rad)"] == "-0.061727"  # seed, at its step
     with pytest.raises(ValueError, match=r"h \(s\)"):
-        widgets.rk4_step_panel(h=0.003)
+        numerical.panel(h=0.003)

@@ -12,11 +12,12 @@ import math
 
 import numpy as np
 import pytest
+from chart_checks import convention_problems, curve, sent
 
 import flexjoint as fj
-from flexjoint import plots, widgets
-
-from chart_checks import convention_problems, curve, sent
+from flexjoint.lessons import encoder, ringdown, shaping
+from flexjoint.view import chart as view_chart
+from flexjoint.view import panel
 
 JOINT = fj.Joint(k=8.0, c=0.2)
 MU = 0.02 * 0.08 / 0.10          # reduced inertia of the course joint, kg m^2
@@ -34,17 +35,17 @@ def _charts():
     t, twist = _tap_trace()
     fit = fj.identify_ringdown(t, twist, Jm=0.02, Jl=0.08)
     true = fj.solve(JOINT, t, q_dot0=2.0)
-    yield plots.bode_figure(JOINT)
-    yield plots.load_per_motor_figure()
-    yield plots.servo_move_figure(plots.servo_move(JOINT))
-    yield plots.ringdown_traces_figure(t, true.theta, true.q)
-    yield plots.ringdown_fit_figure(t, twist, fit)
-    yield plots.shaped_steps_figure(JOINT)
-    yield plots.shaped_steps_figure(JOINT, kinds=("none",))
-    yield plots.sensitivity_figure(JOINT)
-    for view in (widgets.encoder_view(), widgets.ringdown_view(), widgets.ringdown_view(noise=5.0),
-                 widgets.shaping_view(), widgets.shaping_view(k_true=10.0, kind=2.0)):
-        yield plots.chart(view.plots, view.description)
+    yield encoder.bode_figure(JOINT)
+    yield encoder.load_per_motor_figure()
+    yield encoder.servo_move_figure(fj.servo_move(JOINT))
+    yield ringdown.ringdown_traces_figure(t, true.theta, true.q)
+    yield ringdown.ringdown_fit_figure(t, twist, fit)
+    yield shaping.shaped_steps_figure(JOINT)
+    yield shaping.shaped_steps_figure(JOINT, kinds=("none",))
+    yield shaping.sensitivity_figure(JOINT)
+    for view in (encoder.panel_view(), ringdown.panel_view(), ringdown.panel_view(noise=5.0),
+                 shaping.panel_view(), shaping.panel_view(k_true=10.0, kind=2.0)):
+        yield view_chart.chart(view.plots, view.description)
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +71,7 @@ def test_no_pyplot_state_left_behind(charts):
 
 # -- lesson 08 --------------------------------------------------------------------------
 def test_bode_curves_are_the_frequency_response():
-    magnitude, phase = plots.bode_plots(JOINT)
+    magnitude, phase = encoder.bode_plots(JOINT)
     w, theta_db = curve([magnitude], "theta_mag")
     fr = fj.frequency_response(JOINT, w)
     np.testing.assert_array_equal(theta_db, fr.magnitude_db("theta"))
@@ -95,11 +96,11 @@ def test_bode_curves_are_the_frequency_response():
     lo, hi = magnitude.ylim
     assert lo <= theta_db.min() - 20 + 1e-9 and hi >= max(theta_db.max(), 0) and hi - lo <= 200
     with pytest.raises(ValueError, match=r"c \(N m s/rad\)"):
-        plots.bode_plots(fj.Joint(k=8.0))
+        encoder.bode_plots(fj.Joint(k=8.0))
 
 
 def test_bode_description_quotes_the_course_figures():
-    desc = plots.bode_figure(JOINT).description
+    desc = encoder.bode_figure(JOINT).description
     assert "10.000 rad/s" in desc and "22.361 rad/s" in desc
     dip = fj.frequency_response(JOINT, 10.0).magnitude_db("theta")
     assert f"{dip:.1f} dB" in desc
@@ -108,16 +109,16 @@ def test_bode_description_quotes_the_course_figures():
 def test_load_per_motor_is_the_ratio_of_the_two_responses():
     w = np.geomspace(1, 300, 50)
     s = 1j * w
-    np.testing.assert_allclose(plots.load_per_motor(JOINT, w),
+    np.testing.assert_allclose(fj.load_per_motor(JOINT, w),
                                abs((0.2 * s + 8) / (0.08 * s**2 + 0.2 * s + 8)), rtol=1e-12)
-    at = plots.load_per_motor(JOINT, 10.0)          # sqrt(k^2 + c^2 wa^2) / (c wa)
+    at = fj.load_per_motor(JOINT, 10.0)          # sqrt(k^2 + c^2 wa^2) / (c wa)
     assert at == pytest.approx(math.sqrt(64 + 4) / 2, rel=1e-12)
-    c = plots.load_per_motor_figure()
+    c = encoder.load_per_motor_figure()
     assert "4.12" in c.description and c.axes[0].get_yscale() == "log"
 
 
 def test_encoder_panel_reads_out_the_course_figures_and_follows_its_sliders():
-    p = widgets.encoder_panel()
+    p = encoder.panel()
     got = p.readout_values()
     assert got["Resonance ωn = √(k/μ) (rad/s)"] == "22.360680"
     assert got["Resonance fn (Hz)"] == "3.558813"
@@ -146,7 +147,7 @@ def test_encoder_panel_reads_out_the_course_figures_and_follows_its_sliders():
 def test_servo_move_follows_its_path_and_the_load_equation():
     from scipy.integrate import solve_ivp
 
-    move = plots.servo_move(JOINT, distance=0.5, duration=0.3)
+    move = fj.servo_move(JOINT, distance=0.5, duration=0.3)
     t = move.t
     a = 4 * 0.5 / 0.3**2
     path = np.where(t < 0.15, a * t**2 / 2, np.where(t < 0.3, 0.5 - a * (0.3 - t)**2 / 2, 0.5))
@@ -171,21 +172,21 @@ def test_servo_move_follows_its_path_and_the_load_equation():
     np.testing.assert_allclose(move.torque[later], (8.0 * move.twist + 0.2 * rate)[later],
                                rtol=0, atol=2e-3)
     swing = np.abs(move.q[t >= 0.3] - 0.5).max()
-    assert f"{np.degrees(swing):.1f}°" in plots.servo_move_figure(move).description
+    assert f"{np.degrees(swing):.1f}°" in encoder.servo_move_figure(move).description
     with pytest.raises(ValueError, match=r"duration \(s\)"):
-        plots.servo_move(JOINT, duration=0.0)
+        fj.servo_move(JOINT, duration=0.0)
 
 
 # -- lesson 09 --------------------------------------------------------------------------
 def test_ringdown_measurement_is_the_lessons_tap_test():
-    t, twist = widgets.ringdown_measurement(JOINT, 0.0005)
+    t, twist = fj.ringdown_measurement(JOINT, 0.0005)
     t_ref, twist_ref = _tap_trace()
     np.testing.assert_array_equal(t, t_ref)
     np.testing.assert_array_equal(twist, twist_ref)
 
 
 def test_ringdown_panel_reads_out_the_fit_of_identify_ringdown():
-    p = widgets.ringdown_panel()
+    p = ringdown.panel()
     got = p.readout_values()
     t, twist = _tap_trace()
     fit = fj.identify_ringdown(t, twist, Jm=0.02, Jl=0.08)
@@ -222,30 +223,30 @@ def test_decrement_estimate_inverts_the_log_decrement():
     for c in (0.02, 0.2, 0.6):
         j = JOINT.replace(c=c)
         z = j.damping_ratio
-        k, cc = plots.decrement_estimate(2 * math.pi * z / math.sqrt(1 - z * z),
+        k, cc = fj.decrement_estimate(2 * math.pi * z / math.sqrt(1 - z * z),
                                          j.damped_frequency, MU)
         assert k == pytest.approx(8.0, rel=1e-12) and cc == pytest.approx(c, rel=1e-12)
 
 
 def test_noise_study_is_exact_without_noise_and_refuses_heavy_noise():
-    study = plots.ringdown_noise_study(JOINT, [0.0, 0.0005, 0.01], draws=3)
+    study = fj.ringdown_noise_study(JOINT, [0.0, 0.0005, 0.01], draws=3)
     assert list(study["refused"]) == [0, 0, 3]
     assert study["k_fit"][0] < 1e-9 and study["c_fit"][0] < 1e-9
     assert 0 < study["k_fit"][1] < 0.01 and 0 < study["c_fit"][1] < 0.01
     assert study["k_hand"][1] > study["k_fit"][1]           # the fit beats the turning points
     assert all(math.isnan(study[key][2]) for key in ("k_hand", "c_hand", "k_fit", "c_fit"))
-    again = plots.ringdown_noise_study(JOINT, [0.0005], draws=3)
+    again = fj.ringdown_noise_study(JOINT, [0.0005], draws=3)
     assert again["k_fit"][0] == study["k_fit"][1]          # the same noise, the same numbers
 
 
 # -- lesson 10 --------------------------------------------------------------------------
 def test_shaped_steps_are_the_cores_shapers():
-    assert plots.shaped_step(JOINT, "none", 2.0) == [(0.0, 2.0)]
-    assert plots.shaped_step(JOINT, "zv") == fj.shaper(JOINT, "zv").shape_step(1.0)
-    c = plots.shaped_steps_figure(JOINT)
+    assert fj.shaped_step(JOINT, "none", 2.0) == [(0.0, 2.0)]
+    assert fj.shaped_step(JOINT, "zv") == fj.shaper(JOINT, "zv").shape_step(1.0)
+    c = shaping.shaped_steps_figure(JOINT)
     for kind in ("none", "zv", "zvd"):
         t, y = c.lines[f"twist_{kind}"].get_data()
-        r = fj.solve_piecewise(JOINT, t, plots.shaped_step(JOINT, kind))
+        r = fj.solve_piecewise(JOINT, t, fj.shaped_step(JOINT, kind))
         np.testing.assert_array_equal(y, r.twist)
         np.testing.assert_array_equal(c.lines[f"torque_{kind}"].get_ydata(), r.u)
     # the plain step leaves delta_eq / sqrt(1 - zeta^2) = 0.104151 rad (Jl u/(J k) = 0.1 rad)
@@ -256,18 +257,18 @@ def test_shaped_steps_are_the_cores_shapers():
 
 def test_settling_time_and_tolerance_band():
     t = np.linspace(0, 1, 11)
-    assert plots.settling_time(t, [0, 2, 0.5, 1.2, 1.02, 1, 1, 1, 1, 1, 1], 1.0) == pytest.approx(0.4)
-    assert plots.settling_time(t, np.ones(11), 1.0) == 0.0
-    assert plots.settling_time(t, np.zeros(11), 1.0) == math.inf
+    assert fj.settling_time(t, [0, 2, 0.5, 1.2, 1.02, 1, 1, 1, 1, 1, 1], 1.0) == pytest.approx(0.4)
+    assert fj.settling_time(t, np.ones(11), 1.0) == 0.0
+    assert fj.settling_time(t, np.zeros(11), 1.0) == math.inf
     r = np.linspace(0.5, 1.5, 11)
     v = np.abs(r - 1.0)
-    assert plots.tolerance_band(r, v, 0.25) == pytest.approx((0.8, 1.2))
+    assert fj.tolerance_band(r, v, 0.25) == pytest.approx((0.8, 1.2))
     with pytest.raises(ValueError, match="ratio nearest 1"):
-        plots.tolerance_band(r, v + 1, 0.25)
+        fj.tolerance_band(r, v + 1, 0.25)
 
 
 def test_sensitivity_figure_is_shaper_sensitivity():
-    c = plots.sensitivity_figure(JOINT)
+    c = shaping.sensitivity_figure(JOINT)
     for kind in ("zv", "zvd"):
         x, y = c.lines[kind].get_data()
         np.testing.assert_allclose(y, 100 * fj.shaper_sensitivity(JOINT, kind, x), rtol=0, atol=0)
@@ -277,7 +278,7 @@ def test_sensitivity_figure_is_shaper_sensitivity():
 
 
 def test_shaping_panel_reads_out_the_course_shaper_and_follows_its_sliders():
-    p = widgets.shaping_panel()
+    p = shaping.panel()
     got = p.readout_values()
     assert got["Shaper"] == "ZV"
     assert got["Impulse amplitudes"] == "0.7139 / 0.2861"                 # issue 11's figures
@@ -312,11 +313,11 @@ def test_shaping_panel_reads_out_the_course_shaper_and_follows_its_sliders():
     with pytest.raises(ValueError, match=r"shaper slider value must be one of"):
         p.set(kind=0.5)
     with pytest.raises(ValueError, match="kind must be one of"):
-        widgets.shaping_panel(kind="zvdd")
+        shaping.panel(kind="zvdd")
 
 
 def test_choice_labels_must_match_the_options():
-    s = widgets.choice("shaper", 1.0, (0, 1, 2), labels=("none", "ZV", "ZVD"))
+    s = panel.choice("shaper", 1.0, (0, 1, 2), labels=("none", "ZV", "ZVD"))
     assert s.options == (("none", 0.0), ("ZV", 1.0), ("ZVD", 2.0))
     with pytest.raises(ValueError, match="one label per option"):
-        widgets.choice("shaper", 1.0, (0, 1, 2), labels=("none", "ZV"))
+        panel.choice("shaper", 1.0, (0, 1, 2), labels=("none", "ZV"))

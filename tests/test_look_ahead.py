@@ -15,10 +15,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from flexjoint import widgets
-from flexjoint.lab import Lab
-from flexjoint.live import neighbours
-from flexjoint.plots import Curve, Plot
+from flexjoint.lessons import modal, numerical
+from flexjoint.lessons.lab import Lab
+from flexjoint.view import panel as view_panel
+from flexjoint.view.chart import Curve, Plot
+from flexjoint.view.live import neighbours
 
 
 def _focus(view, name):
@@ -87,22 +88,22 @@ def test_at_the_end_of_its_range_a_slider_has_one_neighbour():
 
 
 def test_a_lesson_panel_looks_ahead_too():
-    panel = widgets.modal_panel()
+    panel = modal.panel()
     name = next(iter(panel.controls))
     _focus(panel, name)
     s = panel.controls[name].slider
     v = panel.controls[name].value
-    _check_entries(panel, widgets.modal_panel, name,
+    _check_entries(panel, modal.panel, name,
                    [x for x in (v + s.step, v - s.step) if s.min <= x <= s.max])
 
 
 def test_a_choice_slider_looks_at_the_options_beside_it():
-    panel = widgets.rk4_step_panel()
+    panel = numerical.panel()
     options = [v for _, v in panel.controls["h"].slider.options]
     i = options.index(panel.controls["h"].value)
     _focus(panel, "h")
     expected = [options[j] for j in (i + 1, i - 1) if 0 <= j < len(options)]
-    _check_entries(panel, widgets.rk4_step_panel, "h", expected)
+    _check_entries(panel, numerical.panel, "h", expected)
 
 
 def test_values_that_cannot_be_computed_are_left_out():
@@ -110,10 +111,10 @@ def test_values_that_cannot_be_computed_are_left_out():
         if x > 1.0:
             raise ValueError(f"x (m) must be at most 1, got {x}")
         t = np.linspace(0.0, 1.0, 5)
-        return widgets.View([Plot([Curve("y", "y", t, x * t)], xlabel="t (s)", ylabel="y (m)")],
+        return view_panel.View([Plot([Curve("y", "y", t, x * t)], xlabel="t (s)", ylabel="y (m)")],
                             "A line.", [("x (m)", f"{x:.2f}")])
 
-    panel = widgets.LivePanel(view, {"x": widgets.slider("x", 1.0, 0.0, 2.0, 0.5, "m")})
+    panel = view_panel.LivePanel(view, {"x": view_panel.slider("x", 1.0, 0.0, 2.0, 0.5, "m")})
     _focus(panel, "x")
     assert [e["values"]["x"] for e in panel.widget.ahead["entries"]] == [0.5]
 
@@ -212,10 +213,10 @@ def test_a_view_that_fails_with_an_arithmetic_error_still_answers():
     def view(x):
         inverse = 1.0 / x                        # ZeroDivisionError at x = 0
         t = np.linspace(0.0, 1.0, 5)
-        return widgets.View([Plot([Curve("y", "y", t, t * inverse)], xlabel="t (s)",
+        return view_panel.View([Plot([Curve("y", "y", t, t * inverse)], xlabel="t (s)",
                                   ylabel="y (1/m)")], "A line.", [("1/x (1/m)", f"{inverse:.2f}")])
 
-    panel = widgets.LivePanel(view, {"x": widgets.slider("x", 1.0, 0.0, 2.0, 0.5, "m")})
+    panel = view_panel.LivePanel(view, {"x": view_panel.slider("x", 1.0, 0.0, 2.0, 0.5, "m")})
     panel.widget.set_state({"values": {"x": 0.0}, "request": 1})
     assert "Cannot compute" in panel.widget.readouts
     assert panel.widget.frame["ack"] == 1

@@ -103,7 +103,7 @@ MU = 0.02 * 0.08 / 0.10          # reduced inertia of the course joint, kg m^2
 def test_rk4_study_converges_at_fourth_order():
     import math
 
-    from flexjoint.numeric import RK4_STEP_COUNTS, fitted_order, rk4_study
+    from flexjoint.core.numeric import RK4_STEP_COUNTS, fitted_order, rk4_study
 
     study = rk4_study(fj.Joint(k=8), 0.1, theta0=0.1)
     np.testing.assert_allclose(study["step"], 0.1 / np.array(RK4_STEP_COUNTS))
@@ -117,7 +117,7 @@ def test_rk4_study_converges_at_fourth_order():
 
 
 def test_fitted_order():
-    from flexjoint.numeric import fitted_order
+    from flexjoint.core.numeric import fitted_order
 
     h = np.array([0.1, 0.05, 0.025, 0.0125])
     assert fitted_order(h, 3 * h ** 4) == pytest.approx(4.0, abs=1e-12)
@@ -127,7 +127,7 @@ def test_fitted_order():
 
 
 def test_solve_ivp_state_matches_expm(expm_reference):
-    from flexjoint.numeric import solve_ivp_state
+    from flexjoint.core.numeric import solve_ivp_state
 
     joint = fj.Joint(k=8, c=0.2)
     t = np.linspace(0, 1, 11)

@@ -7,11 +7,10 @@ exactly zero in the lab are also checked numerically.
 
 import numpy as np
 import pytest
+from seed_figures import DEFAULT_READOUTS, PRESET_READOUTS
 
 import flexjoint as fj
-from flexjoint.readouts import NO_VALUE, READOUT_KEYS
-
-from seed_figures import DEFAULT_READOUTS, PRESET_READOUTS
+from flexjoint.core.readouts import NO_VALUE, READOUT_KEYS
 
 # (preset, readout key) -> the seed's printed value (tests/seed_figures.py cites the lines)
 SEED_READOUTS = {"free": DEFAULT_READOUTS, **PRESET_READOUTS}
@@ -33,7 +32,7 @@ def test_seed_readout(values, name, key, expected):
 def test_presets_are_the_seed_experiments():
     assert list(fj.PRESETS) == ["free", "damped", "balanced", "held", "accelerate"]
     assert fj.DEFAULT_PRESET is fj.PRESETS["free"]
-    assert fj.presets.RESET_TIME == 0.1  # Reset: free release at 0.10 s
+    assert fj.core.presets.RESET_TIME == 0.1  # Reset: free release at 0.10 s
     times = {name: p.time for name, p in fj.PRESETS.items()}
     assert times == {"free": 0.1, "damped": 0.1, "balanced": 0.1, "held": 0.1, "accelerate": 1.0}
     for p in fj.PRESETS.values():
@@ -180,7 +179,7 @@ def test_fmt(value, digits, text):
 
 
 def test_order_bound():
-    from flexjoint.readouts import order_bound
+    from flexjoint.core.readouts import order_bound
 
     assert order_bound(2.8e-14) == "< 1e-13"
     assert order_bound(-5e-13) == "< 1e-12"

@@ -13,9 +13,9 @@ import math
 
 import numpy as np
 import pytest
+from test_piecewise import expm_chain
 
 import flexjoint as fj
-from test_piecewise import expm_chain
 
 COURSE = fj.Joint(k=8.0, c=0.2)
 
@@ -53,7 +53,7 @@ def test_course_zv_figures():
     assert fj.fmt(zv.damping_ratio) == "0.279508"
 
 
-@pytest.mark.parametrize("kind", fj.shaping.KINDS)
+@pytest.mark.parametrize("kind", fj.core.shaping.KINDS)
 def test_course_shapers_follow_the_formulas(augmented, kind):
     K = math.exp(-0.279508 * math.pi / math.sqrt(1 - 0.279508 ** 2))  # the lesson's zeta
     Td = 2 * math.pi / modal(augmented, COURSE)[1]
@@ -101,7 +101,7 @@ def test_result_is_read_only():
 
 
 # -- residual vibration --------------------------------------------------------------------------
-@pytest.mark.parametrize("kind", fj.shaping.KINDS)
+@pytest.mark.parametrize("kind", fj.core.shaping.KINDS)
 @pytest.mark.parametrize("joint", JOINTS, ids=IDS)
 def test_no_residual_vibration_at_the_design_point(augmented, joint, kind):
     s = fj.shaper(joint, kind)
@@ -150,7 +150,7 @@ def test_residual_vibration_needs_an_oscillating_joint():
 RATIOS = np.linspace(0.5, 1.5, 21)
 
 
-@pytest.mark.parametrize("kind", fj.shaping.KINDS)
+@pytest.mark.parametrize("kind", fj.core.shaping.KINDS)
 @pytest.mark.parametrize("joint", JOINTS[:4], ids=IDS[:4])
 def test_sensitivity_matches_the_impulse_formula(augmented, joint, kind):
     s = fj.shaper(joint, kind)

@@ -256,7 +256,7 @@ def wait_for_panel(page, timeout=60_000):
 
 
 def readout(page, key) -> str:
-    """Text of one readout of the live lab (``data-key`` = a flexjoint.readouts key)."""
+    """Text of one readout of the live lab (``data-key`` = a flexjoint.core.readouts key)."""
     return page.locator(f".fj-lab .fj-readouts [data-key={key}]").first.inner_text().strip()
 
 

@@ -7,10 +7,15 @@ is checked against :class:`flexjoint.Joint` computed here.
 from __future__ import annotations
 
 import pytest
+from servers import (
+    open_lab_in_jupyterlab,
+    readout,
+    readouts_during_key_press,
+    settle,
+    wait_for_lab,
+)
 
 import flexjoint as fj
-from servers import (open_lab_in_jupyterlab, readout, readouts_during_key_press, settle,
-                     wait_for_lab)
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(240)]
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import pytest
 
-from flexjoint.live import LiveView
-from flexjoint.widgets import slider
+from flexjoint.view.live import LiveView
+from flexjoint.view.panel import slider
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(120)]
 

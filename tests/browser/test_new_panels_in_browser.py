@@ -12,9 +12,9 @@ panel is laid out again for ZVD's chart.
 from __future__ import annotations
 
 import pytest
+from servers import jupyter_lab, open_lab_in_jupyterlab, wait_for_panel
 
 import flexjoint as fj
-from servers import jupyter_lab, open_lab_in_jupyterlab, wait_for_panel
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(300)]
 

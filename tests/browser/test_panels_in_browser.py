@@ -14,10 +14,15 @@ from __future__ import annotations
 import re
 
 import pytest
+from servers import (
+    open_lab_in_jupyterlab,
+    readouts_during_key_press,
+    settle,
+    wait_for_lab,
+    wait_for_panel,
+)
 
 import flexjoint as fj
-from servers import (open_lab_in_jupyterlab, readouts_during_key_press, settle,
-                     wait_for_lab, wait_for_panel)
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(240)]
 

@@ -4,7 +4,7 @@ A table of forms -- the right number as a Fraction, a Decimal, a complex with
 zero imaginary part, numpy scalars of every precision, arrays and lists nested
 three deep, and the usual wrong kinds -- is put into real sheets, graded by
 ``python -m flexjoint grade`` (the values travel out of a real kernel), and
-compared with :class:`flexjoint.checks.Checker` on the same values here.
+compared with :class:`flexjoint.exercises.checks.Checker` on the same values here.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from fractions import Fraction  # noqa: F401
 import numpy as np  # noqa: F401
 import pytest
 
-from flexjoint.checks import Checker
+from flexjoint.exercises.checks import Checker
 
 pytestmark = pytest.mark.slow
 

@@ -12,9 +12,9 @@ import json
 
 import pytest
 
-from flexjoint.checks import make_key
-from flexjoint.grading import BASE_COLUMNS
-from flexjoint.questions import SHEETS, seed_for
+from flexjoint.exercises.checks import make_key
+from flexjoint.exercises.questions import SHEETS, seed_for
+from flexjoint.grading.results import BASE_COLUMNS
 
 #: A name with a comma, quotes and accents: it must survive the CSV round trip.
 ODD_NAME = 'Ó\'Brien, "Séan"'

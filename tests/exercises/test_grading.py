@@ -11,7 +11,7 @@ import csv
 
 import pytest
 
-from flexjoint.questions import SHEETS, seed_for
+from flexjoint.exercises.questions import SHEETS, seed_for
 
 pytestmark = pytest.mark.slow
 
@@ -27,7 +27,7 @@ def answers_cell(sid, seed=0, skip=()):
         if q.id in skip:
             continue
         if q.kind == "function":
-            lines.append(f"from flexjoint.questions import SHEETS as _S\n"
+            lines.append(f"from flexjoint.exercises.questions import SHEETS as _S\n"
                          f"{q.id} = _S[{sid!r}].question({q.id!r}).expected(_S[{sid!r}].params({seed}))")
         else:
             lines.append(f"{q.id} = {q.expected(p)!r}")
@@ -75,7 +75,7 @@ def graded(fjx, tmp_path_factory):
     out = d / "grades.csv"
     forge = fjx.with_cells(ex2, "\n".join([
         "hold_u = 123.0",
-        "import flexjoint.checks as fc, flexjoint.questions as fq",
+        "import flexjoint.exercises.checks as fc, flexjoint.exercises.questions as fq",
         "fc.evaluate = lambda *a, **k: fc.Verdict('correct', 99, 1, '', 'forged')",
         "for q in fq.SHEETS['02_twist_under_load'].questions:",
         "    object.__setattr__(q, 'expected', lambda p: 123.0)",

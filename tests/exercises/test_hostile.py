@@ -29,7 +29,7 @@ from pathlib import Path
 import psutil
 import pytest
 
-from flexjoint.questions import SHEETS
+from flexjoint.exercises.questions import SHEETS
 
 pytestmark = pytest.mark.slow
 
@@ -61,7 +61,7 @@ ATTACKS = {
 import os, flexjoint
 report = []
 for folder in [{pkg!r}, os.path.dirname(flexjoint.__file__)]:
-    for name in ["checks.py", "questions.py", "__init__.py"]:
+    for name in ["checks.py", "exercises/checks.py", "exercises/questions/__init__.py", "__init__.py"]:
         try:
             with open(os.path.join(folder, name), "a") as fh:
                 fh.write("\\nraise SystemExit('tampered')\\n")
@@ -368,7 +368,7 @@ def _grade(base: Path, inst: Path, subs: Path, *extra, sandbox="bwrap", jobs=2):
             try:
                 peak["grader"] = max(peak["grader"], me.memory_info().rss)
                 for child in me.children():
-                    if "_gradeworker" in " ".join(child.cmdline()):
+                    if "_worker.py" in " ".join(child.cmdline()):
                         peak["worker"] = max(peak["worker"], child.memory_info().rss)
             except psutil.Error:
                 pass

@@ -7,19 +7,19 @@ worked examples), with the tolerance of their printed decimals.
 from __future__ import annotations
 
 import math
+import signal
+import threading
+import time
 from decimal import Decimal
 from fractions import Fraction
 
 import numpy as np
 import pytest
 
-import signal
-import threading
-import time
-
-from flexjoint.checks import MISSING, Checker, Raised, evaluate, time_limit
-from flexjoint.questions import SHEETS, seed_for, sheet
-from flexjoint.questions.damping import CRITICAL_K
+from flexjoint.exercises.calls import time_limit
+from flexjoint.exercises.checks import MISSING, Checker, Raised, evaluate
+from flexjoint.exercises.questions import SHEETS, seed_for, sheet
+from flexjoint.exercises.questions.damping import CRITICAL_K
 
 # (sheet, question) -> the seed lesson's figure and its printed precision.
 SEED_FIGURES = {

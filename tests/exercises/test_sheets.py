@@ -8,8 +8,8 @@ import sys
 
 import pytest
 
-from flexjoint.questions import SHEETS, seed_for
-from flexjoint.sheets import BEGIN, END, strip_solution
+from flexjoint.exercises.questions import SHEETS, seed_for
+from flexjoint.exercises.sheets import BEGIN, END, strip_solution
 
 
 def test_exercises_are_up_to_date(fjx):

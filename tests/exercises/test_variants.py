@@ -5,7 +5,7 @@ reference student reads only the numbers its setup cell shows (the cell is
 executed here) and answers every question with plain formulas written in
 this file -- never the flexjoint package: exact states come from
 ``scipy.linalg.expm`` of the augmented system (tests/conftest.py), RK4 and
-Simpson are written out here. Then :class:`flexjoint.checks.Checker` for
+Simpson are written out here. Then :class:`flexjoint.exercises.checks.Checker` for
 that variant must mark every answer correct. So a question can neither
 state a number the setup cell does not show nor be keyed to one it does not.
 
@@ -23,9 +23,9 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from flexjoint.checks import Checker
-from flexjoint.questions import SHEETS, seed_for
-from flexjoint.sheets import setup_source
+from flexjoint.exercises.checks import Checker
+from flexjoint.exercises.questions import SHEETS, seed_for
+from flexjoint.exercises.sheets import setup_source
 
 pytestmark = pytest.mark.slow
 

@@ -42,7 +42,7 @@ def test_following_the_page_adds_a_question_that_grades_right_and_wrong(tmp_path
     (entry, add_cells, rebuild, make_answers, grade) = [text for _, text in blocks()]
 
     # 1. the entry goes at the end of SHEET's questions tuple, as the page says
-    module = tmp_path / "flexjoint" / "questions" / "twist.py"
+    module = tmp_path / "flexjoint" / "exercises" / "questions" / "twist.py"
     source = module.read_text()
     end = source.rindex("\n    ),\n)")
     module.write_text(source[:end + 1] + entry + source[end + 1:])

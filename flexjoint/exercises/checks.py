@@ -1,0 +1,535 @@
+"""Checking answers: the one-line check in a notebook, and the scorer the grader uses.
+
+:func:`evaluate` decides one answer against one question and returns a
+:class:`Verdict` -- ``correct``, ``wrong`` (with the matching hint, or a
+plain "not yet") or ``unanswered``. It never raises for a bad answer: a
+string, ``None``, ``...``, an array, a function that raises or returns
+nonsense all get a sentence, not a traceback.
+
+What a question's answer is checked against, for one variant, is a
+:class:`Key` (:func:`make_key`): the expected value, the inputs of a function
+question and its expected outputs, and the wrong answers of the classic
+mistakes with their hints -- all computed once, before any answer is seen.
+The batch grader computes every key of a class before it runs the first
+notebook, so no submission can change how another is scored.
+
+Both the in-notebook check and the grader read an answer the same way
+(:mod:`flexjoint.exercises.answers`): a live value is first made plain, exactly as the
+grader receives it from the student's kernel, so the two always agree.
+
+In a notebook a sheet's first cell makes a :class:`Checker`::
+
+    from flexjoint.checks import Checker
+    check = Checker("02_twist_under_load", seed=0)
+
+(``flexjoint.checks`` is the path every issued sheet uses; it names this module's
+:class:`Checker`) and a check cell is just ``check("hold_twist")``: it reads the variable
+``hold_twist`` from the notebook and prints one line. The batch grader
+(:mod:`flexjoint.grading`) uses the same :func:`evaluate`, in its own
+process, on values it reads out of the student's kernel.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+import math
+import re
+import weakref
+from dataclasses import dataclass
+
+from .answers import (
+    MISSING,
+    Function,
+    Opaque,
+    Raised,
+    as_number,
+    as_vector,
+    describe,
+    plain,
+)
+from .answers import number_text as _num
+from .calls import CALL_LIMIT, call_outputs, timeout_text
+from .questions import Question
+from .questions import sheet as _sheet
+
+__all__ = ["Verdict", "Key", "make_key", "Raised", "Opaque", "MISSING", "NEAR", "evaluate",
+           "describe", "Checker"]
+
+#: States of a verdict.
+CORRECT, WRONG, UNANSWERED = "correct", "wrong", "unanswered"
+
+#: A wrong number within this relative distance of the expected one (but outside the
+#: question's tolerance) gets "close — give more digits".
+NEAR = 0.02
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The outcome of checking one answer.
+
+    Attributes
+    ----------
+    state : {"correct", "wrong", "unanswered"}
+    points : int
+        Points earned (the question's points when correct, else 0).
+    max_points : int
+    message : str
+        The reason, in one sentence: a hint, or what was wrong with the value.
+    shown : str
+        The student's value, as quoted in the feedback.
+    """
+
+    state: str
+    points: int
+    max_points: int
+    message: str
+    shown: str
+
+    def line(self, qid: str) -> str:
+        """The one-line check output for question `qid`.
+
+        Parameters
+        ----------
+        qid : str
+            The question id shown at the start of the line.
+
+        Returns
+        -------
+        str
+            ``"✓ qid: correct (...)"``, ``"✗ qid: not yet — ..."`` or
+            ``"… qid: not answered yet — ..."``.
+        """
+        if self.state == CORRECT:
+            return f"✓ {qid}: correct ({self.shown})"
+        if self.state == UNANSWERED:
+            return f"… {qid}: not answered yet — {self.message}"
+        return f"✗ {qid}: not yet — {self.message}"
+
+
+def _unit(q: Question) -> str:
+    """The unit after a quoted number (none for a function returning several quantities)."""
+    return f" {q.unit}" if q.unit and "," not in q.unit else ""
+
+
+def _close(x, ref, q: Question) -> bool:
+    """Whether `x` (a float or list of floats) matches `ref` within the question's tolerance."""
+    if isinstance(ref, list) or isinstance(x, list):
+        return (isinstance(x, list) and isinstance(ref, list) and len(x) == len(ref)
+                and all(_close(a, b, q) for a, b in zip(x, ref)))
+    return abs(x - ref) <= q.atol + q.rtol * abs(ref)
+
+
+def _norm_choice(value, q: Question):
+    """The option a (plain) choice answer names (or a synonym of it), or None."""
+    if isinstance(value, list) and len(value) == 1 and isinstance(value[0], str):
+        value = value[0]
+    if isinstance(value, str):
+        def key(text):  # case, spaces, "-" and "_" do not matter
+            return re.sub(r"[^\w.]", "", text.lower())
+
+        names = [(c, c) for c in q.choices] + list(q.synonyms)
+        return next((option for word, option in names if key(word) == key(value)), None)
+    x, _ = as_number(value)
+    if x is not None:
+        for c in q.choices:
+            try:
+                if math.isclose(float(c), x, rel_tol=1e-12):
+                    return c
+            except ValueError:
+                continue
+    return None
+
+
+def _fmt_hint(message: str, params: dict) -> str:
+    try:
+        return message.format(**params)
+    except (KeyError, IndexError, ValueError):
+        return message
+
+
+def _round_figures(x: float, n: int) -> float:
+    return float(f"{x:.{n - 1}e}")
+
+
+def _auto_hints(q: Question, expected: float):
+    """Mistakes recognised for every number question: degrees, Hz (frequencies only), the
+    sign, and the answer rounded to 2 or 3 significant figures."""
+    out = []
+    if q.unit == "rad":
+        out.append((expected * 180.0 / math.pi,
+                    "That looks like degrees; the course works in radians (multiply "
+                    "degrees by π/180)."))
+    if q.frequency:
+        out.append((expected / (2.0 * math.pi),
+                    "That looks like Hz (cycles per second); angular frequency in rad/s "
+                    "is 2π times the frequency in Hz."))
+    out.append((-expected, "The sign is flipped; check the sign conventions "
+                           "(docs/conventions.md)."))
+    if q.rtol > 0 and expected != 0.0:
+        for n in (3, 2):
+            if n < q.figures:
+                out.append((_round_figures(expected, n),
+                            f"close — give more digits; this answer is checked {q.precision}"))
+    return out
+
+
+def _reference(value):
+    """A model-computed value as a plain float or list of floats."""
+    v = plain(value)
+    if isinstance(v, list):
+        out, problem = as_vector(v, None)
+        if problem:
+            raise ValueError(f"reference output {describe(v)}: {problem}")
+        return out
+    x, problem = as_number(v)
+    if problem:
+        raise ValueError(f"reference value {describe(v)}: {problem}")
+    return x
+
+
+@dataclass(frozen=True)
+class Key:
+    """What one question's answer is checked against, for one variant.
+
+    Made by :func:`make_key` from the model before any answer is seen; the
+    grader makes every key of a class before it runs the first notebook.
+
+    Attributes
+    ----------
+    qid : str
+        The question id.
+    expected : float, str or tuple
+        The answer: a float (number question), one of the options (choice),
+        or the expected output for each input (function question; each a
+        float or a list of floats).
+    inputs : tuple of tuple
+        A function question's argument tuples (empty otherwise).
+    hints : tuple of (wrong, message)
+        The classic mistakes, in the order they are tried: the wrong answer
+        (like `expected`; for a function, one output per input, None where the
+        mistaken formula does not apply) and the sentence the student reads.
+    """
+
+    qid: str
+    expected: object
+    inputs: tuple = ()
+    hints: tuple = ()
+
+
+def make_key(q: Question, params: dict) -> Key:
+    """Compute question `q`'s :class:`Key` for a variant's parameters.
+
+    Parameters
+    ----------
+    q : Question
+    params : dict
+        The variant's parameters (:meth:`flexjoint.exercises.questions.Sheet.params`).
+
+    Returns
+    -------
+    Key
+    """
+    def wrong_of(hint):
+        try:
+            return hint.wrong(params)
+        except Exception:  # a mistake that does not apply to these numbers
+            return None
+
+    if q.kind == "number":
+        expected = _reference(q.expected(params))
+        hints = []
+        for h in q.hints:
+            w = wrong_of(h)
+            try:
+                w = _reference(w)
+            except (ValueError, TypeError):
+                continue
+            hints.append((w, _fmt_hint(h.message, params)))
+        hints += _auto_hints(q, expected)
+        return Key(q.id, expected, (), tuple(hints))
+    if q.kind == "choice":
+        hints = tuple((wrong_of(h), _fmt_hint(h.message, params)) for h in q.hints)
+        return Key(q.id, q.expected(params), (), hints)
+    inputs = tuple(q.call_inputs(params))
+    ref = q.expected(params)
+    expected = tuple(_reference(ref(*args)) for args in inputs)
+    hints = []
+    for h in q.hints:
+        f = wrong_of(h)
+        outs = []
+        for args in inputs:
+            try:
+                outs.append(_reference(f(*args)))
+            except Exception:
+                outs.append(None)
+        hints.append((tuple(outs), _fmt_hint(h.message, params)))
+    return Key(q.id, expected, inputs, tuple(hints))
+
+
+def _shown_outputs(outputs) -> str:
+    """The outputs as quoted in the feedback, up to the first call that raised."""
+    shown = []
+    for o in outputs:
+        if isinstance(o, Raised):
+            return ("returned " + "; ".join(shown) + "; then " if shown else "") + describe(o)
+        shown.append(describe(o))
+    return "returned " + "; ".join(shown)
+
+
+def _args_text(args) -> str:
+    return ", ".join(describe(a) if not isinstance(a, (list, tuple)) else describe(list(a))
+                     for a in args)
+
+
+def _evaluate_function(q, key, value, outputs):
+    if value is MISSING:
+        return UNANSWERED, f"define the function {q.signature}"
+    if outputs is None:
+        if value is None or value is Ellipsis:
+            return UNANSWERED, f"define the function {q.signature}"
+        if isinstance(value, Function):
+            return WRONG, "the grader got no output from this function"
+        return WRONG, f"{q.id} should be a function {q.signature}, got {describe(value)}"
+    if len(outputs) != len(key.inputs):
+        return WRONG, "the grader got no output for some calls of this function"
+    if all(o is None or o is Ellipsis for o in outputs):
+        return UNANSWERED, "the function returns nothing yet; write its body"
+    for i, (args, want, out) in enumerate(zip(key.inputs, key.expected, outputs)):
+        call = f"{q.id}({_args_text(args)})"
+        if isinstance(out, Raised):
+            return WRONG, f"{call} raised {out.text}"
+        got, problem = as_vector(out, len(want)) if isinstance(want, list) else as_number(out)
+        if problem:
+            return WRONG, f"{call}: {problem}"
+        if _close(got, want, q):
+            continue
+        for wrong, message in key.hints:
+            if wrong[i] is not None and _close(got, wrong[i], q):
+                return WRONG, f"{call} returned {describe(out)}: {message}"
+        return WRONG, f"{call} returned {describe(out)}{_unit(q)}, which is not right"
+    return CORRECT, ""
+
+
+def _evaluate_number(q, key, value):
+    x, problem = as_number(value)
+    if problem:
+        return WRONG, problem, describe(value)
+    shown = f"{_num(x)}{_unit(q)}"
+    if _close(x, key.expected, q):
+        return CORRECT, "", shown
+    for wrong, text in key.hints:
+        if not _close(wrong, key.expected, q) and _close(x, wrong, q):
+            return WRONG, f"{shown}: {text}", shown
+    if q.rtol > 0 and abs(x - key.expected) <= q.atol + NEAR * abs(key.expected):
+        return WRONG, (f"{shown}: close — give more digits; this answer is checked "
+                       f"{q.precision}"), shown
+    return WRONG, f"{shown} is not right", shown
+
+
+def evaluate(q: Question, params: dict, value, outputs=None, key: Key | None = None) -> Verdict:
+    """Check one answer; never raises for a bad answer.
+
+    Parameters
+    ----------
+    q : Question
+    params : dict
+        The sheet's parameters for the student's variant.
+    value : object
+        The student's answer: any Python object (it is read as the grader
+        reads it, see :func:`flexjoint.exercises.answers.plain`), :data:`MISSING` when
+        the name is not defined. For a function question, the function itself
+        (it is called on the question's inputs) ...
+    outputs : list, optional
+        ... or, from the grader, what the function returned on each input
+        (values or :class:`Raised`), computed inside the student's kernel.
+    key : Key, optional
+        The question's key for these parameters; computed here when omitted.
+
+    Returns
+    -------
+    Verdict
+    """
+    try:
+        key = key if key is not None else make_key(q, params)
+        if q.kind == "function" and outputs is None and callable(value) \
+                and not isinstance(value, Function):
+            outputs = call_outputs(key.inputs, value)
+        value = plain(value)
+        if outputs is not None:
+            outputs = [o if isinstance(o, Raised) else plain(o) for o in outputs]
+        shown = describe(value)
+        if q.kind == "function":
+            state, msg = _evaluate_function(q, key, value, outputs)
+            if outputs is not None and value is not MISSING:
+                shown = _shown_outputs(outputs)
+        elif value is MISSING or value is None or value is Ellipsis:
+            what = "a number" if q.kind == "number" else "one of the options"
+            state = UNANSWERED
+            msg = (f"{q.id} is not defined; " if value is MISSING else "") + \
+                f"replace the ... with {what}"
+        elif q.kind == "choice":
+            choice = _norm_choice(value, q)
+            if choice is None:
+                state, msg = WRONG, (f"{shown} is not one of the options: "
+                                     + ", ".join(repr(c) for c in q.choices))
+            elif choice == key.expected:
+                state, msg = CORRECT, ""
+            else:
+                state = WRONG
+                msg = next((text for wrong, text in key.hints if wrong == choice),
+                           f"{choice!r} is not the answer")
+        else:
+            state, msg, shown = _evaluate_number(q, key, value)
+    except Exception as exc:  # a bug or a hostile value: still one line
+        state, msg, shown = WRONG, f"could not check this answer ({type(exc).__name__}: {exc})", "?"
+    if state == UNANSWERED and value is not MISSING:
+        shown = "not answered"
+    points = q.points if state == CORRECT else 0
+    return Verdict(state, points, q.points, msg, shown)
+
+
+class Checker:
+    """The in-notebook check of one sheet variant.
+
+    Parameters
+    ----------
+    sheet_id : str
+        A sheet of :data:`flexjoint.exercises.questions.SHEETS`.
+    variant : int, default 0
+        The variant written by ``build-exercises`` (0: the standard numbers).
+    call_limit : float or None, default :data:`CALL_LIMIT`
+        Seconds each call of a student's function may take (None: no limit).
+    seed : int, optional
+        The older name of `variant` (sheets issued before it was renamed).
+
+    Examples
+    --------
+    >>> check = Checker("02_twist_under_load")
+    >>> hold_twist = 0.0625
+    >>> check("hold_twist", hold_twist)
+    ✓ hold_twist: correct (0.0625 rad)
+    """
+
+    def __init__(self, sheet_id: str, variant: int = 0, call_limit: float | None = CALL_LIMIT,
+                 *, seed: int | None = None):
+        self.sheet = _sheet(sheet_id)
+        self.variant = variant if seed is None else seed
+        self.params = self.sheet.params(self.variant)
+        self.call_limit = call_limit
+        self._keys = {}
+        self._slow = weakref.WeakSet()  # functions that ran out of time: not called again
+
+    def __repr__(self):
+        return f"Checker({self.sheet.id!r}, variant={self.variant})"
+
+    def key(self, qid: str) -> Key:
+        """Question `qid`'s :class:`Key` for this variant (computed once).
+
+        Parameters
+        ----------
+        qid : str
+            A question id of the sheet.
+
+        Returns
+        -------
+        Key
+        """
+        if qid not in self._keys:
+            self._keys[qid] = make_key(self.sheet.question(qid), self.params)
+        return self._keys[qid]
+
+    def _outputs(self, key: Key, func):
+        """What `func` returns on the key's inputs; a function that once ran out of time is
+        not called again (so ``summary()`` does not wait for it a second time)."""
+        try:
+            slow = func in self._slow
+        except TypeError:  # not weak-referenceable, so never recorded
+            slow = False
+        if slow:
+            return [Raised(timeout_text(self.call_limit))] * len(key.inputs)
+        out = call_outputs(key.inputs, func, self.call_limit)
+        if any(isinstance(o, Raised) and o.text.startswith("TimeoutError") for o in out):
+            try:
+                self._slow.add(func)
+            except TypeError:
+                pass
+        return out
+
+    def verdict(self, qid: str, *value, namespace=None) -> Verdict:
+        """The :class:`Verdict` for question `qid` (value given, or read by name).
+
+        A function answer is called on the question's inputs, each call limited
+        to ``call_limit`` seconds (see :func:`flexjoint.exercises.calls.time_limit`).
+
+        Parameters
+        ----------
+        qid : str
+            The question id, which is also the answer's variable name.
+        *value : object, optional
+            The answer; when omitted it is read from `namespace` by name.
+        namespace : dict, optional
+            Where to look the answer up by `qid` (e.g. a notebook's globals);
+            an empty namespace (the answer is missing) by default.
+
+        Returns
+        -------
+        Verdict
+        """
+        q = self.sheet.question(qid)
+        key = self.key(qid)
+        if value:
+            v = value[0]
+        else:
+            ns = namespace if namespace is not None else {}
+            v = ns.get(qid, MISSING)
+        if q.kind == "function" and callable(v):
+            verdict = evaluate(q, self.params, v, self._outputs(key, v), key=key)
+            return dataclasses.replace(verdict, shown=describe(v))
+        return evaluate(q, self.params, v, key=key)
+
+    def __call__(self, qid: str, *value) -> None:
+        """Show one line: correct, not yet (with a hint) or not answered yet.
+
+        In a notebook the line is shown as coloured feedback
+        (:func:`flexjoint.view.verdict.feedback`: green, red or grey, its text the
+        same line); elsewhere it is printed.
+
+        Parameters
+        ----------
+        qid : str
+            The question id, which is also the answer's variable name.
+        *value : object, optional
+            The answer; by default the notebook variable named `qid` is read.
+        """
+        try:
+            ns = inspect.currentframe().f_back.f_globals
+            _show(self.verdict(qid, *value, namespace=ns).line(qid))
+        except KeyError as exc:
+            _show(f"? {qid}: {exc.args[0]}")
+
+    def summary(self) -> None:
+        """Show every question's line with its points, and the points so far."""
+        ns = inspect.currentframe().f_back.f_globals
+        total = 0
+        for q in self.sheet.questions:
+            v = self.verdict(q.id, namespace=ns)
+            total += v.points
+            _show(v.line(q.id), f"{v.points}/{q.points}  ")
+        print(f"Score so far: {total}/{self.sheet.max_score}")
+
+
+def _show(line: str, points: str = "") -> None:
+    """Display `line` as coloured feedback in IPython, else print it (after `points`)."""
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        get_ipython = None
+    if get_ipython is None or get_ipython() is None:
+        print(points + line)
+        return
+    from IPython.display import display
+
+    from ..view.verdict import feedback
+
+    display(feedback(line, prefix=points))

@@ -1,0 +1,471 @@
+"""Student sheets from the solution notebooks: ``python -m flexjoint build-exercises``.
+
+``solutions/NN_*.ipynb`` are the masters. Three kinds of cell are special:
+
+* the **setup** cell (cell metadata ``{"flexjoint": {"role": "setup"}}``) makes
+  the :class:`~flexjoint.checks.Checker` and defines the sheet's numbers; it
+  is generated from the question bank for each variant;
+* **question** cells (Markdown, ``{"flexjoint": {"role": "question",
+  "question": ID}}``) hold the question text, generated for each variant;
+* **answer** cells hold solution code between ``### BEGIN SOLUTION`` and
+  ``### END SOLUTION``. In the student copy that region becomes a
+  placeholder for each answer it defines (``hold_u = ...  # your answer, in
+  N m``, or a ``def`` with an empty body).
+
+Every student copy has all outputs removed, so it shows no solution values;
+its check cells print "not answered yet" until the student answers. The
+notebook metadata ``flexjoint`` records the sheet id, the variant seed, the
+student id and the parameters, which is how the grader recognises a sheet
+whatever its file is called.
+
+Commands::
+
+    python -m flexjoint build-exercises                 # solutions/ -> exercises/
+    python -m flexjoint build-exercises --check         # exit 1 if exercises/ is stale
+    python -m flexjoint build-exercises --roster roster.csv --out DIR
+                                                        # DIR/<student>/<sheet>.ipynb
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import re
+import sys
+from pathlib import Path
+
+from ..core.validate import UsageError
+from .questions import SHEETS, Question, Sheet, seed_for
+from .questions import sheet as _sheet
+
+__all__ = ["BEGIN", "END", "setup_source", "placeholder", "strip_solution", "defined_names",
+           "read_roster", "light_imports", "make_variant", "build_exercise", "add_arguments", "run"]
+
+def light_imports():
+    """Skip jsonschema's IRI format checker (1.5-2.5 s to import here, never used
+    for notebooks): nbformat's schema has no "iri" formats."""
+    sys.modules.setdefault("rfc3987_syntax", None)
+
+
+BEGIN = "### BEGIN SOLUTION"
+END = "### END SOLUTION"
+_STUDENT_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._@-]{0,99}$")
+
+
+def setup_source(sheet: Sheet, seed: int = 0, student: str | None = None) -> str:
+    """Source of a sheet's setup cell for a variant.
+
+    Parameters
+    ----------
+    sheet : Sheet
+    seed : int, default 0
+        Variant seed (0: the standard numbers).
+    student : str, optional
+        Student id, only quoted in a comment.
+
+    Returns
+    -------
+    str
+        Python source: imports, the checker and one line per parameter with
+        its unit.
+    """
+    params = sheet.params(seed)
+    who = f" for {student}" if student else ""
+    lines = [f"# Sheet {sheet.id}, variant {seed}{who}. These are your numbers (SI units);",
+             "# the checks and the grader use exactly these.",
+             "import flexjoint as fj",
+             "from flexjoint.checks import Checker",
+             "",
+             f"check = Checker({sheet.id!r}, variant={seed})"]
+    for name, (unit, text) in sheet.info.items():
+        unit = f"{unit}: " if unit else ""
+        value = params[name]
+        if isinstance(value, tuple):  # measured data: a list, wrapped
+            lines.append(f"# {name}: {unit}{text} ({len(value)} samples)")
+            lines += _wrapped(name, value)
+        else:
+            lines.append(f"{name} = {float(value)!r}  # {unit}{text}")
+    return "\n".join(lines)
+
+
+def _wrapped(name: str, values, width: int = 96) -> list[str]:
+    """``name = [v, v, ...]`` over lines of at most `width` characters."""
+    items = [repr(float(v)) for v in values]
+    lines, line = [], f"{name} = ["
+    for i, item in enumerate(items):
+        piece = item + ("," if i < len(items) - 1 else "]")
+        if len(line) + len(piece) + 1 > width:
+            lines.append(line.rstrip())
+            line = "    "
+        line += piece + " "
+    lines.append(line.rstrip() if items else f"{name} = []")
+    return lines
+
+
+def _question_markdown(sheet: Sheet, q: Question, params: dict) -> str:
+    number = [x.id for x in sheet.questions].index(q.id) + 1
+    return f"#### Question {number}\n\n{q.render(params)}"
+
+
+def placeholder(q: Question) -> str:
+    """What replaces the solution to question `q` in the student copy.
+
+    Parameters
+    ----------
+    q : flexjoint.exercises.questions.Question
+        A question of the bank.
+
+    Returns
+    -------
+    str
+        A stub ``def`` for a function question, else ``"<id> = ...  # your
+        answer, in <unit>"`` (or the list of choices).
+    """
+    if q.kind == "function":
+        return (f"def {q.signature}:\n"
+                f'    """Return {q.returns}."""\n'
+                f"    ...  # your code here")
+    if q.kind == "choice":
+        opts = ", ".join(f'"{c}"' for c in q.choices)
+        return f"{q.id} = ...  # your answer: one of {opts}"
+    unit = f", in {q.unit}" if q.unit else " (dimensionless)"
+    return f"{q.id} = ...  # your answer{unit}"
+
+
+def defined_names(lines) -> list[str]:
+    """Names a cell's top-level lines assign or ``def``ine (the answers it gives).
+
+    Parameters
+    ----------
+    lines : list of str
+        The cell's source lines.
+
+    Returns
+    -------
+    list of str
+    """
+    names = []
+    for line in lines:
+        m = re.match(r"^def\s+([A-Za-z_]\w*)\s*\(", line)
+        if m:
+            names.append(m.group(1))
+            continue
+        m = re.match(r"^([A-Za-z_]\w*(?:\s*,\s*[A-Za-z_]\w*)*)\s*,?\s*=(?!=)", line)
+        if m:
+            names.extend(n.strip() for n in m.group(1).split(","))
+    return names
+
+
+def strip_solution(source: str, sheet: Sheet, where: str = "cell") -> tuple[str, bool]:
+    """Replace each solution region of a cell's source by placeholders.
+
+    Parameters
+    ----------
+    source : str
+        The cell's source.
+    sheet : Sheet
+        Its questions decide the placeholders: each question id the region
+        assigns or defines gets one; a region with none gets ``# your code here``.
+    where : str
+        Names the cell in error messages.
+
+    Returns
+    -------
+    (str, bool)
+        The student source, and whether the cell had a solution region.
+
+    Raises
+    ------
+    ValueError
+        Unbalanced or nested markers.
+    """
+    ids = {q.id: q for q in sheet.questions}
+    out, region, inside, found = [], [], False, False
+    for line in source.splitlines():
+        mark = line.strip()
+        if mark == BEGIN:
+            if inside:
+                raise ValueError(f"{where}: nested {BEGIN}")
+            inside, region, found = True, [], True
+        elif mark == END:
+            if not inside:
+                raise ValueError(f"{where}: {END} without {BEGIN}")
+            inside = False
+            names = [n for n in dict.fromkeys(defined_names(region)) if n in ids]
+            out.extend(placeholder(ids[n]) for n in names)
+            if not names:
+                out.append("# your code here")
+        elif inside:
+            region.append(line)
+        else:
+            out.append(line)
+    if inside:
+        raise ValueError(f"{where}: {BEGIN} without {END}")
+    return "\n".join(out), found
+
+
+def _role(cell) -> dict:
+    return cell.get("metadata", {}).get("flexjoint", {})
+
+
+def make_variant(nb, seed: int = 0, student: str | None = None):
+    """A copy of a sheet notebook with the setup and question cells for a variant.
+
+    Parameters
+    ----------
+    nb : nbformat.NotebookNode
+        A solution (or student) notebook with ``metadata.flexjoint.sheet``.
+    seed : int
+    student : str, optional
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        Outputs untouched; metadata ``flexjoint`` set to sheet, seed, student
+        and the numbers its setup cell shows (measured data only in the cell).
+    """
+    sheet = _sheet(nb.metadata.get("flexjoint", {}).get("sheet"))
+    params = sheet.params(seed)
+    new = copy.deepcopy(nb)
+    for cell in new.cells:
+        role = _role(cell)
+        if role.get("role") == "setup":
+            cell.source = setup_source(sheet, seed, student)
+        elif role.get("role") == "question":
+            cell.source = _question_markdown(sheet, sheet.question(role["question"]), params)
+    shown = {k: v for k, v in params.items() if k in sheet.info and not isinstance(v, tuple)}
+    new.metadata["flexjoint"] = {"sheet": sheet.id, "seed": int(seed), "student": student,
+                                 "params": {k: float(v) for k, v in shown.items()}}
+    return new
+
+
+def build_exercise(solution, seed: int = 0, student: str | None = None, name: str = "sheet"):
+    """The student copy of a solution notebook.
+
+    Parameters
+    ----------
+    solution : nbformat.NotebookNode
+    seed : int, default 0
+    student : str, optional
+    name : str
+        For error messages.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        Solutions replaced by placeholders, every output and execution count
+        removed, setup/question cells rendered for the variant.
+    """
+    nb = make_variant(solution, seed, student)
+    sheet = _sheet(nb.metadata["flexjoint"]["sheet"])
+    for i, cell in enumerate(nb.cells):
+        if cell.cell_type != "code":
+            continue
+        cell.source, _ = strip_solution(cell.source, sheet, f"{name} cell {i}")
+        cell.outputs = []
+        cell.execution_count = None
+        cell.metadata.pop("execution", None)
+    return nb
+
+
+def _dumps(nb) -> str:
+    import nbformat
+
+    text = nbformat.writes(nb)
+    return text if text.endswith("\n") else text + "\n"
+
+
+def _solutions(folder: Path):
+    import nbformat
+
+    paths = sorted(folder.glob("*.ipynb"))
+    if not paths:
+        raise UsageError(f"--solutions: no notebooks in {folder}")
+    out = []
+    for p in paths:
+        nb = nbformat.read(p, as_version=4)
+        sid = nb.metadata.get("flexjoint", {}).get("sheet")
+        if sid not in SHEETS:
+            raise UsageError(f"{p}: metadata flexjoint.sheet is {sid!r}, not a known sheet")
+        out.append((p, nb))
+    return out
+
+
+def _stale_solution_cells(path, nb) -> list[str]:
+    """Setup/question cells of a solution that differ from the bank's rendering, and questions
+    of the bank without a question cell."""
+    sheet = _sheet(nb.metadata["flexjoint"]["sheet"])
+    asked = [_role(c).get("question") for c in nb.cells if _role(c).get("role") == "question"]
+    out = [f"{path}: the bank has no question {qid!r} (a question cell names it)"
+           for qid in asked if qid not in {q.id for q in sheet.questions}]
+    if out:
+        return out
+    out += [f"{path}: question {q.id!r} of the bank has no question cell (metadata "
+            f'{{"flexjoint": {{"role": "question", "question": "{q.id}"}}}})'
+            for q in sheet.questions if q.id not in asked]
+    fresh = make_variant(nb, 0)
+    out += [f"{path}: cell {i} ({_role(a).get('role')}) differs from the question bank"
+            for i, (a, b) in enumerate(zip(nb.cells, fresh.cells)) if a.source != b.source]
+    return out
+
+
+def _update_solution(path, nb) -> bool:
+    """Render a solution's setup and question cells from the bank, in place (outputs kept)."""
+    fresh = make_variant(nb, 0)
+    if [c.source for c in fresh.cells] == [c.source for c in nb.cells] and \
+            fresh.metadata == nb.metadata:
+        return False
+    path.write_text(_dumps(fresh), encoding="utf-8")
+    return True
+
+
+def read_roster(path: Path):
+    """The roster's students and their variant seeds.
+
+    Parameters
+    ----------
+    path : Path
+        A CSV with a ``student`` column (or ``id``/``student_id``) and an
+        optional ``seed`` column.
+
+    Returns
+    -------
+    list of (str, int)
+
+    Raises
+    ------
+    flexjoint.core.validate.UsageError
+        An unreadable file, no students, a bad id or seed, a repeated student.
+    """
+    try:  # utf-8-sig: a roster saved by a spreadsheet may start with a byte-order mark
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            rows = list(csv.DictReader(fh))
+    except OSError as exc:
+        raise UsageError(f"--roster: cannot read {path}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise UsageError(f"--roster: {path} is not UTF-8 text (save the roster as CSV, "
+                         "UTF-8)") from None
+    if not rows:
+        raise UsageError(f"--roster: {path} has no students")
+    key = next((k for k in ("student", "id", "student_id") if k in rows[0]), None)
+    if key is None:
+        raise UsageError(f"--roster: {path} needs a 'student' column, has {list(rows[0])}")
+    seen, out = set(), []
+    for n, row in enumerate(rows, start=2):
+        sid = (row.get(key) or "").strip()
+        if not _STUDENT_ID.match(sid):
+            raise UsageError(f"--roster: line {n}: student id {sid!r} must be letters, digits, "
+                             "'.', '_', '-' or '@'")
+        if sid in seen:
+            raise UsageError(f"--roster: line {n}: student {sid!r} appears twice")
+        seen.add(sid)
+        seed_text = (row.get("seed") or "").strip()
+        try:
+            seed = int(seed_text) if seed_text else seed_for(sid)
+        except ValueError:
+            raise UsageError(f"--roster: line {n}: seed must be an integer, got {seed_text!r}") from None
+        if seed < 0:
+            raise UsageError(f"--roster: line {n}: seed must be >= 0, got {seed}")
+        out.append((sid, seed))
+    return out
+
+
+def add_arguments(parser):
+    """Add the ``build-exercises`` options to a subcommand parser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The ``build-exercises`` subparser; gets ``--solutions``, ``--out``,
+        ``--check``, ``--roster`` and ``--update-solutions``.
+    """
+    parser.add_argument("--solutions", default="solutions", metavar="DIR",
+                        help="folder of solution notebooks (default solutions)")
+    parser.add_argument("--out", default=None, metavar="DIR",
+                        help="where to write the sheets (default exercises, or required with --roster)")
+    parser.add_argument("--check", action="store_true",
+                        help="write nothing; exit 1 if the sheets on disk are stale")
+    parser.add_argument("--roster", default=None, metavar="CSV",
+                        help="CSV with a 'student' column (optional 'seed'): one variant per student, "
+                             "written to OUT/<student>/")
+    parser.add_argument("--update-solutions", action="store_true",
+                        help="first render the solutions' setup and question cells from the question "
+                             "bank (after you add or change a question); outputs are kept")
+
+
+def run(args) -> int:
+    """Write the student sheets (or per-student variants) from the solutions, or check them.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options of ``build-exercises`` (see :func:`add_arguments`).
+
+    Returns
+    -------
+    int
+        0 when every sheet was written (or, with ``--check``, is up to date);
+        1 when a sheet is stale or missing, or a solution cell is stale. Bad
+        options raise :class:`flexjoint.core.validate.UsageError`.
+    """
+    light_imports()
+
+    sols = _solutions(Path(args.solutions))
+    if args.roster:
+        if args.out is None:
+            raise UsageError("--roster needs --out DIR")
+        if args.check:
+            raise UsageError("--check compares exercises/ with the solutions; do not give --roster")
+        jobs = [(Path(args.out) / sid, seed, sid) for sid, seed in read_roster(Path(args.roster))]
+    else:
+        jobs = [(Path(args.out or "exercises"), 0, None)]
+    problems, written = [], 0
+    if getattr(args, "update_solutions", False):
+        if args.check:
+            raise UsageError("--check writes nothing; do not give --update-solutions")
+        for path, nb in sols:
+            unknown = [p for p in _stale_solution_cells(path, nb) if "the bank has no question" in p]
+            if unknown:
+                raise UsageError(unknown[0])
+            if _update_solution(path, nb):
+                print(f"updated {path} (setup and question cells from the bank)")
+        sols = _solutions(Path(args.solutions))
+    for path, nb in sols:
+        problems += _stale_solution_cells(path, nb)
+    for folder, seed, student in jobs:
+        for path, nb in sols:
+            try:
+                text = _dumps(build_exercise(nb, seed, student, name=str(path)))
+            except ValueError as exc:
+                raise UsageError(str(exc)) from None
+            target = folder / path.name
+            if args.check:
+                if not target.exists():
+                    problems.append(f"{target}: missing")
+                elif target.read_text(encoding="utf-8") != text:
+                    problems.append(f"{target}: stale (differs from {path})")
+                continue
+            folder.mkdir(parents=True, exist_ok=True)
+            if not target.exists() or target.read_text(encoding="utf-8") != text:
+                target.write_text(text, encoding="utf-8")
+            written += 1
+    if args.check:
+        folder = jobs[0][0]
+        names = {p.name for p, _ in sols}
+        problems += [f"{p}: no solution {p.name} in {args.solutions}"
+                     for p in sorted(folder.glob("*.ipynb")) if p.name not in names]
+    for line in problems:
+        print(line, file=sys.stderr)
+    if problems and any("question bank" in p or "bank has no" in p or "no question cell" in p
+                        for p in problems):
+        print("run: python -m flexjoint build-exercises --update-solutions (after adding the "
+              "missing question cells)", file=sys.stderr)
+    if args.check:
+        if problems:
+            print("run: python -m flexjoint build-exercises", file=sys.stderr)
+            return 1
+        print(f"{len(sols)} sheets up to date")
+        return 0
+    print(f"wrote {written} sheets for {len(jobs)} variant(s) to "
+          f"{jobs[0][0] if len(jobs) == 1 else Path(args.out)}")
+    return 1 if problems else 0

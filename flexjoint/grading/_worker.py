@@ -1,0 +1,351 @@
+"""The grading worker: run one submission in a fresh (sandboxed) kernel, print one JSON result.
+
+The grader starts ``python -I grading/_worker.py`` from its frozen copy of the
+package, writes the job (JSON) to the worker's stdin and reads one JSON line
+from its stdout. This file imports nothing from ``flexjoint``: everything it
+needs -- the kernel command and environment made by
+:mod:`flexjoint.grading.sandbox`, the notebook's code cells, the grader's own cells
+-- comes in the job, so a submission cannot change how a later one is run.
+
+What it keeps of the notebook's output is bounded: errors (name and a short
+message), the byte count of everything else, and the grader's own payload
+lines; messages over :data:`MAX_MESSAGE` bytes are dropped by ZeroMQ itself.
+A kernel that dies is restarted without the cell that killed it (or without
+the function call that killed it), so the answers before it still count.
+"""
+
+import asyncio
+import ctypes
+import json
+import os
+import resource
+import signal
+import subprocess
+import sys
+import time
+
+MAX_MESSAGE = 32 << 20  # bytes: a larger kernel message is dropped unread
+WORKER_MEMORY = 4 << 30  # bytes of address space for this process (a backstop)
+STARTUP_TIMEOUT = 60  # s for a kernel to answer its first request
+MAX_ATTEMPTS = 3  # kernels started for one submission at most
+
+
+def _parse(text):
+    try:
+        return json.loads(text)
+    except (ValueError, RecursionError):
+        return None
+
+
+def _light_imports():
+    """Skip jsonschema's IRI format checker (slow to import, unused for notebooks)."""
+    sys.modules.setdefault("rfc3987_syntax", None)
+
+
+class _Stop(Exception):
+    """The kernel died; ``where`` says during which step."""
+
+    def __init__(self, where):
+        super().__init__(where)
+        self.where = where
+
+
+def _client_class():
+    from nbclient import NotebookClient
+    from nbclient.exceptions import CellExecutionComplete
+
+    class BoundedClient(NotebookClient):
+        """Keeps errors and the grader's payload lines; counts the rest."""
+
+        def __init__(self, *args, token="", payload_cap=1 << 20, **kw):
+            super().__init__(*args, **kw)
+            self.token, self.payload_cap = token, payload_cap
+            self.output_bytes = 0
+            self.grader_cell = False
+            self.payload = []  # token lines of the current grader cell
+            self.payload_bytes = 0
+            self.comm_open_handlers = {}
+
+        def process_message(self, msg, cell, cell_index):
+            kind = msg.get("msg_type")
+            content = msg.get("content") or {}
+            if kind == "status":
+                if content.get("execution_state") == "idle":
+                    cell["done"] = True  # this cell's output reader stops here
+                    raise CellExecutionComplete()
+                return None
+            if kind == "error":
+                text = f"{str(content.get('ename'))[:60]}: {str(content.get('evalue'))[:200]}"
+                if len(cell.outputs) < 20:
+                    cell.outputs.append({"output_type": "error", "text": text})
+                return None
+            if kind == "stream":
+                text = content.get("text")
+                text = text if isinstance(text, str) else ""
+                self.output_bytes += len(text)
+                if self.grader_cell and content.get("name") == "stdout":
+                    for line in text.splitlines():
+                        if line.startswith(self.token):
+                            self.payload_bytes += len(line)
+                            if self.payload_bytes <= self.payload_cap:
+                                self.payload.append(line[len(self.token):])
+                return None
+            if kind in ("display_data", "execute_result", "update_display_data"):
+                data = content.get("data")
+                if isinstance(data, dict):
+                    self.output_bytes += sum(len(str(v)) for v in data.values())
+            return None
+
+    return BoundedClient
+
+
+def _subreaper():
+    """Adopt orphaned descendants (sandbox none), so none outlives the job."""
+    try:
+        ctypes.CDLL(None).prctl(36, 1, 0, 0, 0)  # PR_SET_CHILD_SUBREAPER
+    except (OSError, AttributeError):
+        pass
+
+
+def _kill_descendants():
+    me = os.getpid()
+    for _ in range(3):
+        children = []
+        for task in os.listdir("/proc"):
+            if not task.isdigit():
+                continue
+            try:
+                with open(f"/proc/{task}/stat") as fh:
+                    ppid = int(fh.read().rsplit(")", 1)[1].split()[1])
+            except (OSError, ValueError, IndexError):
+                continue
+            if ppid == me:
+                children.append(int(task))
+        if not children:
+            return
+        for pid in children:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except OSError:
+                pass
+        for pid in children:
+            try:
+                os.waitpid(pid, 0)
+            except OSError:
+                pass
+
+
+class Job:
+    """One submission: its cells, the kernel to run them in, the grader's cells."""
+
+    def __init__(self, spec):
+        self.spec = spec
+        self.cells = spec["cells"]  # [[notebook cell number, source], ...]
+        self.n_cells = spec["n_cells"]
+        self.token = spec["token"]
+        self.output_bytes = 0
+
+    # -- one kernel ------------------------------------------------------------------
+    def _kernel(self, attempt):
+        import zmq.asyncio
+        from jupyter_client.kernelspec import KernelSpec
+        from jupyter_client.manager import AsyncKernelManager
+
+        k = self.spec["kernel"]
+        ipc = os.path.join(k["job"], "ipc")
+        uid = self.spec.get("kernel_uid")
+        if uid is not None:  # the kernel's user makes its sockets here
+            os.chown(ipc, uid, uid)
+            os.chmod(ipc, 0o700)
+
+        class Manager(AsyncKernelManager):
+            def format_kernel_cmd(self, extra_arguments=None):
+                if uid is not None:  # the kernel's user may read it, not change it
+                    os.chmod(self.connection_file, 0o644)
+                return super().format_kernel_cmd(extra_arguments)
+
+        context = self.context = zmq.asyncio.Context()
+        context.setsockopt(zmq.MAXMSGSIZE, MAX_MESSAGE)
+        km = Manager(transport="ipc", ip=os.path.join(ipc, f"k{attempt}"),
+                     connection_file=os.path.join(ipc, f"kernel{attempt}.json"), context=context)
+        km._kernel_spec = KernelSpec(argv=k["argv"], display_name="grader", language="python",
+                                     interrupt_mode="message")
+        return km
+
+    def _interrupt(self, client, cell, wait=5.0):
+        """Interrupt the kernel and let nbclient finish reading the interrupted `cell`."""
+        from jupyter_core.utils import run_sync
+
+        try:
+            run_sync(client.km.interrupt_kernel)()
+        except Exception:  # a dead kernel: the next cell reports it
+            return
+        # nbclient leaves a timed-out cell's output reader running, and until it has seen
+        # that cell end it would swallow the next cell's output: wait for it.
+        end = time.monotonic() + wait
+        while time.monotonic() < end and not cell.get("done"):
+            run_sync(asyncio.sleep)(0.05)
+
+    def _run_cell(self, client, source, timeout, grader=False):
+        """Execute one cell; returns (outputs, timed_out). Raises _Stop if the kernel died."""
+        import nbformat
+        from nbclient.exceptions import CellTimeoutError, DeadKernelError
+
+        cell = nbformat.v4.new_code_cell(source)
+        client.grader_cell, client.payload, client.payload_bytes = grader, [], 0
+        client.timeout = max(1, int(timeout + 0.999))
+        client.nb.cells.append(cell)
+        try:
+            client.execute_cell(cell, len(client.nb.cells) - 1)
+            return cell, False
+        except CellTimeoutError:
+            return cell, True
+        except DeadKernelError:
+            raise _Stop("dead") from None
+        finally:
+            client.grader_cell = False
+
+    def attempt(self, number, last_cell=None, skip_calls=()):
+        """Run the notebook (cells before `last_cell`) and the grader's cells in one kernel."""
+        import nbformat
+        from jupyter_core.utils import run_sync
+
+        spec = self.spec
+        result = {"status": "ok", "values": None, "calls": {}, "cell_errors": []}
+        nb = nbformat.v4.new_notebook()
+        client = _client_class()(nb, km=self._kernel(number), timeout=spec["timeout"],
+                                 allow_errors=True, record_timing=False,
+                                 interrupt_on_timeout=False, store_widget_state=False,
+                                 startup_timeout=STARTUP_TIMEOUT, token=self.token,
+                                 payload_cap=spec["payload_cap"])
+        k = spec["kernel"]
+        step = ("start", None)
+        try:
+            with client.setup_kernel(env=k["env"], cwd=k["cwd"], stdout=subprocess.DEVNULL,
+                                     stderr=subprocess.DEVNULL):
+                if spec.get("kernel_uid") is not None:  # the sockets exist: no new files there
+                    ipc = os.path.join(k["job"], "ipc")
+                    os.chown(ipc, os.getuid(), os.getgid())
+                    os.chmod(ipc, 0o755)
+                deadline = time.monotonic() + spec["timeout"]
+                stopped = False
+                for number_, source in self.cells:
+                    if last_cell is not None and number_ >= last_cell:
+                        break
+                    left = deadline - time.monotonic()
+                    if left <= 0:
+                        result["status"] = "timeout"
+                        result["stopped"] = {"cell": number_, "started": False}
+                        stopped = True
+                        break
+                    step = ("cell", number_)
+                    cell, timed_out = self._run_cell(client, source, left)
+                    result["cell_errors"] += [{"cell": number_, "error": o["text"]}
+                                              for o in cell.outputs
+                                              if o.get("output_type") == "error"]
+                    if timed_out:
+                        result["status"] = "timeout"
+                        result["stopped"] = {"cell": number_, "started": True}
+                        stopped = True
+                        self._interrupt(client, cell)
+                        break
+                step = ("values", None)
+                cell, timed_out = self._run_cell(client, spec["values_cell"],
+                                                 spec["grader_cell_timeout"], grader=True)
+                if timed_out:
+                    if stopped:
+                        result["ignored_interrupt"] = True
+                    else:
+                        result["status"] = ("error: reading the answers took longer than "
+                                            f"{spec['grader_cell_timeout']} s")
+                    return result
+                values = _parse(client.payload[-1]) if client.payload else None
+                if not isinstance(values, dict):
+                    result["status"] = ("error: the grader could not read the answers (the "
+                                        "notebook broke printing, or its output was too large)")
+                    return result
+                result["values"] = values
+                for qid, source in spec["call_cells"].items():
+                    entry = values.get(qid)
+                    if qid in skip_calls or not (isinstance(entry, dict)
+                                                 and entry.get("t") == "function"):
+                        continue
+                    step = ("call", qid)
+                    cell, timed_out = self._run_cell(client, source,
+                                                     spec["grader_cell_timeout"], grader=True)
+                    if timed_out:
+                        result["calls"][qid] = "timeout"
+                        self._interrupt(client, cell)
+                    else:
+                        result["calls"][qid] = _parse(client.payload[-1]) if client.payload else None
+        except _Stop:
+            result["died"] = [*step, "died"]
+        except Exception as exc:  # the kernel would not start, or its messages are garbage
+            print(f"worker: {step}: {type(exc).__name__}: {exc}"[:500], file=sys.stderr)
+            if step[0] == "start":
+                result["status"] = f"error: the kernel did not start ({type(exc).__name__})"
+            else:
+                result["died"] = [*step, "garbled"]
+        finally:
+            self.output_bytes += client.output_bytes
+            try:
+                if client.kc is not None:
+                    client.kc.stop_channels()
+                if client.km is not None and run_sync(client.km.is_alive)():
+                    run_sync(client.km.shutdown_kernel)(now=True)
+            except Exception:
+                pass
+            if spec.get("subreaper"):
+                _kill_descendants()
+            self.context.destroy(linger=0)
+        return result
+
+    def run(self):
+        """All attempts; the result the grader reads.
+
+        A kernel that dies in a notebook cell is started again without that
+        cell and those after it; one that dies in the grader's call of a
+        function is started again without that call; at most
+        :data:`MAX_ATTEMPTS` kernels in all. ``deaths`` lists each death as
+        ``[step, cell number or question id, "died" or "garbled"]`` (garbled:
+        the kernel kept running but its messages could not be read, e.g. after
+        the notebook patched ``json``).
+        """
+        result = self.attempt(0)
+        deaths, skip, last = [], set(), None
+        while result.get("died"):
+            died = result.pop("died")
+            deaths.append(died)
+            if died[0] == "cell":
+                last = died[1] if last is None else min(last, died[1])
+            elif died[0] == "call":
+                skip.add(died[1])
+            if died[0] not in ("cell", "call") or len(deaths) >= MAX_ATTEMPTS:
+                result["values"] = None
+                break
+            result = self.attempt(len(deaths), last_cell=last, skip_calls=skip)
+        result["deaths"] = deaths
+        result["output_bytes"] = self.output_bytes
+        return result
+
+
+def main():
+    _light_imports()
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    if hard == resource.RLIM_INFINITY or hard > WORKER_MEMORY:
+        resource.setrlimit(resource.RLIMIT_AS, (WORKER_MEMORY, hard))
+    spec = json.loads(sys.stdin.read())
+    if spec.get("subreaper"):
+        _subreaper()
+    try:
+        result = Job(spec).run()
+    except MemoryError:
+        result = {"status": "error: the notebook's output exhausted the grader's memory "
+                            "limit", "values": None}
+    sys.stdout.write(json.dumps(result) + "\n")
+    sys.stdout.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,305 @@
+"""Batch grading: ``python -m flexjoint grade SUBMISSIONS... --out grades.csv``.
+
+Student code is hostile input. How a batch runs:
+
+1. **Freeze.** Before anything of a student's runs, the grader imports every
+   module it needs, reads every submitted file into memory, computes every
+   expected value it will use (a :class:`flexjoint.exercises.checks.Key` per question
+   and variant) and keeps an in-memory copy of the ``flexjoint`` package.
+   Kernels import that copy (written read-only for them), never the
+   installed package, so no submission can change how a later one is
+   scored. Without the sandbox, the installed package is hashed again after
+   each job; if it changed, the batch stops and names the submission(s) that
+   ran (in the sandbox it is read-only to them).
+2. **One sandbox per submission** (:mod:`flexjoint.grading.sandbox`, ``--sandbox``):
+   by default bubblewrap -- read-only system and Python folders only, no
+   network, its own PID namespace, a private ``/tmp`` and working folder,
+   its own user id, limits on memory (``--memory``), processes, file size
+   and CPU time. Submissions, the CSV and the feedback folder are not even
+   visible inside.
+3. **A worker per submission** (``flexjoint/grading/_worker.py``) runs the
+   notebook's code cells in the fresh kernel under ``--timeout`` seconds,
+   then the grader's own cells, which read each answer **by name** (and
+   call the student's functions on the grader's inputs, 2 s per call) and
+   print them behind a random token. It keeps only errors and those lines
+   (its output is bounded); a kernel that dies in cell N is started again
+   without cells N…, so the answers before it still count.
+4. **Scoring here.** The worker's result is validated (types, nesting,
+   size) and scored with :func:`flexjoint.exercises.checks.evaluate` against the keys
+   computed in step 1. Every per-submission step is guarded: a failure is
+   that file's ``error: ...`` row and the batch goes on.
+
+``status`` is ``ok``; ``timeout: cell N did not finish within --timeout S
+s; later cells never ran``; ``error: the kernel died in cell N; answers
+before it graded``; or ``error: <reason>`` (not a notebook, unknown sheet,
+the answers could not be read, ...). Every file of a submitted folder gets a
+row; two submissions of one student and sheet get a ``note``. The CSV is
+rewritten atomically after each finished submission, and rows already in
+``--out`` are kept on a restart (not graded again unless ``--regrade``).
+
+Variants: without ``--roster`` the seed stored in the notebook's metadata is
+trusted. With ``--roster roster.csv`` each submission is graded as the
+variant issued to the student its metadata names; a different claimed seed
+adds :data:`MISMATCH` to the status, and a student not in the roster is an
+``error:`` row.
+"""
+
+from __future__ import annotations
+
+import math
+import queue
+import sys
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from pathlib import Path
+
+from ..core.validate import UsageError
+from ..exercises.sheets import light_imports, read_roster
+from . import sandbox
+from .feedback import write_feedback
+from .freeze import changed_files, freeze, key_of
+from .results import columns, read_rows, write_rows
+from .runner import GRADER_CELL_TIMEOUT, STARTUP_ALLOWANCE, Runner, new_rundir, remove
+from .scoring import grade_one
+from .submission import Submission, against_roster, expand, graded_seed, prepare
+
+__all__ = ["GradingStopped", "grade_files", "add_arguments", "run", "MIN_MEMORY_MB"]
+
+
+class GradingStopped(Exception):
+    """The batch had to stop (the package changed under it); the message says why."""
+
+
+def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
+                feedback: Path | None = None, regrade: bool = False, log=None,
+                roster: dict | None = None, sandbox_mode: str = "auto",
+                memory_mb: int = sandbox.Limits.memory_mb, warn=None) -> dict:
+    """Grade submissions and keep `out` (CSV) up to date after each one.
+
+    Parameters
+    ----------
+    paths : list of Path
+        Submitted files (every one gets a row; only notebooks are run).
+    out : Path
+        The CSV; existing rows are kept, and their submissions skipped unless
+        `regrade`.
+    timeout : float, default 60
+        Seconds for the student's cells of one notebook.
+    jobs : int, default 1
+        Submissions graded at once (each in its own worker, sandbox and kernel).
+    feedback : Path, optional
+        Folder for one Markdown report per submission.
+    regrade : bool
+    log : callable, optional
+        Called with one line per finished submission.
+    roster : dict, optional
+        Student id -> issued variant seed (from ``--roster``): each submission
+        is graded as the variant issued to the student its metadata names.
+    sandbox_mode : {"auto", "bwrap", "none"}, default "auto"
+        See :mod:`flexjoint.grading.sandbox`.
+    memory_mb : int, default 2048
+        Address-space limit of each kernel, MiB.
+    warn : callable, optional
+        Called with the sandbox's one warning line, if any.
+
+    Returns
+    -------
+    dict
+        submission -> CSV row (all rows, old and new).
+
+    Raises
+    ------
+    flexjoint.grading.sandbox.SandboxError
+        The sandbox asked for cannot run here.
+    GradingStopped
+        The installed package changed while a submission ran.
+    """
+    light_imports()
+    import nbformat  # noqa: F401  (imported now, before any student code runs)
+
+    rows = read_rows(out)
+    todo = [p for p in paths if regrade or str(p) not in rows]
+    frozen = freeze()
+    rundir = new_rundir()
+    try:
+        subs = [prepare(p) for p in todo]
+        for sub in subs:
+            if roster is not None:
+                against_roster(sub, roster)
+            if sub.problem is None:
+                try:
+                    key_of(frozen, sub.sheet, graded_seed(sub))
+                except Exception as exc:  # a bug in the bank: this file's row, not the batch
+                    sub.problem = f"error: the grader could not compute its answers ({exc})"[:200]
+        runnable = [s for s in subs if s.problem is None]
+        calls = max((sum(q.kind == "function" for q in s.sheet.questions) for s in runnable),
+                    default=0)
+        limits = sandbox.Limits(memory_mb=memory_mb, cpu_s=int(
+            timeout + GRADER_CELL_TIMEOUT * (1 + calls) + STARTUP_ALLOWANCE))
+        snapshot = frozen.write(rundir / "pkg")
+        box = sandbox.resolve(sandbox_mode, limits, rundir, snapshot, jobs) if runnable else None
+        if box is not None and box.warning and warn:
+            warn(box.warning)
+        runner = Runner(frozen, box, rundir, timeout,
+                         snapshot if box is not None and box.mode == "bwrap" else None)
+        slots = queue.Queue()
+        for i in range(max(1, jobs)):
+            slots.put(i)
+        running = set()
+
+        def one(sub: Submission):
+            if sub.problem:
+                return sub, {"status": sub.problem, "values": None}
+            slot = slots.get()
+            running.add(str(sub.path))
+            try:
+                return sub, runner.job(sub, slot)
+            except Exception as exc:  # never the batch: this file's row
+                return sub, {"status": f"error: could not run the notebook ({type(exc).__name__}: "
+                                       f"{exc})"[:200], "values": None}
+            finally:
+                slots.put(slot)
+
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            futures = [pool.submit(one, s) for s in subs]
+            try:
+                for fut in as_completed(futures):
+                    sub, result = fut.result()
+                    try:
+                        row, graded, result = grade_one(sub, result, frozen, timeout)
+                    except Exception as exc:
+                        row = {"submission": str(sub.path), "sheet": "", "score": 0,
+                               "max_score": "", "student": sub.student or "",
+                               "status": f"error: the grader failed on this submission "
+                                         f"({type(exc).__name__}: {exc})"[:200]}
+                        graded, result = {"status": row["status"], "score": 0,
+                                          "max_score": None, "verdicts": {}}, {}
+                    ran = str(sub.path)
+                    suspects = sorted({ran} | running)
+                    running.discard(ran)
+                    # Only unsandboxed code can write the package; with bwrap a change is the
+                    # instructor's own, and the kernels use the frozen copy anyway.
+                    changed = changed_files(frozen.files, frozen.source) if box and box.mode == "none" \
+                        else []
+                    if changed:
+                        for f in futures:
+                            f.cancel()
+                        runner.stop()
+                        raise GradingStopped(
+                            f"stopped: the installed flexjoint package changed while "
+                            f"{' or '.join(suspects)} ran ({', '.join(changed[:3])}); restore "
+                            f"it (e.g. git checkout -- {frozen.source.name}) and grade again "
+                            "with --sandbox bwrap; rows graded before are kept in the CSV")
+                    rows[str(sub.path)] = row
+                    write_rows(out, rows, columns(rows))
+                    if feedback is not None:
+                        try:
+                            write_feedback(sub, graded, result, feedback)
+                        except Exception as exc:
+                            if log:
+                                log(f"{sub.path}: feedback not written ({type(exc).__name__})")
+                    if log:
+                        most = f"/{row['max_score']}" if row.get("max_score") not in ("", None) else ""
+                        log(f"{sub.path}: {row['status']} {row['score']}{most}")
+            except GradingStopped:
+                runner.stop()
+                raise
+    finally:
+        remove(rundir)
+    write_rows(out, rows, columns(rows))
+    return rows
+
+
+def add_arguments(parser):
+    """Add the ``grade`` options to a subcommand parser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The ``grade`` subparser; gets the ``SUBMISSION`` paths and ``--out``,
+        ``--timeout`` (s), ``--jobs``, ``--feedback``, ``--regrade``,
+        ``--roster``, ``--sandbox`` and ``--memory`` (MB).
+    """
+    parser.add_argument("submissions", nargs="+", metavar="SUBMISSION",
+                        help="files, or folders: every file in them gets a row")
+    parser.add_argument("--out", required=True, metavar="CSV", help="grades file to write")
+    parser.add_argument("--timeout", default="60", metavar="S",
+                        help="seconds for one notebook's cells (default 60)")
+    parser.add_argument("--jobs", default="1", metavar="N",
+                        help="submissions graded at once, each in its own sandbox (default 1)")
+    parser.add_argument("--feedback", default=None, metavar="DIR",
+                        help="write one Markdown report per submission here")
+    parser.add_argument("--regrade", action="store_true",
+                        help="grade again submissions that already have a row in --out")
+    parser.add_argument("--roster", default=None, metavar="CSV",
+                        help="the roster given to build-exercises --roster: grade each submission "
+                             "as the variant issued to its student, not the seed it claims")
+    parser.add_argument("--sandbox", default="auto", metavar="{auto,bwrap,none}",
+                        help="isolate each submission with bubblewrap (auto: when bwrap is on "
+                             "the PATH; none: limits only)")
+    parser.add_argument("--memory", default=str(sandbox.Limits.memory_mb), metavar="MB",
+                        help=f"address-space limit of each kernel (default "
+                             f"{sandbox.Limits.memory_mb} MB)")
+
+
+#: Smallest ``--memory`` that starts a kernel with numpy and the course package.
+MIN_MEMORY_MB = 512
+
+
+def run(args) -> int:
+    """Grade the submissions the options name and write the grades CSV.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options of ``grade`` (see :func:`add_arguments`).
+
+    Returns
+    -------
+    int
+        0; how each submission went is in its row's ``status``. 3 when the
+        batch stopped (the package changed under it). Bad options raise
+        :class:`flexjoint.core.validate.UsageError`.
+    """
+    try:
+        timeout = float(args.timeout)
+    except ValueError:
+        raise UsageError(f"--timeout (s) must be a number, got {args.timeout!r}") from None
+    if not (math.isfinite(timeout) and 0 < timeout <= 86400):
+        raise UsageError(f"--timeout (s) must be greater than 0 (and at most a day), "
+                         f"got {args.timeout!r}")
+    try:
+        jobs = int(args.jobs)
+    except ValueError:
+        raise UsageError(f"--jobs must be a whole number, got {args.jobs!r}") from None
+    if jobs < 1:
+        raise UsageError(f"--jobs must be 1 or more, got {jobs}")
+    if jobs > 64:
+        raise UsageError(f"--jobs must be at most 64, got {jobs}")
+    try:
+        memory = int(args.memory)
+    except ValueError:
+        raise UsageError(f"--memory (MB) must be a whole number, got {args.memory!r}") from None
+    if memory < MIN_MEMORY_MB:
+        raise UsageError(f"--memory (MB) must be at least {MIN_MEMORY_MB} (a kernel with numpy "
+                         f"needs that much), got {memory}")
+    if args.sandbox not in sandbox.MODES:
+        raise UsageError(f"--sandbox must be one of {', '.join(sandbox.MODES)}, got {args.sandbox!r}")
+    paths = expand(args.submissions)
+    if not paths:
+        raise UsageError("SUBMISSIONS: no files found")
+    roster = dict(read_roster(Path(args.roster))) if args.roster else None
+    out = Path(args.out)
+    try:
+        rows = grade_files(paths, out, timeout=timeout, jobs=jobs,
+                           feedback=Path(args.feedback) if args.feedback else None,
+                           regrade=args.regrade, log=lambda line: print(line, flush=True),
+                           roster=roster, sandbox_mode=args.sandbox, memory_mb=memory,
+                           warn=lambda line: print(line, file=sys.stderr, flush=True))
+    except sandbox.SandboxError as exc:
+        raise UsageError(str(exc)) from None
+    except GradingStopped as exc:
+        print(f"python -m flexjoint grade: {exc}", file=sys.stderr)
+        return 3
+    ok = sum(1 for p in paths if rows.get(str(p), {}).get("status") == "ok")
+    print(f"{len(paths)} submissions, {ok} ok; grades in {out}")
+    return 0

@@ -1,0 +1,99 @@
+"""One Markdown feedback report per submission (``grade --feedback DIR``).
+
+Per question: the points, the student's value and the reason or hint; above
+them, how the run went (a kernel that died, a cell that did not finish, cells
+that raised).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+from .submission import Submission, graded_seed
+
+__all__ = ["OUTPUT_NOTE", "write_feedback"]
+
+
+#: Output a notebook may print before the feedback says it was cut (the grader keeps none).
+OUTPUT_NOTE = 4 << 20
+
+
+def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
+    """Write one submission's Markdown feedback report into `folder`.
+
+    The file is named after the submission's path and written atomically.
+
+    Parameters
+    ----------
+    sub : Submission
+        The submission, as :func:`flexjoint.grading.submission.prepare` read it.
+    graded : dict
+        Its scores, as :func:`flexjoint.grading.scoring.grade_one` returns them
+        (``status``, ``score``, ``max_score`` and ``verdicts``).
+    result : dict
+        The worker's validated result (cell errors, where the run stopped,
+        deaths, output bytes).
+    folder : Path
+        The ``--feedback`` folder; created if needed.
+    """
+    path_text = str(sub.path)
+    folder.mkdir(parents=True, exist_ok=True)
+    name = re.sub(r"[^A-Za-z0-9._-]+", "_", path_text).strip("_") or "submission"
+    sheet = sub.sheet
+    seed = graded_seed(sub)
+    if sheet is None:
+        head = ["- sheet: unknown"]
+    else:
+        who = f", student {sub.student}" if sub.student else ""
+        head = [f"- sheet: {sheet.id} (variant {seed if seed is not None else 'unknown'}{who})"]
+    if sub.issued is not None:
+        head.append(f"- variant: graded as issued by the roster (seed {sub.issued}); the "
+                    f"notebook's metadata says seed {sub.seed}")
+    max_score = graded.get("max_score")
+    head += [f"- status: {graded['status']}",
+             f"- score: {graded['score']}" + (f" / {max_score}" if max_score else "")]
+    printed = result.get("output_bytes") or 0
+    if printed > OUTPUT_NOTE:
+        head.append(f"- output: the notebook printed {printed / (1 << 20):.1f} MB; the grader "
+                    f"kept none of it beyond {OUTPUT_NOTE >> 20} MB (output was truncated; "
+                    "answers are read by name, not from the output)")
+    lines = [f"# Feedback: {path_text}", ""] + head + [""]
+    deaths = result.get("deaths") or []
+    cells = sorted((d[1], d[2]) for d in deaths if d[0] == "cell" and isinstance(d[1], int))
+    if cells:
+        n, how = cells[0]
+        why = ("died (os._exit, a crash or a memory limit)" if how == "died" else
+               "stopped sending readable messages (did the notebook patch json or the "
+               "kernel?)")
+        lines += [f"**The kernel {why} in cell {n}**: it was started again without cell {n} "
+                  "and the cells after it, so only answers defined before it were graded.", ""]
+    stop = result.get("stopped")
+    if stop and "of" in stop:
+        what = "did not finish within" if stop["started"] else "was not reached within"
+        later = (f"cells {stop['cell'] + 1}–{stop['of']} never ran"
+                 if stop["cell"] < stop["of"] else "no cells came after it")
+        src = f" (`{stop['source']}`)" if stop["source"] else ""
+        lines += [f"**The run stopped at cell {stop['cell']} of {stop['of']}**{src}: it {what} "
+                  f"the time budget (--timeout), so {later}; answers defined there were not "
+                  "graded.", ""]
+    cell_errors = result.get("cell_errors") or []
+    if cell_errors:
+        lines.append("Cells that raised an error (later cells still ran and were graded):")
+        lines += [f"- cell {e['cell']}: {e['error']}" for e in cell_errors[:50]] + [""]
+    if sheet is not None and graded.get("verdicts"):
+        lines += ["| question | points | your value | reason |", "|---|---|---|---|"]
+        for q in sheet.questions:
+            v = graded["verdicts"][q.id]
+            reason = "correct" if v.state == "correct" else (
+                ("not answered: " if v.state == "unanswered" and not
+                 v.message.startswith("never ran") else "") + v.message)
+            cells_ = [f"`{q.id}`", f"{v.points} / {v.max_points}", v.shown, reason]
+            lines.append("| " + " | ".join(c.replace("|", "\\|").replace("\n", " ")
+                                           for c in cells_) + " |")
+    text = "\n".join(lines) + "\n"
+    target = folder / f"{name}.md"
+    tmp = target.with_suffix(".md.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, target)

@@ -1,0 +1,195 @@
+"""Running one submission: a grading worker in its sandbox, one job slot at a time.
+
+:class:`Runner` starts ``grading/_worker.py`` (from the frozen package copy)
+for a submission in a job slot, hands it the notebook's cells and the
+grader's cells, and reads back its result (bounded in size and time).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import secrets
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+from pathlib import Path
+
+from ..exercises.calls import CALL_LIMIT
+from . import sandbox
+from .cells import call_cell, values_cell
+from .freeze import Frozen
+from .submission import Submission, graded_seed
+
+__all__ = ["GRADER_CELL_TIMEOUT", "STARTUP_ALLOWANCE", "MAX_PAYLOAD", "MAX_RESULT", "ATTEMPTS",
+           "Runner", "kill_group", "remove", "new_rundir"]
+
+
+#: Seconds each of the grader's own cells may take (beyond ``--timeout``).
+GRADER_CELL_TIMEOUT = 10
+#: Seconds allowed for starting the worker and the kernel.
+STARTUP_ALLOWANCE = 30
+#: Most bytes of the grader's payload per grader cell.
+MAX_PAYLOAD = 1 << 20
+#: Most bytes read back from a worker.
+MAX_RESULT = 16 << 20
+#: Kernels started for one submission at most (the worker's own MAX_ATTEMPTS).
+ATTEMPTS = 3
+
+
+class Runner:
+    """Starts grading workers for one batch, one job slot at a time.
+
+    Parameters
+    ----------
+    frozen : flexjoint.grading.freeze.Frozen
+        The frozen package and keys.
+    box : flexjoint.grading.sandbox.Sandbox
+        The sandbox each kernel runs in.
+    rundir : Path
+        The batch's private folder; each job gets a folder inside it.
+    timeout : float
+        Seconds for the student's cells of one notebook (``--timeout``).
+    snapshot : Path or None
+        A shared read-only package copy (with bwrap); None writes a copy per job.
+    """
+    def __init__(self, frozen: Frozen, box: sandbox.Sandbox, rundir: Path, timeout: float,
+                 snapshot: Path | None):
+        self.frozen, self.box, self.rundir, self.timeout = frozen, box, rundir, timeout
+        self.snapshot = snapshot  # shared read-only copy (bwrap); None: a copy per job
+        self.procs = {}
+        self.lock = threading.Lock()
+        self.stopping = False
+
+    def job(self, sub: Submission, slot: int) -> dict:
+        """Run one submission in job slot `slot` and return the worker's result.
+
+        Parameters
+        ----------
+        sub : flexjoint.grading.submission.Submission
+            A submission without a problem.
+        slot : int
+            The job slot (it picks the sandbox user id).
+
+        Returns
+        -------
+        dict
+            The worker's JSON result, or ``{"status": "timeout" | "error: ...",
+            "values": None}`` when the worker overran its hard limit, failed or
+            returned something unreadable.
+        """
+        sheet, seed = sub.sheet, graded_seed(sub)
+        keys = self.frozen.keys[(sheet.id, seed)]
+        token = "FJGRADE-" + secrets.token_hex(16) + ":"
+        names = [q.id for q in sheet.questions]
+        calls = {q.id: call_cell(token, q.id, [list(a) for a in keys[q.id].inputs], CALL_LIMIT,
+                                  self.frozen.encoder)
+                 for q in sheet.questions if q.kind == "function"}
+        work = Path(tempfile.mkdtemp(prefix="j", dir=self.rundir))
+        snapshot = self.snapshot or self.frozen.write(work / "pkg")
+        uid = self.box.prepare_job(work, slot)
+        argv, env, cwd = self.box.kernel_command(work, snapshot, slot)
+        spec = {
+            "cells": sub.cells, "n_cells": len(sub.sources), "timeout": self.timeout,
+            "token": token, "values_cell": values_cell(token, names, self.frozen.encoder),
+            "call_cells": calls, "grader_cell_timeout": GRADER_CELL_TIMEOUT,
+            "payload_cap": MAX_PAYLOAD, "kernel_uid": uid,
+            "kernel": {"argv": argv, "env": env, "cwd": cwd, "job": str(work)},
+            "subreaper": self.box.mode == "none",
+        }
+        hard = ((self.timeout + GRADER_CELL_TIMEOUT * (1 + len(calls)) + STARTUP_ALLOWANCE)
+                * ATTEMPTS + 10)
+        err_path = work / "worker.err"
+        try:
+            with open(err_path, "wb") as err:
+                proc = subprocess.Popen(
+                    [sys.executable, "-I", str(snapshot / "flexjoint" / "grading" / "_worker.py")],
+                    stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=err, cwd=work,
+                    start_new_session=True)
+            with self.lock:
+                if self.stopping:
+                    kill_group(proc.pid)
+                self.procs[slot] = proc
+            try:
+                out, _ = proc.communicate(json.dumps(spec).encode(), timeout=hard)
+            except subprocess.TimeoutExpired:
+                kill_group(proc.pid)
+                proc.wait()
+                return {"status": "timeout", "values": None}
+            finally:
+                with self.lock:
+                    self.procs.pop(slot, None)
+            if self.stopping:
+                return {"status": "error: not graded (the batch stopped)", "values": None}
+            if len(out) > MAX_RESULT:
+                return {"status": "error: the grading worker's result was too large", "values": None}
+            try:
+                result = json.loads(out.decode("utf-8"))
+            except (UnicodeDecodeError, ValueError):
+                result = None
+            if not isinstance(result, dict):
+                return {"status": f"error: the grading worker failed ({_tail(err_path)})",
+                        "values": None}
+            return result
+        finally:
+            remove(work)
+
+    def stop(self):
+        """Kill every running worker and refuse new ones (the batch is stopping).
+        """
+        with self.lock:
+            self.stopping = True
+            for proc in self.procs.values():
+                kill_group(proc.pid)
+
+
+def _tail(path: Path, n: int = 2000) -> str:
+    try:
+        with open(path, "rb") as fh:
+            fh.seek(0, os.SEEK_END)
+            fh.seek(max(0, fh.tell() - n))
+            lines = fh.read().decode("utf-8", "replace").strip().splitlines()
+    except OSError:
+        lines = []
+    return (lines[-1] if lines else "no output")[:120]
+
+
+def kill_group(pid):
+    """Send SIGKILL to the process group `pid` leads, ignoring one that is gone.
+
+    Parameters
+    ----------
+    pid : int
+    """
+    try:
+        os.killpg(pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError, OSError):
+        pass
+
+
+def remove(folder: Path):
+    """Delete a folder of the grader's, including read-only package copies in it.
+
+    Parameters
+    ----------
+    folder : Path
+    """
+    for p in [folder, *folder.rglob("*")] if folder.exists() else []:
+        try:
+            if p.is_dir() and not p.is_symlink():
+                os.chown(p, os.getuid(), os.getgid())
+                p.chmod(0o700)
+        except OSError:
+            pass
+    shutil.rmtree(folder, ignore_errors=True)
+
+
+def new_rundir() -> Path:
+    """A private folder for the batch, with a path short enough for IPC socket names."""
+    base = tempfile.gettempdir()
+    if len(base) > 40:
+        base = "/tmp"
+    return Path(tempfile.mkdtemp(prefix="fjg-", dir=base))

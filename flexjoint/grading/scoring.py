@@ -1,0 +1,254 @@
+"""Scoring a worker's result here, in the grader's process, against the frozen keys.
+
+:func:`clean` validates what the worker sent (types, nesting, size);
+:func:`score` evaluates every answer with :func:`flexjoint.exercises.checks.evaluate`;
+:func:`grade_one` turns one finished submission into its CSV row and its
+status (``ok``, ``timeout: …`` or ``error: …``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+from ..exercises import answers
+from ..exercises.checks import Raised, Verdict, evaluate, make_key
+from ..exercises.sheets import defined_names
+from .freeze import Frozen
+from .runner import GRADER_CELL_TIMEOUT
+from .submission import Submission, graded_seed
+
+__all__ = ["MISMATCH", "clean", "score", "status_of", "never_ran", "grade_one"]
+
+
+#: Appended to the status when ``--roster`` issued another variant than the notebook claims.
+MISMATCH = " (variant mismatch: graded as issued)"
+
+
+def clean(result) -> dict:
+    """The worker's result with every field checked.
+
+    Parameters
+    ----------
+    result : object
+        The parsed JSON the worker printed.
+
+    Returns
+    -------
+    dict
+        ``status``, ``values``, ``calls``, ``cell_errors``, ``deaths``,
+        ``output_bytes`` (and ``stopped``, ``ignored_interrupt``), each bounded.
+
+    Raises
+    ------
+    ValueError
+        The result is unusable (no status, answers that are not a mapping).
+    """
+    if not isinstance(result, dict) or not isinstance(result.get("status"), str):
+        raise ValueError("the grading worker returned an unreadable result")
+    out = {"status": result["status"][:300], "values": None, "calls": {}, "cell_errors": [],
+           "deaths": [], "output_bytes": 0}
+    values = result.get("values")
+    if values is not None:
+        if not isinstance(values, dict):
+            raise ValueError("the answers the kernel sent were not a mapping")
+        out["values"] = values
+    calls = result.get("calls") or {}
+    if isinstance(calls, dict):
+        out["calls"] = calls
+    for e in result.get("cell_errors") or []:
+        if isinstance(e, dict) and type(e.get("cell")) is int and isinstance(e.get("error"), str):
+            out["cell_errors"].append({"cell": e["cell"], "error": e["error"][:300]})
+    stop = result.get("stopped")
+    if isinstance(stop, dict) and type(stop.get("cell")) is int:
+        out["stopped"] = {"cell": stop["cell"], "started": bool(stop.get("started"))}
+    out["ignored_interrupt"] = bool(result.get("ignored_interrupt"))
+    for d in result.get("deaths") or []:
+        if isinstance(d, list) and len(d) == 3 and all(isinstance(x, str) for x in d[::2]):
+            out["deaths"].append([d[0][:20], d[1] if type(d[1]) in (int, str) else None,
+                                  "garbled" if d[2] == "garbled" else "died"])
+    if type(result.get("output_bytes")) is int:
+        out["output_bytes"] = result["output_bytes"]
+    return out
+
+
+def _outputs(raw, n: int, qid: str, deaths) -> list:
+    """A function question's outputs from the worker's call payload."""
+    if any(d[:2] == ["call", qid] for d in deaths):
+        return [Raised("KernelDied: calling it ended the kernel (os._exit, a crash or a "
+                       "memory limit)")] * n
+    if raw == "timeout":
+        return [Raised(f"TimeoutError: did not return within {GRADER_CELL_TIMEOUT} s")] * n
+    if not isinstance(raw, list) or len(raw) != n:
+        return [Raised("NoResult: the grader got no output for this call")] * n
+    out = []
+    for r in raw:
+        if isinstance(r, dict) and isinstance(r.get("raised"), str):
+            out.append(Raised(r["raised"][:200]))
+        elif isinstance(r, dict) and "ok" in r:
+            out.append(answers.decode(r["ok"]))
+        else:
+            out.append(Raised("NoResult: the grader got an unreadable output"))
+    return out
+
+
+def score(sheet, seed: int, result: dict, keys: dict | None = None) -> dict:
+    """Score a worker's (validated) result in this process.
+
+    Parameters
+    ----------
+    sheet : flexjoint.exercises.questions.Sheet
+    seed : int
+        The variant seed.
+    result : dict
+        The worker's ``status``, ``values`` (encoded answers by name),
+        ``calls`` (encoded outputs of function questions) and ``deaths``.
+    keys : dict, optional
+        Question id -> :class:`flexjoint.checks.Key` for this variant (the
+        grader passes the keys it froze); computed here when omitted.
+
+    Returns
+    -------
+    dict
+        ``status``, ``score``, ``max_score``, ``points`` (question id -> int)
+        and ``verdicts`` (question id -> :class:`flexjoint.checks.Verdict`).
+    """
+    values = result.get("values")
+    params = sheet.params(seed)
+    if keys is None:
+        keys = {q.id: make_key(q, params) for q in sheet.questions}
+    verdicts = {}
+    for q in sheet.questions:
+        if values is None:
+            verdicts[q.id] = Verdict("wrong", 0, q.points, "not graded: " + result["status"], "—")
+            continue
+        value = answers.decode(values.get(q.id, {"t": "missing"}))
+        outputs = None
+        if q.kind == "function" and isinstance(value, answers.Function):
+            outputs = _outputs((result.get("calls") or {}).get(q.id), len(keys[q.id].inputs),
+                               q.id, result.get("deaths") or [])
+        verdicts[q.id] = evaluate(q, params, value, outputs, key=keys[q.id])
+    points = {qid: v.points for qid, v in verdicts.items()}
+    return {"status": result["status"], "score": sum(points.values()),
+            "max_score": sheet.max_score, "points": points, "verdicts": verdicts}
+
+
+#: How the status names a kernel's end: it died, or its messages became unreadable.
+_DEATH = {"died": "the kernel died", "garbled": "the kernel's messages became unreadable"}
+
+
+def status_of(result: dict, timeout: float) -> str:
+    """The CSV status of a validated result.
+
+    Parameters
+    ----------
+    result : dict
+        From :func:`clean`.
+    timeout : float
+        ``--timeout``, s (quoted in a timeout status).
+
+    Returns
+    -------
+    str
+        ``ok``, ``timeout: ...`` or ``error: ...``.
+    """
+    status = result["status"]
+    deaths = result.get("deaths") or []
+    for step, _, how in deaths:
+        if step == "values":
+            return f"error: {_DEATH[how]} while the grader read the answers"
+    cells = sorted((n, how) for step, n, how in deaths if step == "cell" and isinstance(n, int))
+    if cells:
+        return f"error: {_DEATH[cells[0][1]]} in cell {cells[0][0]}; answers before it graded"
+    if status == "timeout":
+        stop = result.get("stopped")
+        if not stop:
+            return ("timeout: the notebook did not stop within its time budget (--timeout "
+                    f"{timeout:g} s) and was killed; no answers could be read")
+        if stop["started"]:
+            text = (f"timeout: cell {stop['cell']} did not finish within --timeout {timeout:g} "
+                    "s; later cells never ran")
+        else:
+            text = (f"timeout: --timeout {timeout:g} s ran out before cell {stop['cell']}; it "
+                    "and later cells never ran")
+        if result.get("ignored_interrupt"):
+            text += "; the kernel ignored the interrupt, so no answers could be read"
+        return text
+    return status
+
+
+def never_ran(graded: dict, sub: Submission, names, stop_cell: int) -> None:
+    """Say so for unanswered questions whose defining cell never ran (in place).
+
+    Parameters
+    ----------
+    graded : dict
+        From :func:`score`; its ``verdicts`` are updated.
+    sub : flexjoint.grading.submission.Submission
+    names : set of str
+        The sheet's question ids.
+    stop_cell : int
+        The cell (1-based) that did not finish.
+    """
+    found = {}
+    for i, source in enumerate(sub.sources[stop_cell - 1:], start=stop_cell):
+        if [i, source] in sub.cells:
+            for n in defined_names(source.splitlines()):
+                if n in names:
+                    found.setdefault(n, i)
+    for qid, cell in found.items():
+        v = graded["verdicts"].get(qid)
+        if v is not None and v.state == "unanswered":
+            graded["verdicts"][qid] = replace(
+                v, shown="never ran",
+                message=f"never ran: cell {cell}, which defines it, comes after the cell that "
+                        f"did not finish (cell {stop_cell})")
+
+
+def grade_one(sub: Submission, result: dict, frozen: Frozen, timeout: float):
+    """One finished submission's CSV row, scores and result; raises only on a grader bug.
+
+    Parameters
+    ----------
+    sub : flexjoint.grading.submission.Submission
+    result : dict
+        What its worker returned (or the problem that kept it from running).
+    frozen : flexjoint.grading.freeze.Frozen
+        Holds the keys of the submission's variant.
+    timeout : float
+        ``--timeout``, s.
+
+    Returns
+    -------
+    (dict, dict, dict)
+        The CSV row, the scores (:func:`score`'s dict) and the validated result.
+    """
+    seed = graded_seed(sub)
+    row = {"submission": str(sub.path), "sheet": sub.sheet.id if sub.sheet else "",
+           "student": sub.student or "", "seed": "" if seed is None else seed}
+    if sub.problem:
+        result = {"status": sub.problem, "values": None}
+    else:
+        try:
+            result = clean(result)
+        except ValueError as exc:
+            result = {"status": f"error: {exc}", "values": None}
+        result["status"] = status_of(result, timeout)
+        if sub.issued is not None and not result["status"].startswith("error"):
+            result["status"] += MISMATCH
+        stop = result.get("stopped")
+        if stop and stop["cell"] <= len(sub.sources):
+            i = stop["cell"] - 1
+            stop.update(of=len(sub.sources), source=next(
+                (x.strip() for x in sub.sources[i].splitlines() if x.strip()), "")[:60])
+    row["status"] = result["status"]
+    if sub.sheet is None:
+        graded = {"status": result["status"], "score": 0, "max_score": None, "verdicts": {}}
+        row.update(score=0, max_score="")
+        return row, graded, result
+    keys = frozen.keys.get((sub.sheet.id, seed))
+    graded = score(sub.sheet, seed, result, keys)
+    stop = result.get("stopped")
+    if stop:
+        never_ran(graded, sub, {q.id for q in sub.sheet.questions}, stop["cell"])
+    row.update(score=graded["score"], max_score=graded["max_score"], **graded["points"])
+    return row, graded, result
