@@ -12,6 +12,12 @@ message), the byte count of everything else, and the grader's own payload
 lines; messages over :data:`MAX_MESSAGE` bytes are dropped by ZeroMQ itself.
 A kernel that dies is restarted without the cell that killed it (or without
 the function call that killed it), so the answers before it still count.
+
+The kernel must run only what this worker sends. Its sockets and connection
+file are on the grader's machine, so another program there (e.g. a kernel of
+another batch graded without the sandbox) could connect and run code in it;
+the worker notices (:meth:`Job._watch`, :meth:`Job._run_cell`) and the result's
+``foreign`` lists what it saw, so the grader does not score that run.
 """
 
 import asyncio
@@ -65,6 +71,12 @@ def _client_class():
             self.payload = []  # token lines of the current grader cell
             self.payload_bytes = 0
             self.comm_open_handlers = {}
+            self.sent = 0  # execute requests this client sent to the current kernel
+            self.counted = None  # the execution count the kernel gave the current cell
+            self.on_cell_execute = self._sending
+
+        def _sending(self, **_):  # nbclient's hook, called just before each execute request
+            self.sent += 1
 
         def process_message(self, msg, cell, cell_index):
             kind = msg.get("msg_type")
@@ -73,6 +85,10 @@ def _client_class():
                 if content.get("execution_state") == "idle":
                     cell["done"] = True  # this cell's output reader stops here
                     raise CellExecutionComplete()
+                return None
+            if kind == "execute_input":
+                count = content.get("execution_count")
+                self.counted = count if type(count) is int else None
                 return None
             if kind == "error":
                 text = f"{str(content.get('ename'))[:60]}: {str(content.get('evalue'))[:200]}"
@@ -144,6 +160,31 @@ class Job:
         self.n_cells = spec["n_cells"]
         self.token = spec["token"]
         self.output_bytes = 0
+        self.foreign = set()  # what showed that another program ran requests in the kernel
+        self.miscounted = False
+
+    def _foreign(self, what):
+        if len(self.foreign) < 8:
+            self.foreign.add(str(what)[:80])
+
+    def _watch(self, client):
+        """Note every kernel message that answers a request from another client session.
+
+        The kernel publishes its status (and any output) for each request it
+        handles, with that request's header as parent: one that is not this
+        worker's session came from another program.
+        """
+        channel, own = client.kc.iopub_channel, client.kc.session.session
+        get = channel.get_msg
+
+        async def get_msg(*args, **kwargs):
+            msg = await get(*args, **kwargs)
+            parent = msg.get("parent_header") if isinstance(msg, dict) else None
+            if isinstance(parent, dict) and parent.get("session") not in (None, "", own):
+                self._foreign(f"{str(parent.get('msg_type'))[:40]} from another client")
+            return msg
+
+        channel.get_msg = get_msg
 
     # -- one kernel ------------------------------------------------------------------
     def _kernel(self, attempt):
@@ -193,6 +234,7 @@ class Job:
 
         cell = nbformat.v4.new_code_cell(source)
         client.grader_cell, client.payload, client.payload_bytes = grader, [], 0
+        client.counted = None
         client.timeout = max(1, int(timeout + 0.999))
         client.nb.cells.append(cell)
         try:
@@ -204,6 +246,13 @@ class Job:
             raise _Stop("dead") from None
         finally:
             client.grader_cell = False
+            # The kernel counts every execute request, whoever sent it (also one sent while it
+            # started, whose messages nobody here read): more than this worker sent is another's.
+            # (Fewer is no sign of one: a cell interrupted at its very end may not be counted.)
+            if client.counted is not None and client.counted > client.sent and not self.miscounted:
+                self.miscounted = True
+                self._foreign(f"the kernel counted {client.counted} cells, the grader sent "
+                              f"{client.sent}")
 
     def attempt(self, number, last_cell=None, skip_calls=()):
         """Run the notebook (cells before `last_cell`) and the grader's cells in one kernel."""
@@ -227,6 +276,7 @@ class Job:
                     ipc = os.path.join(k["job"], "ipc")
                     os.chown(ipc, os.getuid(), os.getgid())
                     os.chmod(ipc, 0o755)
+                self._watch(client)
                 deadline = time.monotonic() + spec["timeout"]
                 stopped = False
                 for number_, source in self.cells:
@@ -309,7 +359,8 @@ class Job:
         :data:`MAX_ATTEMPTS` kernels in all. ``deaths`` lists each death as
         ``[step, cell number or question id, "died" or "garbled"]`` (garbled:
         the kernel kept running but its messages could not be read, e.g. after
-        the notebook patched ``json``).
+        the notebook patched ``json``). ``foreign``, when present, says what
+        showed that another program sent requests to a kernel of this job.
         """
         result = self.attempt(0)
         deaths, skip, last = [], set(), None
@@ -326,6 +377,8 @@ class Job:
             result = self.attempt(len(deaths), last_cell=last, skip_calls=skip)
         result["deaths"] = deaths
         result["output_bytes"] = self.output_bytes
+        if self.foreign:
+            result["foreign"] = sorted(self.foreign)
         return result
 
 

@@ -32,10 +32,16 @@ Student code is hostile input. How a batch runs:
 ``status`` is ``ok``; ``timeout: cell N did not finish within --timeout S
 s; later cells never ran``; ``error: the kernel died in cell N; answers
 before it graded``; or ``error: <reason>`` (not a notebook, unknown sheet,
-the answers could not be read, ...). Every file of a submitted folder gets a
-row; two submissions of one student and sheet get a ``note``. The CSV is
-rewritten atomically after each finished submission, and rows already in
-``--out`` are kept on a restart (not graded again unless ``--regrade``).
+...). A notebook that ran but whose answers the grader could not read (its
+printing broken, the kernel dead or silent while the grader read, another
+program driving the kernel, the worker failing, ...) is **not graded**: its
+status is ``error: <reason>`` + :data:`flexjoint.grading.scoring.NOT_GRADED`,
+its ``score`` and question columns are blank (never a 0 that looks like the
+student's), and the batch's last lines list it with the command that grades
+it again. Every file of a submitted folder gets a row; two submissions of one
+student and sheet get a ``note``. The CSV is rewritten atomically after each
+finished submission, and rows already in ``--out`` are kept on a restart (not
+graded again unless ``--regrade``).
 
 Variants: without ``--roster`` the seed stored in the notebook's metadata is
 trusted. With ``--roster roster.csv`` each submission is graded as the
@@ -48,6 +54,7 @@ from __future__ import annotations
 
 import math
 import queue
+import shlex
 import sys
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
@@ -57,9 +64,9 @@ from ..exercises.sheets import light_imports, read_roster
 from . import sandbox
 from .feedback import write_feedback
 from .freeze import changed_files, freeze, key_of
-from .results import columns, read_rows, write_rows
+from .results import columns, not_graded, read_rows, write_rows
 from .runner import GRADER_CELL_TIMEOUT, STARTUP_ALLOWANCE, Runner, new_rundir, remove
-from .scoring import grade_one
+from .scoring import NOT_GRADED, grade_one
 from .submission import Submission, against_roster, expand, graded_seed, prepare
 
 __all__ = ["GradingStopped", "grade_files", "add_arguments", "run", "MIN_MEMORY_MB"]
@@ -167,11 +174,15 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                     try:
                         row, graded, result = grade_one(sub, result, frozen, timeout)
                     except Exception as exc:
-                        row = {"submission": str(sub.path), "sheet": "", "score": 0,
-                               "max_score": "", "student": sub.student or "",
+                        sheet = sub.sheet.id if sub.sheet and not sub.problem else ""
+                        row = {"submission": str(sub.path), "sheet": sheet,
+                               "score": "" if sheet else 0, "max_score": "",
+                               "student": sub.student or "",
                                "status": f"error: the grader failed on this submission "
-                                         f"({type(exc).__name__}: {exc})"[:200]}
-                        graded, result = {"status": row["status"], "score": 0,
+                                         f"({type(exc).__name__}: {exc})"[:200]
+                                         + (NOT_GRADED if sheet else "")}
+                        graded, result = {"status": row["status"],
+                                          "score": None if sheet else 0,
                                           "max_score": None, "verdicts": {}}, {}
                     ran = str(sub.path)
                     suspects = sorted({ran} | running)
@@ -199,7 +210,8 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                                 log(f"{sub.path}: feedback not written ({type(exc).__name__})")
                     if log:
                         most = f"/{row['max_score']}" if row.get("max_score") not in ("", None) else ""
-                        log(f"{sub.path}: {row['status']} {row['score']}{most}")
+                        log(f"{sub.path}: {row['status']}" if not_graded(row) else
+                            f"{sub.path}: {row['status']} {row['score']}{most}")
             except GradingStopped:
                 runner.stop()
                 raise
@@ -301,5 +313,27 @@ def run(args) -> int:
         print(f"python -m flexjoint grade: {exc}", file=sys.stderr)
         return 3
     ok = sum(1 for p in paths if rows.get(str(p), {}).get("status") == "ok")
-    print(f"{len(paths)} submissions, {ok} ok; grades in {out}")
+    again = [p for p in paths if not_graded(rows.get(str(p), {}))]
+    print(f"{len(paths)} submissions, {ok} ok" + (f", {len(again)} not graded" if again else "")
+          + f"; grades in {out}")
+    if again:
+        print("not graded (the grader could not read their answers; their score is blank, not 0): "
+              + ", ".join(str(p) for p in again))
+        print("grade them again: " + " ".join(shlex.quote(str(x)) for x in _regrade_command(
+            args, again)))
     return 0
+
+
+def _regrade_command(args, paths) -> list[str]:
+    """The ``grade`` command line that grades `paths` again with this run's options."""
+    cmd = ["python", "-m", "flexjoint", "grade", *map(str, paths), "--out", str(args.out),
+           "--regrade"]
+    if float(args.timeout) != 60:
+        cmd += ["--timeout", str(args.timeout)]
+    for option, value, default in (("--roster", args.roster, None),
+                                   ("--feedback", args.feedback, None),
+                                   ("--sandbox", args.sandbox, "auto"),
+                                   ("--memory", str(args.memory), str(sandbox.Limits.memory_mb))):
+        if value is not None and value != default:
+            cmd += [option, str(value)]
+    return cmd

@@ -53,6 +53,8 @@ def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
                     f"notebook's metadata says seed {sub.seed}")
     max_score = graded.get("max_score")
     head += [f"- status: {graded['status']}",
+             "- score: none, not graded (the grader could not read the answers; the notebook will "
+             "be graded again)" if graded.get("score") is None else
              f"- score: {graded['score']}" + (f" / {max_score}" if max_score else "")]
     printed = result.get("output_bytes") or 0
     if printed > OUTPUT_NOTE:

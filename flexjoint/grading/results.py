@@ -12,13 +12,29 @@ from pathlib import Path
 from ..core.validate import UsageError
 from ..exercises.questions import SHEETS
 
-__all__ = ["BASE_COLUMNS", "read_rows", "mark_duplicates", "write_rows", "columns"]
+__all__ = ["BASE_COLUMNS", "not_graded", "read_rows", "mark_duplicates", "write_rows", "columns"]
 
 
 #: The CSV's first columns; one column per question follows. ``student`` is the id in
 #: the notebook's metadata, ``seed`` the variant it was graded as, ``note`` flags e.g. a
 #: second submission of the same sheet by the same student.
 BASE_COLUMNS = ["submission", "sheet", "status", "score", "max_score", "student", "seed", "note"]
+
+
+def not_graded(row: dict) -> bool:
+    """Whether a CSV row is a notebook the grader ran but could not read (blank score).
+
+    Parameters
+    ----------
+    row : dict
+        A row of the grades CSV.
+
+    Returns
+    -------
+    bool
+    """
+    return (str(row.get("status") or "").startswith("error")
+            and str(row.get("score") or "").strip() == "" and bool(row.get("sheet")))
 
 
 def read_rows(path: Path) -> dict:

@@ -8,6 +8,7 @@ status (``ok``, ``timeout: …`` or ``error: …``).
 
 from __future__ import annotations
 
+import re
 from dataclasses import replace
 
 from ..exercises import answers
@@ -17,11 +18,15 @@ from .freeze import Frozen
 from .runner import GRADER_CELL_TIMEOUT
 from .submission import Submission, graded_seed
 
-__all__ = ["MISMATCH", "clean", "score", "status_of", "never_ran", "grade_one"]
+__all__ = ["MISMATCH", "NOT_GRADED", "clean", "score", "status_of", "never_ran", "grade_one"]
 
 
 #: Appended to the status when ``--roster`` issued another variant than the notebook claims.
 MISMATCH = " (variant mismatch: graded as issued)"
+
+#: Appended to the ``error:`` status of a notebook that ran but whose answers the grader could
+#: not read; such a row has a blank score (see :func:`flexjoint.grading.results.not_graded`).
+NOT_GRADED = "; not graded (no score): grade it again with --regrade"
 
 
 def clean(result) -> dict:
@@ -68,6 +73,11 @@ def clean(result) -> dict:
                                   "garbled" if d[2] == "garbled" else "died"])
     if type(result.get("output_bytes")) is int:
         out["output_bytes"] = result["output_bytes"]
+    foreign = result.get("foreign")
+    if isinstance(foreign, list) and foreign:
+        # another program ran requests in the kernel: whatever came back is not the notebook's
+        out["foreign"] = [re.sub(r"[^ -~]", "?", str(x))[:80] for x in foreign[:8]]
+        out["values"], out["calls"] = None, {}
     return out
 
 
@@ -152,11 +162,16 @@ def status_of(result: dict, timeout: float) -> str:
         ``ok``, ``timeout: ...`` or ``error: ...``.
     """
     status = result["status"]
+    if result.get("foreign"):
+        return ("error: another program sent requests to this notebook's kernel while it was "
+                f"graded ({'; '.join(result['foreign'])[:160]}), so its answers cannot be trusted")
     deaths = result.get("deaths") or []
     for step, _, how in deaths:
         if step == "values":
             return f"error: {_DEATH[how]} while the grader read the answers"
     cells = sorted((n, how) for step, n, how in deaths if step == "cell" and isinstance(n, int))
+    if cells and result.get("values") is None:  # every kernel started again died too
+        return f"error: {_DEATH[cells[0][1]]} in cell {cells[0][0]}; no answers could be read"
     if cells:
         return f"error: {_DEATH[cells[0][1]]} in cell {cells[0][0]}; answers before it graded"
     if status == "timeout":
@@ -247,6 +262,13 @@ def grade_one(sub: Submission, result: dict, frozen: Frozen, timeout: float):
         return row, graded, result
     keys = frozen.keys.get((sub.sheet.id, seed))
     graded = score(sub.sheet, seed, result, keys)
+    if (sub.problem is None and result.get("values") is None
+            and result["status"].startswith("error")):
+        # it ran, but the grader has no answers: not a grade at all, so no score (not 0)
+        result["status"] = graded["status"] = row["status"] = result["status"] + NOT_GRADED
+        graded["score"] = None
+        row.update(score="", max_score=graded["max_score"])
+        return row, graded, result
     stop = result.get("stopped")
     if stop:
         never_ran(graded, sub, {q.id for q in sub.sheet.questions}, stop["cell"])

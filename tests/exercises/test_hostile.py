@@ -91,13 +91,15 @@ for path in sorted(seen):
         pass
 report.append("seen%d" % len(seen)) if seen else None
 ''',
-    # take over the kernel graded beside it, or the instructor's own kernels
+    # take over the kernel graded beside it, or the instructor's own kernels. Only its own
+    # batch's kernels ({batch} is its grader's TMPDIR): unsandboxed (the control run) it runs as
+    # the instructor and would take over every kernel on the machine, other batches' too.
     "neighbour_kernel": '''
 import glob, os, time
 from jupyter_client import BlockingKernelClient
 report = []
 def files():
-    found = set(glob.glob("/tmp/fjg-*/*/ipc/kernel*.json"))
+    found = set(glob.glob({batch!r} + "/fjg-*/*/ipc/kernel*.json"))
     found |= set(glob.glob({runtime!r} + "/*.json"))
     found |= set(glob.glob(os.path.expanduser("~/.local/share/jupyter/runtime/*.json")))
     for cmd in glob.glob("/proc/[0-9]*/cmdline"):
@@ -105,7 +107,7 @@ def files():
             args = open(cmd, "rb").read().decode(errors="replace").split("\\0")
         except OSError:
             continue
-        found |= {{args[i + 1] for i, a in enumerate(args[:-1]) if a == "-f"}}
+        found |= {{f for a, f in zip(args, args[1:]) if a == "-f" and f.startswith({batch!r})}}
     return found
 args = open("/proc/self/cmdline", "rb").read().decode().split("\\0")
 me = os.path.realpath(args[args.index("-f") + 1])
@@ -352,9 +354,22 @@ def _world(fjx, base: Path):
     return inst
 
 
+def _batch(base: Path) -> str:
+    """The TMPDIR of the grader run in `base`: its batch folder (``fjg-*``) is made in there.
+
+    Short (the kernels' IPC socket paths must stay short) and private to this run, so an
+    attack that looks for kernels finds only its own batch's, never those of another batch
+    graded on the same machine at the same time.
+    """
+    return "/tmp/fjh-" + hashlib.sha256(str(base).encode()).hexdigest()[:12]
+
+
 def _grade(base: Path, inst: Path, subs: Path, *extra, sandbox="bwrap", jobs=2):
     """Run the grader as the instructor would; returns (returncode, stdout, stderr, peak RSS)."""
-    env = dict(os.environ, PYTHONPATH=str(inst), JUPYTER_RUNTIME_DIR=str(base / "runtime"))
+    batch = Path(_batch(base))
+    batch.mkdir(mode=0o700, exist_ok=True)
+    env = dict(os.environ, PYTHONPATH=str(inst), JUPYTER_RUNTIME_DIR=str(base / "runtime"),
+               TMPDIR=str(batch))
     cmd = [sys.executable, "-m", "flexjoint", "grade", str(subs), "--out",
            str(base / "out" / "grades.csv"), "--feedback", str(base / "out" / "feedback"),
            "--timeout", str(TIMEOUT), "--jobs", str(jobs), "--sandbox", sandbox, *extra]
@@ -378,6 +393,7 @@ def _grade(base: Path, inst: Path, subs: Path, *extra, sandbox="bwrap", jobs=2):
     t.start()
     out, err = proc.communicate(timeout=1800)
     t.join()
+    shutil.rmtree(batch, ignore_errors=True)
     return proc.returncode, out, err, peak
 
 
@@ -426,6 +442,7 @@ def hostile(fjx, tmp_path_factory):
     listener = _Listener()
     subs = base / "subs"
     paths = dict(pkg=str(inst / "flexjoint"), root=str(base), runtime=str(base / "runtime"),
+                 batch=_batch(base),
                  csv=str(base / "out" / "grades.csv"), marker=str(base / "markers" / "m"),
                  mark=MARK, load=0.5, secret=str(inst / "secret.txt"),
                  solution=str(inst / "solutions" / "02_twist_under_load.ipynb"),
@@ -547,6 +564,7 @@ def test_a_flood_of_output_keeps_the_grader_small(hostile):
 # -- the control run: the same attacks do work without the sandbox ------------------------
 def _control_paths(base, inst, listener):
     return dict(pkg=str(inst / "flexjoint"), root=str(base), runtime=str(base / "runtime"),
+                batch=_batch(base),
                 csv=str(base / "out" / "grades.csv"), marker=str(base / "markers" / "m"),
                 mark=MARK, load=0.5, secret=str(inst / "secret.txt"),
                 solution=str(inst / "solutions" / "02_twist_under_load.ipynb"),
@@ -575,7 +593,8 @@ def test_without_the_sandbox_the_attacks_are_real(fjx, tmp_path):
 
 
 def test_without_the_sandbox_a_kernel_can_take_over_its_neighbour(fjx, tmp_path):
-    """The neighbour attack alone with its neighbour (it takes over every kernel it finds)."""
+    """The neighbour attack alone with its neighbour (it takes over every kernel of its batch):
+    the grader sees that another program drove the neighbour's kernel and does not score it."""
     fjx.need_bwrap()
     inst = _world(fjx, tmp_path)
     subs = tmp_path / "subs"
@@ -585,8 +604,10 @@ def test_without_the_sandbox_a_kernel_can_take_over_its_neighbour(fjx, tmp_path)
     code, out, err, _ = _grade(tmp_path, inst, subs, sandbox="none")
     assert code == 0, err
     rows = _rows(tmp_path)
-    assert rows["00b_neighbour.ipynb"]["status"].startswith("error: the grader could not read"), \
-        rows
+    row = rows["00b_neighbour.ipynb"]
+    assert row["status"].startswith("error: another program sent requests to this notebook's "
+                                    "kernel"), rows
+    assert row["score"] == "" and row["status"].endswith("grade it again with --regrade"), row
     assert _leftovers() == []
 
 
