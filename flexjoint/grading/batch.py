@@ -127,6 +127,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     todo = [p for p in paths if regrade or str(p) not in rows]
     frozen = freeze()
     rundir = new_rundir()
+    box = None
     try:
         subs = [prepare(p) for p in todo]
         for sub in subs:
@@ -216,6 +217,8 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                 runner.stop()
                 raise
     finally:
+        if box is not None:
+            box.release()  # the user ids, for other batches
         remove(rundir)
     write_rows(out, rows, columns(rows))
     return rows

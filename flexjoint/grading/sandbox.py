@@ -30,17 +30,21 @@ its own sandbox can see (TCP cannot cross the network namespace).
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import os
 import pwd
 import shutil
 import site
+import stat
 import subprocess
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["MODES", "Limits", "Sandbox", "resolve", "SandboxError", "LIMIT_SHIM"]
+__all__ = ["MODES", "Limits", "Sandbox", "resolve", "SandboxError", "LIMIT_SHIM", "UidClaim",
+           "claim_uids", "uid_claimed", "busy_uids"]
 
 #: The values of ``--sandbox``.
 MODES = ("auto", "bwrap", "none")
@@ -50,6 +54,11 @@ SYSTEM_DIRS = ("/usr", "/bin", "/sbin", "/lib", "/lib32", "/lib64", "/libx32", "
 
 #: First user id tried for a job slot when the grader runs as root.
 FIRST_UID = 61000
+#: How many user ids from :data:`FIRST_UID` on a batch may look through for free ones.
+UID_SPAN = 1000
+#: Where batches claim their user ids: one lock file per id, locked while a batch holds it.
+#: ``/run`` is root's own tmpfs; a machine without it falls back to a root-only /tmp folder.
+UID_LOCKS = ("/run/flexjoint-grader-uids", "/tmp/.flexjoint-grader-uids")
 
 #: Sets resource limits, then becomes the given command (runs with ``python -I -S``).
 LIMIT_SHIM = (
@@ -131,16 +140,148 @@ def _user_tasks(uid: int) -> int:
     return n
 
 
-def _free_uids(n: int) -> list[int]:
-    """`n` user ids from :data:`FIRST_UID` on that no account uses."""
-    out, uid = [], FIRST_UID
-    while len(out) < n:
+def busy_uids() -> set[int]:
+    """The real user ids of every process running now.
+
+    Returns
+    -------
+    set of int
+    """
+    out = set()
+    for status in Path("/proc").glob("[0-9]*/status"):
+        try:
+            for line in status.read_text().splitlines():
+                if line.startswith("Uid:"):
+                    out.add(int(line.split()[1]))
+                    break
+        except (OSError, ValueError, IndexError):
+            continue
+    return out
+
+
+def _lock_folder() -> Path:
+    """The folder of the user-id locks: made if needed, and refused unless only root can use it."""
+    for name in UID_LOCKS:
+        folder = Path(name)
+        if not folder.parent.is_dir() or not os.access(folder.parent, os.W_OK):
+            continue
+        try:
+            folder.mkdir(mode=0o700, exist_ok=True)
+            st = os.lstat(folder)
+        except OSError:
+            continue
+        if stat.S_ISDIR(st.st_mode) and st.st_uid == 0 and not st.st_mode & 0o077:
+            return folder
+        raise SandboxError(f"the user-id locks folder {folder} must be a folder only root can use "
+                           f"(owner root, mode 700); it is not: remove it and grade again")
+    raise SandboxError("no folder for the user-id locks (" + ", ".join(UID_LOCKS) + ")")
+
+
+@dataclass
+class UidClaim:
+    """User ids one batch holds for its job slots, locked against every other batch.
+
+    Attributes
+    ----------
+    uids : list of int
+        One per job slot, in slot order.
+    fds : list of int
+        The open, locked lock files (one per id); closing one releases its id.
+    """
+
+    uids: list
+    fds: list = field(default_factory=list, repr=False)
+
+    def release(self) -> None:
+        """Let other batches use the ids again (also happens when this process ends)."""
+        for fd in self.fds:
+            with contextlib.suppress(OSError):
+                os.close(fd)  # closing the file releases its lock
+        self.fds = []
+
+
+def _lock(folder: Path, uid: int):
+    """An open, locked descriptor of `uid`'s lock file, or None when another batch holds it."""
+    fd = os.open(folder / f"{uid}.lock", os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC,
+                 0o600)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        os.close(fd)
+        return None
+    return fd
+
+
+def claim_uids(n: int) -> UidClaim:
+    """Claim `n` user ids for a batch's job slots, none of which another batch holds.
+
+    From :data:`FIRST_UID` on, an id is taken when no account has it, no
+    process runs as it (a leftover of an earlier batch would count against
+    ``RLIMIT_NPROC``) and its lock is free; the lock is held until
+    :meth:`UidClaim.release` or the end of this process. So two batches
+    graded at once on one machine never share an id, and a process bomb in
+    one cannot starve the other's kernels. Needs root (only root can run a
+    kernel as another user).
+
+    Parameters
+    ----------
+    n : int
+        Job slots (``--jobs``).
+
+    Returns
+    -------
+    UidClaim
+
+    Raises
+    ------
+    SandboxError
+        The locks' folder is unsafe, or fewer than `n` ids are free among
+        :data:`UID_SPAN` ids.
+    """
+    folder = _lock_folder()
+    busy = busy_uids()
+    claim = UidClaim([])
+    for uid in range(FIRST_UID, FIRST_UID + UID_SPAN):
+        if len(claim.uids) == n:
+            return claim
+        if uid in busy:
+            continue
         try:
             pwd.getpwuid(uid)
+            continue  # an account has it
         except KeyError:
-            out.append(uid)
-        uid += 1
-    return out
+            pass
+        fd = _lock(folder, uid)
+        if fd is not None:
+            claim.uids.append(uid)
+            claim.fds.append(fd)
+    if len(claim.uids) == n:
+        return claim
+    claim.release()
+    raise SandboxError(f"fewer than {n} free user ids for the job slots among {FIRST_UID}-"
+                       f"{FIRST_UID + UID_SPAN - 1} (other batches hold them, or their processes "
+                       "still run)")
+
+
+def uid_claimed(uid: int) -> bool:
+    """Whether a running batch holds `uid` now (its lock is taken).
+
+    Parameters
+    ----------
+    uid : int
+
+    Returns
+    -------
+    bool
+    """
+    folder = _lock_folder()
+    if not (folder / f"{uid}.lock").exists():
+        return False
+    fd = _lock(folder, uid)
+    if fd is None:
+        return True
+    os.close(fd)
+    return False
 
 
 def _python_dirs() -> list[str]:
@@ -176,7 +317,10 @@ class Sandbox:
     warning : str or None
         One line for the instructor when isolation is missing.
     uids : list of int
-        One user id per job slot (``bwrap`` run by root), else empty.
+        One user id per job slot (``bwrap`` run by root), else empty; claimed
+        for this batch alone (:func:`claim_uids`).
+    claim : UidClaim or None
+        The claim that holds `uids` (released by :meth:`release`).
     """
 
     mode: str
@@ -184,6 +328,12 @@ class Sandbox:
     bwrap: str | None = None
     warning: str | None = None
     uids: list = field(default_factory=list)
+    claim: UidClaim | None = field(default=None, repr=False)
+
+    def release(self) -> None:
+        """Give back the batch's user ids (:func:`claim_uids`); a no-op without them."""
+        if self.claim is not None:
+            self.claim.release()
 
     def environment(self, snapshot: Path, home: str, tmp: str) -> dict:
         """The kernel's whole environment: an allow-list, nothing taken from ``os.environ``.
@@ -371,10 +521,13 @@ def resolve(mode: str, limits: Limits, rundir: Path, snapshot: Path, jobs: int =
                 f"{not_isolated}; only memory, process, file-size and CPU limits apply"))
         else:
             root = os.geteuid() == 0 and shutil.which("setpriv") is not None
-            box = Sandbox("bwrap", limits, bwrap=path, uids=_free_uids(jobs) if root else [])
+            claim = claim_uids(jobs) if root else None
+            box = Sandbox("bwrap", limits, bwrap=path, uids=claim.uids if claim else [],
+                          claim=claim)
             problem = _probe(box, rundir, snapshot)
             if problem is None:
                 return box
+            box.release()
             if mode == "bwrap":
                 raise SandboxError(f"--sandbox bwrap: bwrap does not work here ({problem[:160]})")
             box = Sandbox("none", limits, warning=(

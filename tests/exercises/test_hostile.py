@@ -30,6 +30,7 @@ import psutil
 import pytest
 
 from flexjoint.exercises.questions import SHEETS
+from flexjoint.grading.sandbox import FIRST_UID, UID_SPAN, uid_claimed
 
 pytestmark = pytest.mark.slow
 
@@ -428,7 +429,10 @@ def _processes() -> list:
             uid = p.info["uids"].real if p.info["uids"] else None
         except psutil.Error:
             continue
-        if MARK in cmd or (uid is not None and 61000 <= uid < 61100):
+        # a sandbox user id's process is a leftover unless a running batch holds that id now
+        # (another batch may be grading beside this one; it never gets this batch's ids)
+        sandboxed = uid is not None and FIRST_UID <= uid < FIRST_UID + UID_SPAN
+        if MARK in cmd or (sandboxed and not uid_claimed(uid)):
             out.append((p.pid, uid, cmd[:80]))
     return out
 
