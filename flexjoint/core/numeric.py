@@ -20,7 +20,7 @@ import numpy as np
 
 from . import validate
 from .exact import solve
-from .model import Joint, _rates, rates, require_joint
+from .model import Joint, rates, require_joint
 
 __all__ = ["simulate", "Trajectory", "DEFAULT_STEP", "RK4_STEP_COUNTS", "rk4_study",
            "fitted_order", "solve_ivp_state"]
@@ -139,17 +139,39 @@ def simulate(joint: Joint, duration, *, theta0=0.0, q0=0.0, theta_dot0=0.0,
                   validate.real(q_dot0, "q_dot0", "rad/s")])
     u = validate.real(u, "u", "N m")
     load = validate.real(load, "load", "N m")
-    out = np.empty((4, steps + 1))
-    out[:, 0] = y
-    half = 0.5 * h
-    for i in range(steps):
-        k1 = _rates(joint, y, u, load)
-        k2 = _rates(joint, y + half * k1, u, load)
-        k3 = _rates(joint, y + half * k2, u, load)
-        k4 = _rates(joint, y + h * k3, u, load)
-        y = y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-        out[:, i + 1] = y
-    return Trajectory(joint, h * np.arange(steps + 1), out, u, load, h)
+    return Trajectory(joint, h * np.arange(steps + 1), _rk4(joint, y, u, load, h, steps), u,
+                      load, h)
+
+
+def _rk4(joint, y, u, load, h, steps):
+    """The states of `steps` classical RK4 steps from `y`, shape (4, steps + 1).
+
+    The four states are Python floats: the same IEEE operations, in the same order, as the
+    vector form ``y + (h/6) (k1 + 2 k2 + 2 k3 + k4)`` with ``k = rates(y)`` (so the same
+    numbers to the last bit), without numpy's per-call cost on four-element arrays.
+    """
+    k, c, Jm, Jl = joint.k, joint.c, joint.Jm, joint.Jl
+    half, sixth = 0.5 * h, h / 6.0
+    th, q, w, v = (float(x) for x in y)
+    rows = [(th, q, w, v)]
+    for _ in range(steps):
+        tau = k * (th - q) + c * (w - v)
+        a1, b1 = (u - tau) / Jm, (tau - load) / Jl                  # k1 = [w, v, a1, b1]
+        th2, q2, w2, v2 = th + half * w, q + half * v, w + half * a1, v + half * b1
+        tau = k * (th2 - q2) + c * (w2 - v2)
+        a2, b2 = (u - tau) / Jm, (tau - load) / Jl                  # k2 = [w2, v2, a2, b2]
+        th3, q3, w3, v3 = th + half * w2, q + half * v2, w + half * a2, v + half * b2
+        tau = k * (th3 - q3) + c * (w3 - v3)
+        a3, b3 = (u - tau) / Jm, (tau - load) / Jl                  # k3 = [w3, v3, a3, b3]
+        th4, q4, w4, v4 = th + h * w3, q + h * v3, w + h * a3, v + h * b3
+        tau = k * (th4 - q4) + c * (w4 - v4)
+        a4, b4 = (u - tau) / Jm, (tau - load) / Jl                  # k4 = [w4, v4, a4, b4]
+        th = th + sixth * (w + 2.0 * w2 + 2.0 * w3 + w4)
+        q = q + sixth * (v + 2.0 * v2 + 2.0 * v3 + v4)
+        w = w + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        v = v + sixth * (b1 + 2.0 * b2 + 2.0 * b3 + b4)
+        rows.append((th, q, w, v))
+    return np.array(rows).T
 
 
 def _ratios(error):
