@@ -33,15 +33,19 @@ def expm_chain(augmented, joint, t, history, x0):
     from scipy.linalg import expm
 
     table = rows(history)
+    matrices = [augmented(joint, u, load) for _, u, load in table]
+    # the state at each segment's start, chained once: x(start_i+1) = expm(A_i dt_i) x(start_i)
+    starts = [np.asarray(x0, dtype=float)]
+    for i in range(len(table) - 1):
+        dt = table[i + 1][0] - table[i][0]
+        starts.append((expm(matrices[i] * dt) @ np.append(starts[-1], 1.0))[:4])
     out = []
     for ti in np.asarray(t, dtype=float):
-        x = np.asarray(x0, dtype=float)
-        for i, (start, u, load) in enumerate(table):
-            if ti < start:
-                break
-            end = table[i + 1][0] if i + 1 < len(table) else np.inf
-            dt = min(ti, end) - start
-            x = (expm(augmented(joint, u, load) * dt) @ np.append(x, 1.0))[:4]
+        i = max([j for j, (start, _, _) in enumerate(table) if start <= ti], default=None)
+        if i is None:  # before the first segment
+            out.append(np.asarray(x0, dtype=float))
+            continue
+        x = (expm(matrices[i] * (ti - table[i][0])) @ np.append(starts[i], 1.0))[:4]
         out.append(x)
     return np.array(out).T
 

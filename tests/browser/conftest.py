@@ -36,46 +36,93 @@ def pytest_runtest_makereport(item, call):
     setattr(item, f"report_{report.when}", report)
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def jupyterlab(tmp_path_factory):
-    """A JupyterLab server on 127.0.0.1 serving a copy of the lab notebook."""
+    """One JupyterLab server on 127.0.0.1 for the session, serving copies of the lessons."""
     _need_browser()
     with servers.jupyter_lab(tmp_path_factory.mktemp("jupyterlab")) as server:
         yield server
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def voila_server(tmp_path_factory):
-    """A Voila server on 127.0.0.1 serving the lab notebook as a page."""
+    """One Voila server on 127.0.0.1 for the session, serving the lab notebook as a page."""
     _need_browser()
     with servers.voila(tmp_path_factory.mktemp("voila")) as server:
         yield server
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture(scope="session")
 def browser(tmp_path_factory):
-    """``(context, blocked)``: a fresh headless Chromium; non-local requests are aborted."""
+    """``(context, blocked)``: one headless Chromium for the session; non-local requests are aborted."""
     _need_browser()
     with servers.chromium(tmp_path_factory.mktemp("chromium")) as pair:
         yield pair
 
 
-@pytest.fixture
-def page(browser, request):
-    """A new tab; on failure its screenshot goes to test-artifacts/."""
-    context, _ = browser
+def _new_tab(context):
     tab = context.new_page()
     errors = []
     tab.on("pageerror", lambda exc: errors.append(str(exc)))
     tab.page_errors = errors
-    yield tab
+    return tab
+
+
+def _screenshot_on_failure(request, tabs):
     report = getattr(request.node, "report_call", None)
-    if report is not None and report.failed:
-        ARTIFACTS.mkdir(exist_ok=True)
-        shot = ARTIFACTS / f"{request.node.name}.png"
+    if report is None or not report.failed:
+        return
+    ARTIFACTS.mkdir(exist_ok=True)
+    for i, tab in enumerate(tabs):
+        shot = ARTIFACTS / f"{request.node.name}{'-' + str(i) if i else ''}.png"
         try:
             tab.screenshot(path=str(shot), full_page=True)
             print(f"screenshot saved to {shot}")
         except Exception as exc:  # a dead page must not hide the real failure
             print(f"no screenshot: {exc}")
+
+
+@pytest.fixture
+def page(browser, request):
+    """A new tab; on failure its screenshot goes to test-artifacts/."""
+    tab = _new_tab(browser[0])
+    yield tab
+    _screenshot_on_failure(request, [tab])
     tab.close()
+
+
+@pytest.fixture(scope="session")
+def _opened(browser, jupyterlab):
+    """Notebooks opened (and run) once in the session's JupyterLab: name -> tab."""
+    tabs = {}
+    yield tabs
+    for tab in tabs.values():
+        tab.close()
+
+
+@pytest.fixture
+def notebook(_opened, browser, jupyterlab, request):
+    """``notebook(name, wait=..., viewport=...)``: the tab where `name` is open and has run.
+
+    The first test that asks for a notebook opens it in JupyterLab and runs all its cells
+    (``servers.open_lab_in_jupyterlab``); later tests get the same tab as that test left
+    it, so a test that needs the starting state puts it back first (the lab's Reset
+    button). A tab's page errors are cleared for each test. On failure the tabs the test
+    used are saved as screenshots in test-artifacts/.
+    """
+    used = []
+
+    def get(name, wait=None, viewport=None):
+        tab = _opened.get(name)
+        if tab is None:
+            tab = _opened[name] = _new_tab(browser[0])
+            if viewport:
+                tab.set_viewport_size(viewport)
+            servers.open_lab_in_jupyterlab(tab, jupyterlab, name=name, wait=wait, timeout=120_000)
+        tab.page_errors.clear()
+        tab.bring_to_front()
+        used.append(tab)
+        return tab
+
+    yield get
+    _screenshot_on_failure(request, used)

@@ -25,8 +25,8 @@ from urllib.parse import urlsplit
 
 REPO = Path(__file__).resolve().parents[2]
 NOTEBOOK = REPO / "notebooks" / "07_lab.ipynb"
-#: Lessons served beside the lab (the browser tests open their panels).
-LESSONS = ("03_modal_decomposition.ipynb", "06_numerical_check.ipynb")
+#: Lessons served beside the lab (the browser tests open their panels): all of them.
+LESSONS = tuple(sorted(p.name for p in NOTEBOOK.parent.glob("*.ipynb") if p != NOTEBOOK))
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                  "--no-first-run", "--disable-background-networking",

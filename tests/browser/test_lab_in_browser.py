@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import pytest
 from servers import (
-    open_lab_in_jupyterlab,
     readout,
     readouts_during_key_press,
     settle,
@@ -23,6 +22,7 @@ SEED_DEFAULT = {"theta": "-0.029382", "q": "0.032345", "twist": "-0.061727",
                 "transmitted_torque": "-0.493818", "natural_frequency_hz": "3.558813",
                 "stored_energy": "0.040000"}
 SEED_DAMPED = {"twist": "-0.016094", "transmitted_torque": "-0.337821"}
+LAB = "07_lab.ipynb"
 
 
 def _charts_drawn(page) -> dict:
@@ -90,16 +90,29 @@ def _student_checks(page):
     assert not page.page_errors, page.page_errors
 
 
-def test_lab_in_jupyterlab(jupyterlab, browser, page):
+def _lab(notebook):
+    """The session's opened lab, put back to its starting state (the Reset button)."""
+    page = notebook(LAB)
+    settle(page)
+    frame = int(page.locator(".fj-lab .fj-live").first.get_attribute("data-frame"))
+    page.locator(".fj-lab .fj-preset-reset").first.click()
+    page.wait_for_function(
+        "(n) => Number(document.querySelector('.fj-lab .fj-live').dataset.frame) > n",
+        arg=frame, timeout=10_000)
+    settle(page)
+    assert readout(page, "twist") == SEED_DEFAULT["twist"]
+    return page
+
+
+def test_lab_in_jupyterlab(notebook, browser):
     _, blocked = browser
-    open_lab_in_jupyterlab(page, jupyterlab)
+    page = notebook(LAB)             # opened here, for the first time in the session
     _student_checks(page)
     assert blocked == [], f"JupyterLab page tried to leave 127.0.0.1: {blocked}"
 
 
-def test_burst_of_key_presses_ends_on_the_final_value(jupyterlab, page):
-    open_lab_in_jupyterlab(page, jupyterlab)
-    settle(page)
+def test_burst_of_key_presses_ends_on_the_final_value(notebook):
+    page = _lab(notebook)
     handle = page.locator(".fj-lab .fj-slider-k input").first
     handle.focus()
     for _ in range(20):
@@ -117,11 +130,10 @@ def test_burst_of_key_presses_ends_on_the_final_value(jupyterlab, page):
     assert image == again
 
 
-def test_a_move_rewrites_only_the_readouts_that_change(jupyterlab, page):
+def test_a_move_rewrites_only_the_readouts_that_change(notebook):
     # The readouts box is an aria-live region: replacing all of it on every key
     # press makes a screen reader read the whole box (note included) again.
-    open_lab_in_jupyterlab(page, jupyterlab)
-    settle(page)
+    page = _lab(notebook)
     before = page.evaluate("""() => {
         const box = document.querySelector('.fj-lab .fj-readout-box');
         const nodes = [...box.querySelectorAll('*')];
@@ -145,11 +157,10 @@ def test_a_move_rewrites_only_the_readouts_that_change(jupyterlab, page):
     assert not page.page_errors, page.page_errors
 
 
-def test_a_key_press_shows_its_readouts_without_waiting_for_the_kernel(jupyterlab, page):
+def test_a_key_press_shows_its_readouts_without_waiting_for_the_kernel(notebook):
     # The kernel has sent the readouts one step either side of the focused slider,
     # so the press shows them in its own event; the kernel's answer then agrees.
-    open_lab_in_jupyterlab(page, jupyterlab)
-    settle(page)
+    page = _lab(notebook)
     seen = readouts_during_key_press(page, ".fj-lab", "k")
     expected = fj.fmt(fj.Joint(k=8.5).natural_frequency_hz)
     assert "3.558813" in seen["before"]
@@ -167,10 +178,9 @@ def test_a_key_press_shows_its_readouts_without_waiting_for_the_kernel(jupyterla
     assert not page.page_errors, page.page_errors
 
 
-def test_reset_after_moving_only_a_speed_redraws_the_charts(jupyterlab, page):
+def test_reset_after_moving_only_a_speed_redraws_the_charts(notebook):
     # New curves under the same description and cursor: the charts must still be redrawn.
-    open_lab_in_jupyterlab(page, jupyterlab)
-    settle(page)
+    page = _lab(notebook)
     start = page.evaluate("() => document.querySelector('.fj-lab canvas').toDataURL()")
     page.locator(".fj-lab .fj-slider-theta_dot0 input").first.focus()
     page.keyboard.press("ArrowRight")

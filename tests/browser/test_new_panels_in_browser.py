@@ -1,7 +1,7 @@
 """Lesson 10's shaping panel in JupyterLab at 1400x900, as a keyboard user meets it.
 
-The lesson runs top to bottom in a JupyterLab of its own (served beside the lab, as
-``servers.jupyter_lab`` does for the others). Its panel fits the screen, its three
+The lesson runs top to bottom in the session's JupyterLab (``servers.jupyter_lab``
+serves every lesson beside the lab). Its panel fits the screen, its three
 sliders are named by their labels and read out with their units (the shaper slider
 reads "ZV", not a number); an arrow key on the true stiffness changes the readouts to
 the core's figures for the new joint and redraws the chart; the shaper slider steps to
@@ -12,7 +12,7 @@ panel is laid out again for ZVD's chart.
 from __future__ import annotations
 
 import pytest
-from servers import jupyter_lab, open_lab_in_jupyterlab, wait_for_panel
+from servers import wait_for_panel
 
 import flexjoint as fj
 
@@ -20,20 +20,6 @@ pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(300)]
 
 LESSON = "10_move_without_ringing.ipynb"
 VIEWPORT = {"width": 1400, "height": 900}
-
-
-@pytest.fixture(scope="module")
-def lesson_lab(browser, tmp_path_factory):
-    """A JupyterLab serving lesson 10 (beside the lab and the other served lessons).
-
-    Asks for ``browser`` first, so it skips (or fails in CI) exactly as the others do
-    when Chromium is missing.
-    """
-    from servers import REPO
-
-    text = (REPO / "notebooks" / LESSON).read_text(encoding="utf-8")
-    with jupyter_lab(tmp_path_factory.mktemp("lesson10"), extra={LESSON: text}) as server:
-        yield server
 
 
 def _readouts(page) -> str:
@@ -51,9 +37,8 @@ def _chart_pixels(page) -> str:
     return page.evaluate("() => document.querySelector('.fj-panel canvas').toDataURL()")
 
 
-def test_shaping_panel_slider_changes_chart_and_readouts(lesson_lab, page):
-    page.set_viewport_size(VIEWPORT)
-    open_lab_in_jupyterlab(page, lesson_lab, name=LESSON, wait=wait_for_panel, timeout=120_000)
+def test_shaping_panel_slider_changes_chart_and_readouts(notebook):
+    page = notebook(LESSON, wait=wait_for_panel, viewport=VIEWPORT)
     panel = page.locator(".fj-panel").first
     panel.scroll_into_view_if_needed()
     box = panel.bounding_box()

@@ -15,7 +15,6 @@ import re
 
 import pytest
 from servers import (
-    open_lab_in_jupyterlab,
     readouts_during_key_press,
     settle,
     wait_for_lab,
@@ -30,11 +29,12 @@ LESSON = "03_modal_decomposition.ipynb"
 VIEWPORT = {"width": 1400, "height": 900}
 
 
-def _open_lesson(page, server, name=LESSON):
-    page.set_viewport_size(VIEWPORT)
-    open_lab_in_jupyterlab(page, server, name=name, wait=wait_for_panel)
+def _open_lesson(notebook, name=LESSON):
+    """The session's tab of lesson `name` (opened and run the first time), its panel in view."""
+    page = notebook(name, wait=wait_for_panel, viewport=VIEWPORT)
     page.locator(".fj-panel").first.scroll_into_view_if_needed()
     settle_panel(page)
+    return page
 
 
 def settle_panel(page, quiet_ms=400):
@@ -73,8 +73,8 @@ def _panel_facts(page) -> dict:
     }""")
 
 
-def test_lesson_panel_fits_the_screen_and_is_accessible(jupyterlab, page):
-    _open_lesson(page, jupyterlab)
+def test_lesson_panel_fits_the_screen_and_is_accessible(notebook):
+    page = _open_lesson(notebook)
     facts = _panel_facts(page)
     # one screen: the whole panel within a 1400x900 viewport, long slider tracks
     assert facts["height"] <= 900 - 150 and facts["width"] <= 1400 - 300, facts
@@ -105,8 +105,8 @@ def test_lesson_panel_fits_the_screen_and_is_accessible(jupyterlab, page):
     assert not page.page_errors, page.page_errors
 
 
-def test_a_key_press_on_a_panel_shows_its_readouts_without_waiting(jupyterlab, page):
-    _open_lesson(page, jupyterlab)
+def test_a_key_press_on_a_panel_shows_its_readouts_without_waiting(notebook):
+    page = _open_lesson(notebook)
     name = page.evaluate("() => document.querySelector('.fj-panel .fj-control')"
                          ".className.match(/fj-slider-(\\S+)/)[1]")
     seen = readouts_during_key_press(page, ".fj-panel", name)
@@ -116,8 +116,8 @@ def test_a_key_press_on_a_panel_shows_its_readouts_without_waiting(jupyterlab, p
     assert not page.page_errors, page.page_errors
 
 
-def test_choice_slider_reads_out_its_option(jupyterlab, page):
-    _open_lesson(page, jupyterlab, "06_numerical_check.ipynb")
+def test_choice_slider_reads_out_its_option(notebook):
+    page = _open_lesson(notebook, "06_numerical_check.ipynb")
     h = page.locator(".fj-panel .fj-slider-h input")
     assert h.get_attribute("aria-valuetext") == "0.005 s"
     h.focus()
@@ -137,10 +137,10 @@ def _axe_problems(page, context) -> list:
             for v in results.response["violations"] if v["impact"] in ("serious", "critical")]
 
 
-def test_axe_finds_no_serious_violation_in_lesson_and_lab_outputs(jupyterlab, page):
-    _open_lesson(page, jupyterlab)
+def test_axe_finds_no_serious_violation_in_lesson_and_lab_outputs(notebook):
+    page = _open_lesson(notebook)
     assert _axe_problems(page, ".jp-OutputArea") == []
-    open_lab_in_jupyterlab(page, jupyterlab)
+    page = notebook("07_lab.ipynb")
     settle(page)
     assert _axe_problems(page, ".jp-OutputArea") == []
 

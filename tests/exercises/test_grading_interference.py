@@ -121,26 +121,30 @@ def test_a_kernel_another_program_drove_is_not_graded_and_is_listed_for_a_regrad
 
 
 def test_a_correct_batch_graded_under_cpu_load_gets_full_marks(fjx, tmp_path):
-    """Two busy processes per core (each its own session, as other users' jobs are), the two
-    sheets of the report graded three times: every row ok with full marks, every time."""
+    """Two busy processes per core while the two sheets of the report are graded, each three
+    times over (three copies in one batch): every row ok with full marks.
+
+    The busy processes stay in this test's session, so under the kernel's per-session
+    scheduling (autogroup) they load the grader without starving the rest of the machine
+    (another test worker runs beside this one)."""
     sheets = ["03_modal", "04_damping"]
-    subs = [fjx.write(fjx.read(fjx.SOLUTIONS / f"{sid}.ipynb"), tmp_path / "subs" / f"{sid}.ipynb")
-            for sid in sheets]
+    subs = [fjx.write(fjx.read(fjx.SOLUTIONS / f"{sid}.ipynb"),
+                      tmp_path / "subs" / f"{sid}_{n}.ipynb")
+            for sid in sheets for n in range(3)]
     cores = len(os.sched_getaffinity(0))
-    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"], start_new_session=True,
-                             stdin=subprocess.DEVNULL) for _ in range(min(2 * cores, 16))]
+    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"], stdin=subprocess.DEVNULL)
+            for _ in range(min(2 * cores, 16))]
     out = tmp_path / "grades.csv"
     try:
-        for _ in range(3):
-            r = fjx.flexjoint("grade", *subs, "--out", out, "--jobs", 2, "--regrade",
-                              cwd=tmp_path, timeout=300)
-            assert r.returncode == 0, r.stderr
-            rows = _rows(out)
-            wrong = {n: (row["status"], row["score"]) for n, row in rows.items()
-                     if (row["status"], row["score"]) != ("ok", str(SHEETS[row["sheet"]].max_score))}
-            assert not wrong, wrong
+        r = fjx.flexjoint("grade", *subs, "--out", out, "--jobs", 2, cwd=tmp_path, timeout=300)
     finally:
         for p in busy:
             p.kill()
         for p in busy:
             p.wait()
+    assert r.returncode == 0, r.stderr
+    rows = _rows(out)
+    assert len(rows) == 6, rows
+    wrong = {n: (row["status"], row["score"]) for n, row in rows.items()
+             if (row["status"], row["score"]) != ("ok", str(SHEETS[row["sheet"]].max_score))}
+    assert not wrong, wrong

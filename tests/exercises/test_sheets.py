@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import shutil
-import subprocess
-import sys
+from pathlib import Path
 
 import pytest
 
@@ -96,14 +95,23 @@ def test_roster_needs_out(fjx, tmp_path):
     assert r.returncode == 2 and "--roster needs --out" in r.stderr
 
 
+#: Every student sheet, each its own xdist group (so the workers share them out).
+SHEET_FILES = [pytest.param(p.name, marks=pytest.mark.xdist_group(f"exercise {p.name}"))
+               for p in sorted((Path(__file__).resolve().parents[2] / "exercises").glob("*.ipynb"))]
+
+
 @pytest.mark.slow
-def test_exercises_run_clean_under_nbval_lax(fjx):
-    paths = sorted(str(p) for p in fjx.EXERCISES.glob("*.ipynb"))
-    r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                        "-o", "addopts=", "--nbval-lax", "--nbval-current-env", *paths],
-                       cwd=fjx.ROOT, capture_output=True, text=True, timeout=600)
-    assert r.returncode == 0, r.stdout[-3000:]
-    assert f"{len(paths)} passed" in r.stdout or "passed" in r.stdout
+@pytest.mark.parametrize("name", SHEET_FILES)
+def test_every_exercise_sheet_runs_top_to_bottom_without_an_error(fjx, name):
+    """What ``--nbval-lax`` checks of a sheet without NBVAL markers: every cell runs clean."""
+    from nbclient import NotebookClient
+
+    nb = fjx.read(fjx.EXERCISES / name)
+    assert "NBVAL" not in str(nb), "a marked cell would be compared under --nbval-lax"
+    NotebookClient(nb, timeout=120, kernel_name="python3").execute(cwd=str(fjx.ROOT))
+    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs
+              if o.output_type == "error"]
+    assert not errors, errors
 
 
 @pytest.mark.slow

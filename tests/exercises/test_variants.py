@@ -235,13 +235,23 @@ SAME_FOR_ALL = {"stiff_effect", "halving_factor", "antiresonant_sensor", "which_
 
 @pytest.fixture(scope="module")
 def class_answers(expm_reference):
+    """Per sheet, ``(seed, answers, verdicts)`` for every seed of :data:`SEEDS`.
+
+    Seeds that draw the same numbers are the same variant: it is answered and checked
+    once (the grid is finite, so 301 seeds hold fewer variants on some sheets), and every
+    seed of it keeps its row, so counts over the class stay counts over students.
+    """
     out = {}
     for sid in SHEETS:
-        rows = []
+        rows, done = [], {}
         for seed in SEEDS:
-            answers = STUDENT[sid](shown(sid, seed), expm_reference)
-            check = Checker(sid, variant=seed)
-            rows.append((seed, answers, {qid: check.verdict(qid, value) for qid, value in answers.items()}))
+            numbers = repr(sorted(SHEETS[sid].params(seed).items()))
+            if numbers not in done:
+                answers = STUDENT[sid](shown(sid, seed), expm_reference)
+                check = Checker(sid, variant=seed)
+                done[numbers] = (answers, {qid: check.verdict(qid, value)
+                                           for qid, value in answers.items()})
+            rows.append((seed, *done[numbers]))
         out[sid] = rows
     return out
 
