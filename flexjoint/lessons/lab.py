@@ -479,6 +479,36 @@ def status_html(state: LabState) -> str:
             f'{html.escape(state.regime_text())}</p>')
 
 
+def panel_view(**values):
+    """What the lab shows for these control values: the twin of ``lab.js``'s ``panelView``.
+
+    Parameters
+    ----------
+    **values : float
+        Fields of :class:`Settings` (k in N m/rad, c in N m s/rad, twist in rad,
+        u and load in N m, theta_dot0 and q_dot0 in rad/s, time in s); the
+        others keep their defaults.
+
+    Returns
+    -------
+    flexjoint.view.panel.View
+        The three charts at every :data:`CHART_STRIDE`-th instant, the
+        description, and the lab's own readouts HTML (:func:`readout_html`) and
+        regime line (:func:`status_html`).
+
+    Raises
+    ------
+    ValueError, TypeError
+        A value outside the lab's range (the message names the control and its unit).
+    """
+    from ..view.panel import View
+
+    state = LabState()
+    state.update(**values)
+    return View(state.plots(CHART_STRIDE), state.description(), [],
+                readouts_html=readout_html(state), status_html=status_html(state))
+
+
 def lab_chart(state: LabState):
     """The lab's three charts in the course chart style, for saved notebooks.
 
@@ -539,6 +569,13 @@ def _slider(ctl: Control):
                   value=0.0, min=ctl.low, max=ctl.high, step=ctl.step, decimals=ctl.decimals)
 
 
+def _preset_values(name: str) -> dict:
+    """The slider values a preset button sets (it keeps the replay time)."""
+    p = PRESETS[name]
+    return {"k": p.k, "c": p.c, "twist": p.twist, "u": p.u, "load": p.load, "theta_dot0": 0.0,
+            "q_dot0": 0.0}
+
+
 def _lab_spec() -> dict:
     from ..view.live import plot_spec
 
@@ -546,9 +583,11 @@ def _lab_spec() -> dict:
     return {
         "layout": "lab", "title": "Flexible-joint lab", "intro": INTRO, "columns": 2,
         "controls": [_slider(_CONTROL[name]).spec() for name in _LAYOUT],
-        "buttons": [{"name": name, "label": p.title, "title": f"Preset: {p.title}"}
-                    for name, p in PRESETS.items()]
-                   + [{"name": "reset", "label": "Reset", "title": "Free release at 0.10 s"}],
+        "view": "lab",
+        "buttons": [{"name": name, "label": p.title, "title": f"Preset: {p.title}",
+                     "values": _preset_values(name)} for name, p in PRESETS.items()]
+                   + [{"name": "reset", "label": "Reset", "title": "Free release at 0.10 s",
+                       "values": {name: getattr(Settings(), name) for name in _LAYOUT}}],
         "buttons_label": "Preset experiments",
         "plots": [plot_spec(plot, key, title=title, description=DESCRIPTIONS[key],
                             cursor_label="Replay time")
@@ -590,24 +629,15 @@ class Lab:
     """
 
     def __init__(self, settings: Settings | None = None):
-        from ..view.live import ButtonHandle, ControlHandle, LiveView
+        from ..view.live import ButtonHandle, ControlHandle
+        from .browser import CourseView
 
         self.state = LabState(settings)
-        self.widget = LiveView(spec=_lab_spec(), values=self._values())
+        self.widget = CourseView(spec=_lab_spec(), values=self._values())
         self.widget.add_class("fj-lab")
         self.sliders = {ctl.name: ControlHandle(self.widget, _slider(ctl)) for ctl in CONTROLS}
-        self._quiet = False
         self.buttons = {name: ButtonHandle(self.widget, name) for name in (*PRESETS, "reset")}
-        self.widget.on_button(self._on_button)
         self.widget.observe(self._on_values, names="values")
-        self.widget.look_ahead(self._look_ahead)
-        self._push()
-
-    def _look_ahead(self, values: dict) -> tuple[str, str]:
-        """The readouts and regime line `values` would show (:meth:`LiveView.look_ahead`)."""
-        state = LabState(self.state.settings)
-        state.update(**values)
-        return readout_html(state), status_html(state)
 
     def _values(self) -> dict:
         s = self.state.settings
@@ -618,45 +648,22 @@ class Lab:
         return (f"Lab(k={s.k:g}, c={s.c:g}, twist={s.twist:g}, u={s.u:g}, load={s.load:g}, "
                 f"theta_dot0={s.theta_dot0:g}, q_dot0={s.q_dot0:g}, time={s.time:g})")
 
-    # -- reacting to the controls -----------------------------------------------------
+    # -- following the controls ------------------------------------------------------------
     def _on_values(self, change):
+        """The browser (or code) moved the controls: the state follows.
+
+        The browser has already drawn them (``lab.js``); values the lab refuses,
+        which only a tampered page sends, leave the state as it was.
+        """
         from ..view.live import CANNOT_COMPUTE
 
-        if self._quiet:
-            return
-        if change["new"] == self._values():
-            self._push()              # nothing to solve; clears an earlier "Cannot compute"
-            return
         try:
             self.state.update(**change["new"])
-        except CANNOT_COMPUTE as err:
-            self.widget.refuse(err)
-            return
-        self._push()
-
-    def _on_button(self, name: str):
-        if name == "reset":
-            self.reset()
-        elif name in PRESETS:
-            self.apply_preset(name)
-
-    def _push(self):
-        """Send the state to the browser: readouts and regime line first, in one
-        small message, then the curves, cursor and acknowledgement together in one."""
-        with self.widget.hold_sync():
-            self.widget.readouts = readout_html(self.state)
-            self.widget.status = status_html(self.state)
-        values = self._values()
-        if self.widget.values != values:      # a preset or Reset moved the sliders
-            self._quiet = True
-            try:
-                self.widget.values = values
-            finally:
-                self._quiet = False
-        self.widget.show(self.state.plots(CHART_STRIDE), self.state.description())
+        except CANNOT_COMPUTE:
+            pass
 
     def apply_preset(self, name: str) -> None:
-        """Load a preset (keeping the replay time) and update every view.
+        """Load a preset (keeping the replay time), as its button does.
 
         Parameters
         ----------
@@ -664,13 +671,13 @@ class Lab:
             A key of :data:`flexjoint.PRESETS` (``free``, ``damped``,
             ``balanced``, ``held``, ``accelerate``).
         """
-        self.state.apply_preset(name)
-        self._push()
+        if name not in PRESETS:
+            raise ValueError(f"preset must be one of {', '.join(PRESETS)}; got {name!r}")
+        self.buttons[name].click()
 
     def reset(self) -> None:
-        """Restore the free release at 0.10 s and update every view."""
-        self.state.reset()
-        self._push()
+        """Restore the free release at 0.10 s, as the Reset button does."""
+        self.buttons["reset"].click()
 
     def report(self) -> str:
         """Plain-text readouts of the current state (see :meth:`LabState.report`)."""

@@ -11,6 +11,7 @@ from ..core.model import Joint
 from ..core.readouts import fmt
 from ..view.chart import Plot
 from ..view.panel import LivePanel, View, slider
+from .browser import live_panel
 from .common import angle_plot, over_time, time_grid
 
 __all__ = ["modal_plots", "panel_view", "panel"]
@@ -86,7 +87,7 @@ def panel_view(k: float = 8.0, u: float = 0.0, load: float = 0.0, *,
 
 def panel() -> LivePanel:
     """Lesson 3's panel: sliders for k, u and the load torque."""
-    return LivePanel(panel_view, {
+    return live_panel(panel_view, {
         "k": slider("k", 8.0, 2.0, 32.0, 0.5, "N m/rad"),
         "u": slider("u", 0.0, -1.0, 1.0, 0.05, "N m"),
         "load": slider("load τl", 0.0, -1.0, 1.0, 0.05, "N m")},

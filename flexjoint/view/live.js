@@ -1,37 +1,72 @@
-// The shared live view of the lessons' panels and the lab (flexjoint/live.py).
-// live.py prepends the vendored uPlot dist file, which defines `uPlot` in this module.
+// The browser side of flexjoint/view/live.py, the live view shared by every lesson's
+// panel and the lab, and the twin of live.py's plot_spec.
 //
-// Model traits:
-//   spec      the layout: title, intro, controls, buttons, plots (axes, scales, series)
-//   values    {control name: value}; the browser writes it, the kernel answers it
-//   request   sequence number the browser sends with each change of `values`
-//   data      float32 curves; frame.index says where each series' x and y start
-//   frame     {index, cursors, limits, description, ack} for `data`
-//   readouts  HTML of the readouts (written into an aria-live region)
-//   status    HTML of a status line (e.g. the lab's regime line)
-//   ahead     {name, entries: [{values, readouts, status}]}: the readouts one
-//             step either side along one slider, sent before they are asked for
+// The browser computes. Every slider event -- an arrow key, PageUp/PageDown/Home/End, a
+// drag, a typed value, a preset button, Reset -- calls the panel's browser view (the twin
+// of its Python view function, registered by name with register()) and draws the result
+// in the same task, before the next frame. Nothing waits for the kernel: it learns the
+// values (the `values` trait) and Python stays the reference. With no kernel at all (a
+// static page, a culled server, a kernel that died) the sliders still move: mount() runs
+// the same view on a model of its own.
 //
-// One change is in flight at a time: a key press sends `values` at once, and
-// later changes wait until the kernel has answered (frame.ack), then only the
-// latest is sent. A burst of presses ends on the final value, never queued.
-//
-// A key press that lands on an entry of `ahead` shows that entry's readouts in
-// the same frame; the kernel's answer to the press follows and is what stays.
-// When a slider gains focus the browser tells the kernel, which then looks
-// ahead along it.
+// Model traits: spec    the layout (title, intro, controls, buttons with the values they
+//                       set, plots) and `view`, the name of the browser view, and `table`,
+//                       data a view that is a numerical study looks its values up in
+//               values  {control name: value}: the browser writes it on every move, the
+//                       kernel when code moves a slider (panel.set, a button pressed there)
+
+import { DASHED, hexColor } from "./style.js";
+import { escapeHtml, readoutHtml } from "./panel.js";
 
 let uid = 0;
+const VIEWS = {};
 
-function floats(value) {
-  if (!value) return new Float32Array(0);
-  if (value instanceof ArrayBuffer) return new Float32Array(value);
-  if (ArrayBuffer.isView(value)) {
-    const { buffer, byteOffset, byteLength } = value;
-    if (byteOffset % 4 === 0) return new Float32Array(buffer, byteOffset, byteLength >> 2);
-    return new Float32Array(buffer.slice(byteOffset, byteOffset + byteLength));
-  }
-  return new Float32Array(0);
+/**
+ * Make a browser view available to the live views whose spec names it.
+ * @param {string} name the spec's `view` (a lesson's module name, e.g. "modal")
+ * @param {function(object, object=): object} view (values, table) -> View (view/panel.js)
+ */
+export function register(name, view) {
+  VIEWS[name] = view;
+}
+
+/** Pixels of one matplotlib dash unit on the canvas (matplotlib counts in line widths). */
+const DASH_SCALE = 2.0;
+
+function dash(curve) {
+  let style = curve.linestyle;
+  if (style === null || style === undefined) style = curve.dashed ? DASHED : "-";
+  if (Array.isArray(style)) return style[1].map((d) => Math.round(DASH_SCALE * d * 10) / 10);
+  return style === "-" || style === "solid" ? null : [2 * DASH_SCALE, 2 * DASH_SCALE];
+}
+
+/**
+ * How the browser draws one Plot: live.py's plot_spec, the same JSON.
+ * @param {object} plot a Plot (view/chart.js)
+ * @param {string} key identifier of the plot in the page (data-plot)
+ * @param {{title?: string, description?: string, cursor_label?: string}} [extra]
+ * @returns {object}
+ */
+export function plotSpec(plot, key, { title = "", description = "", cursor_label = "" } = {}) {
+  return {
+    key, title, xlabel: plot.xlabel, ylabel: plot.ylabel, xscale: plot.xscale,
+    yscale: plot.yscale, description, cursor_label: cursor_label || plot.cursor_label || "",
+    series: plot.curves.map((c) => ({ key: c.key, label: c.label, color: hexColor(c.color),
+                                     dash: dash(c), marker: Boolean(c.marker) })),
+  };
+}
+
+/**
+ * A curve's x and y broadcast against each other (numbers or arrays), as live.py's pack does.
+ * @param {object} curve a Curve
+ * @returns {Array<Float64Array>} [x, y], the same length
+ */
+export function curveData(curve) {
+  const len = (v) => (typeof v === "number" ? 1 : v.length);
+  const n = Math.max(len(curve.x), len(curve.y));
+  const as = (v) => (typeof v === "number" ? new Float64Array(n).fill(v)
+                     : v.length === n ? Float64Array.from(v) : new Float64Array(n).fill(v[0]));
+  return [as(curve.x), as(curve.y)];
 }
 
 function fixed(v, decimals) {
@@ -155,22 +190,6 @@ function morphChildren(old, next) {
   a.forEach((n, i) => morphNode(n, b[i]));
 }
 
-// The same slider values, up to float rounding (the kernel's neighbours are
-// made in Python, the browser's values here).
-function sameValues(a, b) {
-  for (const name in a) {
-    const x = a[name], y = b[name];
-    if (!(Math.abs(x - y) <= 1e-9 * Math.max(1, Math.abs(x), Math.abs(y)))) return false;
-  }
-  return true;
-}
-
-// Exactly the same values: what Backbone sees as no change (nothing would be sent).
-function equalValues(a, b) {
-  const names = Object.keys(a);
-  return names.length === Object.keys(b).length && names.every((n) => a[n] === b[n]);
-}
-
 function morphHTML(box, html) {
   const parsed = document.createElement("template");
   parsed.innerHTML = html;
@@ -254,131 +273,84 @@ function plotOptions(spec, plot, p, width, state, syncKey) {
   };
 }
 
-function columns(all, cols, ylog) {
-  const sub = (off, n) => all.subarray(off, off + n);
-  const sameX = cols.every((c) => c[0] === cols[0][0] && c[2] === cols[0][2]);
-  let data;
-  if (sameX) {
-    data = [sub(cols[0][0], cols[0][2]), ...cols.map(([, yo, n]) => sub(yo, n))];
-  } else {
-    data = uPlot.join(cols.map(([xo, yo, n]) => [Array.from(sub(xo, n)), Array.from(sub(yo, n))]));
-  }
+function columns(plot, ylog) {
+  const pairs = plot.curves.map(curveData);
+  const x0 = pairs.length ? pairs[0][0] : new Float64Array(0);
+  const sameX = pairs.every(([x]) => x.length === x0.length && x.every((v, i) => v === x0[i]));
+  let data = sameX ? [x0, ...pairs.map(([, y]) => y)]
+                   : uPlot.join(pairs.map(([x, y]) => [Array.from(x), Array.from(y)]));
   if (ylog) data = data.map((a, i) => (i === 0 ? a : Array.from(a, (v) => (v > 0 ? v : null))));
   return data;
 }
 
+// What "Cannot compute" says, as live.py's LiveView has always said it.
+function refusal(err) {
+  return `<p><b>Cannot compute:</b> ${escapeHtml(err.message)}</p>`;
+}
+
+// The chart layout the view draws: the view's own plot specs, with the titles, per-plot
+// descriptions and cursor labels the Python spec gives (the lab's).
+function chartSpecs(spec, view) {
+  return view.plots.map((plot, i) => {
+    const fixedPart = (spec.plots || [])[i] || {};
+    return plotSpec(plot, fixedPart.key || `plot${i}`, {
+      title: fixedPart.title || "", description: fixedPart.description || "",
+      cursor_label: fixedPart.cursor_label || "" });
+  });
+}
+
 // -- the view ------------------------------------------------------------------------
-function render({ model, el: host }) {
+function live(model, host) {
   uid += 1;     // ids unique in the page, even if the module is evaluated once per view
   const id = `fj-live-${uid}-${Math.random().toString(36).slice(2, 8)}`;
   const root = el("div", "fj-live");
   host.appendChild(root);
-  const state = { cursors: [], limits: [], plots: [] };
-  let rows = {};
+  let spec = model.get("spec") || {};
+  let values = Object.assign({}, model.get("values") || {});
+  let rows = {}, plots = [], shownSpecs = "", frames = 0, sending = 0, resize = null;
   let readoutBox = null, statusBox = null, descBox = null, chartBox = null;
-  let shownText = { readouts: null, status: null };   // the HTML the boxes hold now
-  let frames = 0;
-  let inflight = 0, inflightValues = null, pending = null, watchdog = 0, sent = 0;
-  let ahead = model.get("ahead") || {};
-  let early = null;      // the values whose readouts show before the kernel has answered them
+  const shown = { readouts: null, status: null };
+  const state = { cursors: [], limits: [] };
 
-  function sendValues(values) {
-    if (inflight) { pending = values; return; }
-    if (equalValues(values, model.get("values") || {})) {
-      // A burst that came back to the values the kernel has: nothing to ask (a request
-      // alone would never be answered), and its answer to them is what to show.
-      showText();
-      return;
-    }
-    sent += 1;
-    inflight = sent;
-    inflightValues = values;
-    model.set("values", values);
-    model.set("request", sent);
-    model.save_changes();
-    clearTimeout(watchdog);
-    watchdog = setTimeout(release, 4000);   // a busy or restarted kernel never blocks the sliders
+  function setText(box, key, html) {
+    if (shown[key] !== html) { morphHTML(box, html); shown[key] = html; }
   }
 
-  function release() {
-    inflight = 0;
-    if (pending) { const v = pending; pending = null; sendValues(v); }
+  // Tell the kernel the values; at most once a frame however fast a drag goes.
+  function sync() {
+    if (sending) return;
+    sending = requestAnimationFrame(() => {
+      sending = 0;
+      model.set("values", Object.assign({}, values));
+      model.save_changes();
+    });
   }
 
   function onChange(ctl, v) {
-    const values = Object.assign({}, pending || model.get("values"));
-    values[ctl.name] = v;
+    values = Object.assign({}, values, { [ctl.name]: v });
     showValue(rows[ctl.name], v);
-    if (!showAhead(values)) early = null;
-    sendValues(values);
+    update();
+    sync();
   }
 
-  function onFocus(ctl) {
-    if (ahead.name !== ctl.name) model.send({ event: "focus", name: ctl.name });
+  function press(button) {
+    values = Object.assign({}, values, button.values || {});
+    showValues();
+    update();
+    sync();
   }
 
-  // Show the readouts of `values` from `ahead`, if it holds them.
-  function showAhead(values) {
-    const hit = (ahead.entries || []).find((e) => sameValues(e.values, values));
-    if (!hit) return false;
-    setText(hit.readouts, hit.status);
-    early = values;
-    return true;
+  function showValues() {
+    for (const name in rows) if (name in values) showValue(rows[name], values[name]);
   }
 
-  function onAhead() {
-    ahead = model.get("ahead") || {};
-    root.dataset.ahead = ahead.name || "";
-    const unanswered = pending || (inflight ? inflightValues : null);
-    if (unanswered && early !== unanswered) showAhead(unanswered);
-  }
-
-  function build() {
-    // A new spec (e.g. another chart key) lays the view out again; the control that
-    // had the focus gets it back, so a keyboard user goes on where they were.
-    const active = document.activeElement;
-    const refocus = active && root.contains(active) && active.id ? active.id : null;
-    for (const p of state.plots) p.u.destroy();
-    state.plots = [];
-    root.textContent = "";
-    shownText = { readouts: null, status: null };
-    early = null;
-    root.dataset.ahead = ahead.name || "";
-    const spec = model.get("spec") || {};
-    root.className = "fj-live fj-layout-" + (spec.layout || "panel");
-    if (spec.title) root.appendChild(el("h3", "fj-title", spec.title));
-    if (spec.intro) { const intro = el("div", "fj-intro"); intro.innerHTML = spec.intro; root.appendChild(intro); }
-    const controls = buildControls(spec, id, onChange, onFocus);
-    rows = controls.rows;
-    const controlArea = el("div", "fj-control-area");
-    controlArea.appendChild(controls.box);
-    statusBox = el("div", "fj-status-line");
-    statusBox.setAttribute("aria-live", "polite");
-    controlArea.appendChild(statusBox);
-    if (spec.buttons && spec.buttons.length) {
-      const bar = el("div", "fj-buttons");
-      bar.setAttribute("role", "group");
-      bar.setAttribute("aria-label", spec.buttons_label || "Presets");
-      for (const b of spec.buttons) {
-        const button = el("button", "fj-button fj-preset-" + b.name, b.label);
-        button.type = "button";
-        button.id = `${id}-button-${b.name}`;
-        button.setAttribute("data-lm-suppress-shortcuts", "true");
-        if (b.title) button.title = b.title;
-        button.addEventListener("click", () => model.send({ event: "button", name: b.name }));
-        bar.appendChild(button);
-      }
-      controlArea.appendChild(bar);
-    }
-    root.appendChild(controlArea);
-
-    const body = el("div", "fj-body");
-    chartBox = el("div", "fj-charts");
-    chartBox.style.width = (spec.chart_width || 560) + "px";
-    descBox = el("p", "fj-description");
-    descBox.id = id + "-description";
+  function buildCharts(specs) {
+    for (const p of plots) p.u.destroy();
+    plots = [];
+    chartBox.textContent = "";
     const syncKey = id + "-sync";
-    (spec.plots || []).forEach((plot, p) => {
+    const width = chartWidth();
+    specs.forEach((plot, p) => {
       const fig = el("figure", "fj-chart");
       fig.dataset.plot = plot.key;
       if (plot.title) fig.appendChild(el("figcaption", "fj-chart-title", plot.title));
@@ -395,7 +367,6 @@ function render({ model, el: host }) {
       }
       if (own) fig.appendChild(own);
       chartBox.appendChild(fig);
-      const width = spec.chart_width || 560;
       const empty = [[], ...plot.series.map(() => [])];
       const u = new uPlot(plotOptions(spec, plot, p, width, state, syncKey), empty, holder);
       const wrap = u.root.querySelector(".u-wrap") || u.root;
@@ -403,9 +374,99 @@ function render({ model, el: host }) {
       wrap.setAttribute("aria-label", (plot.title ? plot.title + ": " : "") +
                         `${plot.ylabel} against ${plot.xlabel}`);
       wrap.setAttribute("aria-describedby", own ? `${own.id} ${descBox.id}` : descBox.id);
-      state.plots.push({ u, plot, own });
+      plots.push({ u, plot, own });
     });
     chartBox.appendChild(descBox);
+  }
+
+  // Charts as wide as their column allows (the readouts keep theirs beside them), never
+  // wider than the spec asks.
+  function chartWidth() {
+    const most = spec.chart_width || 560;
+    const room = chartBox && chartBox.clientWidth ? chartBox.clientWidth : most;
+    return Math.max(240, Math.min(most, Math.floor(room)));
+  }
+
+  function draw(view) {
+    const specs = chartSpecs(spec, view);
+    const text = JSON.stringify(specs);
+    if (text !== shownSpecs) { buildCharts(specs); shownSpecs = text; }
+    state.cursors = view.plots.map((p) => (p.cursor === null || p.cursor === undefined ? null : p.cursor));
+    state.limits = view.plots.map((p) => (p.ylim ? [p.ylim[0], p.ylim[1]] : null));
+    plots.forEach(({ u, plot, own }, p) => {
+      u.setData(columns(view.plots[p], plot.yscale === "log"), true);
+      if (own) {
+        const t = state.cursors[p];
+        own.textContent = plot.description.replaceAll("{t}", t === null ? "" : fixed(t, 2));
+      }
+    });
+    descBox.textContent = view.description || "";
+    frames += 1;
+    root.dataset.frame = String(frames);
+    const cursor = state.cursors.find((c) => c !== null);
+    if (cursor !== undefined) root.dataset.cursor = fixed(cursor, 2);
+  }
+
+  // Compute and show the view of the current values: charts, description, readouts, status.
+  function update() {
+    const view = VIEWS[spec.view];
+    if (!view) {
+      setText(readoutBox, "readouts", refusal(new Error(`this page has no browser view "${spec.view}"`)));
+      return;
+    }
+    let result;
+    try {
+      result = view(values, spec.table);
+    } catch (err) {        // a value the view refuses (only a tampered page can send one)
+      setText(readoutBox, "readouts", refusal(err));
+      return;
+    }
+    draw(result);
+    setText(readoutBox, "readouts", readoutHtml(result));
+    setText(statusBox, "status", result.status_html || "");
+  }
+
+  function build() {
+    // A new spec lays the view out again; the control that had the focus gets it back.
+    const active = document.activeElement;
+    const refocus = active && root.contains(active) && active.id ? active.id : null;
+    for (const p of plots) p.u.destroy();
+    plots = [];
+    shownSpecs = "";
+    root.textContent = "";
+    shown.readouts = shown.status = null;
+    spec = model.get("spec") || {};
+    root.className = "fj-live fj-layout-" + (spec.layout || "panel");
+    if (spec.title) root.appendChild(el("h3", "fj-title", spec.title));
+    if (spec.intro) { const intro = el("div", "fj-intro"); intro.innerHTML = spec.intro; root.appendChild(intro); }
+    const controls = buildControls(spec, id, onChange, () => {});
+    rows = controls.rows;
+    const controlArea = el("div", "fj-control-area");
+    controlArea.appendChild(controls.box);
+    statusBox = el("div", "fj-status-line");
+    statusBox.setAttribute("aria-live", "polite");
+    controlArea.appendChild(statusBox);
+    if (spec.buttons && spec.buttons.length) {
+      const bar = el("div", "fj-buttons");
+      bar.setAttribute("role", "group");
+      bar.setAttribute("aria-label", spec.buttons_label || "Presets");
+      for (const b of spec.buttons) {
+        const button = el("button", "fj-button fj-preset-" + b.name, b.label);
+        button.type = "button";
+        button.id = `${id}-button-${b.name}`;
+        button.setAttribute("data-lm-suppress-shortcuts", "true");
+        if (b.title) button.title = b.title;
+        button.addEventListener("click", () => press(b));
+        bar.appendChild(button);
+      }
+      controlArea.appendChild(bar);
+    }
+    root.appendChild(controlArea);
+    const body = el("div", "fj-body");
+    chartBox = el("div", "fj-charts");
+    chartBox.style.maxWidth = (spec.chart_width || 560) + "px";
+    descBox = el("p", "fj-description");
+    descBox.id = id + "-description";
     body.appendChild(chartBox);
     readoutBox = el("div", "fj-readout-box");
     readoutBox.setAttribute("aria-live", "polite");
@@ -413,80 +474,93 @@ function render({ model, el: host }) {
     readoutBox.setAttribute("aria-label", spec.readouts_label || "Readouts");
     body.appendChild(readoutBox);
     root.appendChild(body);
-    showAll();
-    draw();
+    showValues();
+    update();
     const again = refocus && document.getElementById(refocus);
     if (again) again.focus({ preventScroll: true });
   }
 
-  // The newest values: a change still waiting to go out beats the model's (the kernel's
-  // update, or the values in flight).
-  function showValues() {
-    const values = pending || model.get("values") || {};
-    for (const name in rows) if (name in values) showValue(rows[name], values[name]);
+  // The kernel moved a slider (panel.set, a button pressed from code), or echoes ours.
+  function onValues() {
+    const next = model.get("values") || {};
+    const names = Object.keys(next);
+    if (names.length === Object.keys(values).length && names.every((n) => next[n] === values[n])) return;
+    values = Object.assign({}, next);
+    showValues();
+    update();
   }
 
-  function setText(readouts, status) {
-    if (shownText.readouts !== readouts) { morphHTML(readoutBox, readouts); shownText.readouts = readouts; }
-    if (shownText.status !== status) { morphHTML(statusBox, status); shownText.status = status; }
-  }
-
-  // The kernel's readouts answer the values in flight; where the page already
-  // shows those of newer values (from `ahead`), they wait for their own answer.
-  function showText() {
-    if (pending && early === pending) return;
-    setText(model.get("readouts") || "", model.get("status") || "");
-    early = null;
-  }
-
-  function showAll() { showValues(); showText(); }
-
-  function draw() {
-    const frame = model.get("frame") || {};
-    const all = floats(model.get("data"));
-    state.cursors = frame.cursors || [];
-    state.limits = frame.limits || [];
-    const index = frame.index || [];
-    state.plots.forEach(({ u, plot, own }, p) => {
-      if (!index[p]) return;
-      u.setData(columns(all, index[p], plot.yscale === "log"), true);
-      if (own) {
-        const t = state.cursors[p];
-        own.textContent = plot.description.replaceAll("{t}", t == null ? "" : fixed(t, 2));
-      }
-    });
-    descBox.textContent = frame.description || "";
-    const cursor = state.cursors.find((c) => c != null);
-    queueMicrotask(() => {          // after uPlot's own (microtask) redraw
-      frames += 1;
-      root.dataset.frame = String(frames);
-      if (cursor != null) root.dataset.cursor = fixed(cursor, 2);
-    });
-    if (frame.ack !== undefined && inflight && frame.ack >= inflight) {
-      clearTimeout(watchdog);
-      release();
-    }
-  }
-
-  const onValues = () => showValues();
-  const onText = () => showText();
   model.on("change:spec", build);
-  model.on("change:frame", draw);
   model.on("change:values", onValues);
-  model.on("change:readouts", onText);
-  model.on("change:status", onText);
-  model.on("change:ahead", onAhead);
   build();
+  if (typeof ResizeObserver !== "undefined") {
+    let lastWidth = 0;
+    resize = new ResizeObserver(() => {
+      const w = chartWidth();
+      if (w === lastWidth) return;
+      lastWidth = w;
+      for (const { u } of plots) u.setSize({ width: w, height: u.height });
+    });
+    resize.observe(chartBox.parentElement);
+  }
+  root.dataset.ready = "true";
   return () => {
     model.off("change:spec", build);
-    model.off("change:frame", draw);
     model.off("change:values", onValues);
-    model.off("change:readouts", onText);
-    model.off("change:status", onText);
-    model.off("change:ahead", onAhead);
-    clearTimeout(watchdog);
-    for (const p of state.plots) p.u.destroy();
+    if (resize) resize.disconnect();
+    if (sending) cancelAnimationFrame(sending);
+    for (const p of plots) p.u.destroy();
   };
 }
 
-export default { render };
+// A model for a page without a kernel: the same get/set/on/off/save_changes as anywidget's.
+function localModel(state) {
+  const data = Object.assign({}, state);
+  const handlers = {};
+  return {
+    get: (name) => data[name],
+    set: (name, value) => {
+      data[name] = value;
+      for (const h of handlers["change:" + name] || []) h();
+    },
+    on: (event, h) => { (handlers[event] = handlers[event] || []).push(h); },
+    off: (event, h) => { handlers[event] = (handlers[event] || []).filter((x) => x !== h); },
+    save_changes: () => {},
+    send: () => {},
+  };
+}
+
+/**
+ * anywidget's entry: draw the live view of `model` into `el`.
+ * @param {{model: object, el: HTMLElement}} args
+ * @returns {function(): void} cleanup
+ */
+export function render({ model, el: host }) {
+  return live(model, host);
+}
+
+/**
+ * Draw a live view with no kernel behind it (a static page): the same view, its own model.
+ * @param {HTMLElement} host where it goes
+ * @param {{spec: object, values: object}} state what live.py's LiveView would hold
+ * @returns {function(): void} cleanup
+ */
+export function mount(host, state) {
+  return live(localModel(state), host);
+}
+
+/**
+ * Mount a live view in every `.fj-mount` of `root`, from the JSON of its data-fj-state.
+ * @param {ParentNode} root e.g. document
+ * @returns {number} how many views were mounted
+ */
+export function mountAll(root) {
+  let n = 0;
+  for (const box of root.querySelectorAll(".fj-mount[data-fj-state]")) {
+    if (box.dataset.mounted) continue;
+    box.dataset.mounted = "true";
+    mount(box, JSON.parse(box.dataset.fjState));
+    n += 1;
+  }
+  return n;
+}

@@ -64,12 +64,19 @@ class View(NamedTuple):
         :func:`flexjoint.fmt`.
     note : str, default ""
         An optional sentence under the readouts (e.g. the regime).
+    readouts_html : str, default ""
+        The readouts' own HTML, shown instead of :func:`readout_html`'s table
+        (the lab has two tables).
+    status_html : str, default ""
+        HTML of a status line beside the controls (the lab's regime line).
     """
 
     plots: Sequence[Plot]
     description: str
     readouts: Sequence[tuple[str, str]]
     note: str = ""
+    readouts_html: str = ""
+    status_html: str = ""
 
 
 def readout_text(view: View) -> str:
@@ -105,8 +112,11 @@ def readout_html(view: View) -> str:
     -------
     str
         A ``<table class="fj-readout-table">`` of row headers (labels) and
-        value cells, then the note as a ``<p>``.
+        value cells, then the note as a ``<p>``; or ``view.readouts_html``
+        when the view has its own.
     """
+    if view.readouts_html:
+        return view.readouts_html
     rows = "".join(
         f'<tr aria-atomic="true"><th scope="row">{html.escape(label)}</th>'
         f'<td>{html.escape(value)}</td></tr>'
@@ -316,63 +326,88 @@ _PLOT_HEIGHT = {1: 230, 2: 160, 3: 130}
 
 
 class LivePanel:
-    """Sliders, charts drawn in the browser, and readouts: one lesson panel.
+    """Sliders, charts and readouts computed and drawn in the browser: one lesson panel.
 
     Parameters
     ----------
     view : callable
-        ``view(**values) -> View``; called with one keyword per control.
+        ``view(**values) -> View``; called with one keyword per control. Its
+        browser twin -- the function the browser calls on every slider move --
+        is `browser`.
     controls : dict of str to flexjoint.view.live.Slider
         The sliders by keyword name (from :func:`slider` or :func:`choice`).
     title : str, optional
         Heading shown above the sliders.
     chart_width : int, default 540
-        Width of the charts, px.
+        Width of the charts, px (at most: they narrow to leave room for the
+        readouts beside them).
     plot_height : int, optional
         Height of each stacked plot, px (default: from the number of plots,
         so the panel fits a laptop screen).
+    browser : str, optional
+        Name of the browser view (the lesson module's ``panelView``, registered
+        under the module's name); without it the browser draws the starting
+        state it was given and says that it has no view to compute more.
+    widget : type, optional
+        The anywidget class (default :class:`flexjoint.view.live.LiveView`);
+        it must ship the browser view (:class:`flexjoint.lessons.browser.CourseView`).
+    table : dict, optional
+        Data the browser view looks its answers up in (a numerical study
+        computed once, in Python, for every value of the sliders).
+    source : str, optional
+        ``"module:function"`` that builds this panel, so a page without a
+        kernel can build it again (:mod:`flexjoint.site`).
 
     Attributes
     ----------
     controls : dict of str to flexjoint.view.live.ControlHandle
         Read ``controls["k"].value``; setting it does what a drag does.
     widget : flexjoint.view.live.LiveView
-        The browser view (its ``values``, ``readouts`` and ``frame`` are what
-        the student sees).
+        The browser view (its ``values`` are what the student set).
     current : View
-        The view of the current values.
+        The Python view of the current values (computed when asked for).
 
     Notes
     -----
-    Each change costs one call of `view` and one message of float32 curves;
-    the browser keeps one change in flight, so a burst of key presses ends
-    on the final value.
+    A slider move costs the kernel nothing but the new ``values``: the browser
+    computes and draws. Python computes :attr:`current` only when code asks
+    (``readout_values``, ``snapshot``, the static figure).
     """
 
     def __init__(self, view: Callable[..., View], controls: dict, *, title: str = "",
-                 chart_width: int = 540, plot_height: int | None = None):
+                 chart_width: int = 540, plot_height: int | None = None,
+                 browser: str | None = None, widget: type | None = None,
+                 table: dict | None = None, source: str | None = None):
         from .live import ControlHandle, LiveView
 
         self._view = view
         self._title = title
         self._width = int(chart_width)
         self._height = plot_height
+        self._browser, self._table, self.source = browser, table, source
         self.sliders = {key: replace(s, name=key) for key, s in controls.items()}
         values = {key: s.value for key, s in self.sliders.items()}
-        self.current = view(**values)
-        self.widget = LiveView(spec=self._spec(self.current), values=values,
-                               readouts=readout_html(self.current))
+        self._current = (values, view(**values))
+        self.widget = (widget or LiveView)(spec=self._spec(self._current[1]), values=values)
         self.widget.add_class("fj-panel")
         self.controls = {key: ControlHandle(self.widget, s) for key, s in self.sliders.items()}
-        self.widget.show(self.current.plots, self.current.description)
-        self.widget.observe(self._on_values, names="values")
-        self.widget.look_ahead(lambda values: (readout_html(self._view(**values)), ""))
+
+    @property
+    def current(self) -> View:
+        """The Python view of the current slider values."""
+        values = self.values
+        if self._current[0] != values:
+            self._current = (values, self._view(**values))
+        return self._current[1]
 
     def _spec(self, view: View) -> dict:
         from .live import plot_spec
 
         n = len(view.plots)
-        return {"layout": "panel", "title": self._title,
+        extra = {"view": self._browser} if self._browser else {}
+        if self._table is not None:
+            extra["table"] = self._table
+        return {**extra, "layout": "panel", "title": self._title,
                 "controls": [s.spec() for s in self.sliders.values()],
                 "columns": 2 if len(self.sliders) > 1 else 1,
                 "plots": [plot_spec(p, f"plot{i}") for i, p in enumerate(view.plots)],
@@ -384,25 +419,6 @@ class LivePanel:
     def values(self) -> dict:
         """Current control values by keyword name."""
         return dict(self.widget.values)
-
-    def _on_values(self, change=None):
-        self.refresh()
-
-    def refresh(self) -> None:
-        """Recompute the view for the current values and send readouts, then curves."""
-        from .live import CANNOT_COMPUTE
-
-        try:
-            view = self._view(**self.values)
-        except CANNOT_COMPUTE as err:        # say so, keep the chart
-            self.widget.refuse(err)
-            return
-        self.current = view
-        self.widget.readouts = readout_html(view)
-        spec = self._spec(view)
-        if spec != self.widget.spec:          # e.g. the regime's colour and line style
-            self.widget.spec = spec
-        self.widget.show(view.plots, view.description)
 
     def set(self, **values) -> None:
         """Move controls to `values` (by keyword) and update once.
@@ -454,7 +470,7 @@ class LivePanel:
         from .live import StaticView
 
         return StaticView(STATIC_NOTE, self.current.description, readout_text(self.current),
-                          readout_html(self.current))
+                          readout_html(self.current), source=self.source, values=self.values)
 
     def __repr__(self) -> str:
         names = ", ".join(f"{n} = {v:g}" for n, v in self.values.items())

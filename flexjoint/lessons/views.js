@@ -1,0 +1,17 @@
+// The course's browser bundle, beside flexjoint/lessons/browser.py (which builds it): the
+// live view and every lesson's browser view, registered under its module's name, so a
+// panel whose spec says {"view": "modal"} is computed by lessons/modal.js's panelView.
+
+import { mount as liveMount, mountAll as liveMountAll, register, render as liveRender } from "../view/live.js";
+import { panelView as lab } from "./lab.js";
+import { panelView as modal } from "./modal.js";
+
+register("lab", lab);
+register("modal", modal);
+
+/** anywidget's entry (view/live.js render). */
+export const render = liveRender;
+/** A live view with no kernel behind it (view/live.js mount). */
+export const mount = liveMount;
+/** Every .fj-mount of a page (view/live.js mountAll). */
+export const mountAll = liveMountAll;

@@ -1,0 +1,64 @@
+// Test runner for the lessons' browser views: reads {"cases": [...]} on stdin, where a case
+// is {"op": "view", "lesson": name, "values": {...}} (a lesson's panelView, plus the
+// readouts HTML and the chart specs the browser would build from it) or
+// {"op": "spec", "plot": Plot} (live.js's plotSpec of one Plot); writes
+// {"results": [{"ok": value} | {"error": {...}}], "elapsed_ms"} on stdout.
+// Same codec as runner.mjs.
+
+import { readFileSync } from "node:fs";
+import { readoutHtml } from "../../flexjoint/view/panel.js";
+import { plotSpec } from "../../flexjoint/view/live.js";
+
+function decode(key, value) {
+  if (value !== null && typeof value === "object" && !Array.isArray(value)) {
+    if ("$float" in value) return { nan: NaN, inf: Infinity, "-inf": -Infinity, "-0": -0 }[value.$float];
+    if ("$f64" in value) {
+      const bytes = Buffer.from(value.$f64, "base64");
+      return new Float64Array(new Uint8Array(bytes).buffer);
+    }
+  }
+  return value;
+}
+
+function encode(key, value) {
+  if (value instanceof Float64Array) {
+    return { $f64: Buffer.from(value.buffer, value.byteOffset, value.byteLength).toString("base64") };
+  }
+  if (typeof value === "number") {
+    if (Number.isNaN(value)) return { $float: "nan" };
+    if (value === Infinity) return { $float: "inf" };
+    if (value === -Infinity) return { $float: "-inf" };
+    if (Object.is(value, -0)) return { $float: "-0" };
+  }
+  return value;
+}
+
+const lessons = {};
+async function lesson(name) {
+  if (!lessons[name]) lessons[name] = await import(`../../flexjoint/lessons/${name}.js`);
+  return lessons[name];
+}
+
+async function run(c) {
+  if (c.op === "view") {
+    const module = await lesson(c.lesson);
+    const view = module.panelView(c.values, c.table);
+    return { view, readouts_html: readoutHtml(view),
+             specs: view.plots.map((p, i) => plotSpec(p, `plot${i}`)) };
+  }
+  if (c.op === "spec") return plotSpec(c.plot, c.key ?? "plot0");
+  throw new Error(`unknown op ${c.op}`);
+}
+
+const input = JSON.parse(readFileSync(0, "utf-8"), decode);
+const results = [];
+const start = performance.now();
+for (const c of input.cases) {
+  try {
+    results.push({ ok: await run(c) });
+  } catch (err) {
+    results.push({ error: { name: err.name, message: String(err.message), pyType: err.pyType ?? null } });
+  }
+}
+const elapsed_ms = performance.now() - start;
+process.stdout.write(JSON.stringify({ results, elapsed_ms }, encode));
