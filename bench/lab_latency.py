@@ -1,55 +1,61 @@
-"""How fast the lab and a lesson panel answer a slider, measured in one real browser run.
+"""How fast the lab and the lesson panels answer a slider, near the kernel and far from it.
 
-Starts JupyterLab on 127.0.0.1 (random port and token, temporary config),
-opens a notebook holding the lab, lesson 03's panel (``modal.panel``,
-the slowest panel before it moved to the browser) and a peer -- a bare
-ipywidgets slider whose kernel callback writes its value into an HTML label,
-the round-trip floor -- runs it in headless Chromium (Playwright) and, for
-each of N key presses on a focused slider, times from the ``keydown`` event to
+One JupyterLab on 127.0.0.1 (random port and token, temporary config) serves a notebook
+holding the lab, the panels of lessons 03 (modal), 04 (damping), 08 (encoder, Bode) and
+10 (shaping), and a peer -- a bare ipywidgets slider whose kernel callback writes its value
+into an HTML label: the kernel round trip. Two headless Chromium tabs open it:
 
-* the chart: the live view's canvases redrawn (its ``data-frame`` counter moves);
-* the readout: the first change of the readouts box.
+* **direct**: straight to the server;
+* **remote**: through a proxy on 127.0.0.1 that holds every chunk 50 ms in each direction
+  (a ~100 ms round trip, a hub far away), the order kept.
 
-An arrow key moves a slider one step, and the kernel has already sent the
-readouts one step either side of the focused slider (``LiveView.look_ahead``),
-so those show in the key press's own frame. A jump (PageUp / PageDown, a
-tenth of the range) lands on no such entry and waits for the kernel's
-answer; it is measured too, against the peer in the same round.
+In each tab, for each view, the same events in turn -- an arrow key, a PageUp jump and a
+25 px mouse drag on its first slider -- and for each the time from the event (``keydown``,
+or the first ``pointermove`` of the drag) to
 
-The lab's and the panel's stiffness sliders and the peer are pressed in turn,
-press by press, so all three see the same machine load; each readout is also
-divided by the peer's time in the same round. Each press waits 150 ms after
-the focus moves (JupyterLab's own reaction to a focus change is not part of a
-slider's latency). The stiffness starts a new experiment on every step
-(solve, float32 curves, readouts); the lab's replay-time slider only moves the
-cursor and the readouts. Then 20 fast presses check that the final view
-matches the final value. The last line is::
+* the figure: the live view's charts redrawn (its ``data-frame`` counter moves);
+* the readouts: the first change of the readouts box.
 
-    lesson-panel median N ms, lab median M ms
+Views, routes and events are interleaved press by press, so all see the same machine
+load. The panels compute in the browser (their browser views), so neither the route nor
+the kernel should show in their times; the peer shows what a kernel round trip costs on
+each route. The lab's browser view is also timed by itself in the same Chromium: one
+frame (1001 instants solved exactly, the energy ledger, the readouts), median of 200 at
+random settings.
 
-(key press to changed chart, stiffness sliders). Targets: the panel at most
-60 ms and at most 1.3x the lab; readouts at most 30 ms. A readout cannot beat
-the round trip, so where the peer alone takes longer than 30 ms -- a slow or
-busy machine -- the readout target becomes at most 1.3x the peer's time in the
-same round (the ratio is printed either way).
-Run: ``python bench/lab_latency.py [--samples 20]``. Needs /usr/bin/chromium.
+Targets: every median at most 25 ms on both routes, remote at most 1.2x direct; the lab
+frame at most 1 ms. The last line is::
+
+    remote: lab N ms, panels M ms; direct: lab N ms, panels M ms
+
+(the largest median, over events and figure/readouts, of the lab and of the panels).
+Run: ``python bench/lab_latency.py [--samples 12]``. Needs /usr/bin/chromium.
 """
 
 from __future__ import annotations
 
 import argparse
+import asyncio
 import statistics
 import sys
 import tempfile
+import threading
+import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "browser"))
 import nbformat  # noqa: E402
 import servers  # noqa: E402
 
-import flexjoint as fj  # noqa: E402
 
 BENCH_NOTEBOOK = "lab_latency.ipynb"
+#: One-way delay of the remote route, s.
+DELAY = 0.050
+#: The views measured: name -> the live view's root selector.
+VIEWS = {"lab": ".fj-lab", "03 modal": ".fj-panel.bench-modal",
+         "04 damping": ".fj-panel.bench-damping", "08 encoder": ".fj-panel.bench-encoder",
+         "10 shaping": ".fj-panel.bench-shaping"}
+EVENTS = ("arrow", "PageUp", "drag")
 
 PEER = '''import ipywidgets as w
 peer = w.FloatSlider(value=0.5, min=0, max=1, step=0.01, description="peer")
@@ -59,180 +65,216 @@ peer_out.add_class("peer-out")
 peer.observe(lambda ch: setattr(peer_out, "value", f"{ch['new']:.2f}"), names="value")
 w.VBox([peer, peer_out])'''
 
-ARM = """([chartSel, textSel]) => {
-    const charts = document.querySelector(chartSel);
-    const text = document.querySelector(textSel);
-    const r = window.__fj = {key: null, chart: null, text: null};
-    const frame0 = charts ? charts.dataset.frame : null;
-    const stop = [];
-    if (charts) {
-        const oc = new MutationObserver(() => {
-            if (r.chart === null && charts.dataset.frame !== frame0) r.chart = performance.now();
-        });
-        oc.observe(charts, {attributes: true, attributeFilter: ['data-frame']});
-        stop.push(oc);
-    }
-    const ot = new MutationObserver(() => { if (r.text === null) r.text = performance.now(); });
-    ot.observe(text, {subtree: true, childList: true, characterData: true});
-    stop.push(ot);
-    r.stop = () => stop.forEach(o => o.disconnect());
-    document.addEventListener('keydown', () => { r.key = performance.now(); },
-                              {capture: true, once: true});
-}"""
-
 
 def _notebook() -> str:
     nb = nbformat.v4.new_notebook()
-    nb.cells = [nbformat.v4.new_code_cell("from flexjoint.lessons.lab import Lab\nlab = Lab()\nlab"),
-                nbformat.v4.new_code_cell("from flexjoint import widgets\n"
-                                          "panel = modal.panel()\npanel"),
-                nbformat.v4.new_code_cell(PEER)]
+    cells = ["from flexjoint.lessons.lab import Lab\nlab = Lab()\nlab"]
+    for name in ("modal", "damping", "encoder", "shaping"):
+        cells.append(f"from flexjoint.lessons import {name}\np_{name} = {name}.panel()\n"
+                     f"p_{name}.widget.add_class('bench-{name}')\np_{name}")
+    cells.append(PEER)
+    nb.cells = [nbformat.v4.new_code_cell(c) for c in cells]
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
                                  "language": "python"}
     return nbformat.writes(nb)
 
 
-#: Wait after moving the focus to another slider, before the key press (ms).
-FOCUS_SETTLE_MS = 150
+class DelayProxy:
+    """A TCP proxy on 127.0.0.1 that holds each chunk `delay` s in each direction."""
+
+    def __init__(self, target_port: int, delay: float = DELAY):
+        self.target, self.delay = target_port, delay
+        self.port = servers.free_port()
+        self.loop = asyncio.new_event_loop()
+        started = threading.Event()
+        self.thread = threading.Thread(target=self._run, args=(started,), daemon=True)
+        self.thread.start()
+        started.wait(10)
+
+    def _run(self, started):
+        asyncio.set_event_loop(self.loop)
+        server = self.loop.run_until_complete(
+            asyncio.start_server(self._client, "127.0.0.1", self.port))
+        started.set()
+        self.loop.run_until_complete(server.serve_forever())
+
+    async def _pump(self, reader, writer):
+        queue = asyncio.Queue()
+
+        async def send():
+            while True:
+                due, data = await queue.get()
+                if data is None:
+                    break
+                await asyncio.sleep(max(0.0, due - time.monotonic()))
+                writer.write(data)
+                await writer.drain()
+            writer.close()
+
+        sender = asyncio.ensure_future(send())
+        try:
+            while data := await reader.read(65536):
+                queue.put_nowait((time.monotonic() + self.delay, data))
+        except (ConnectionError, OSError):
+            pass
+        queue.put_nowait((0.0, None))
+        await sender
+
+    async def _client(self, reader, writer):
+        try:
+            up_reader, up_writer = await asyncio.open_connection("127.0.0.1", self.target)
+        except OSError:
+            writer.close()
+            return
+        await asyncio.gather(self._pump(reader, up_writer), self._pump(up_reader, writer),
+                             return_exceptions=True)
+
+    def stop(self):
+        self.loop.call_soon_threadsafe(self.loop.stop)
 
 
-def _press(page, handle, chart_sel, text_sel, key):
-    """One key press on a focused slider: (key -> chart ms or None, key -> readout ms).
+ARM = """([root, start]) => {
+    const view = document.querySelector(root + ' .fj-live') || document.querySelector(root);
+    const text = document.querySelector(root + ' .fj-readout-box') || document.querySelector(root);
+    const r = window.__fj = {start: null, chart: null, text: null};
+    const frame0 = view.dataset.frame;
+    const oc = new MutationObserver(() => {
+        if (r.chart === null && view.dataset.frame !== frame0) r.chart = performance.now(); });
+    oc.observe(view, {attributes: true, attributeFilter: ['data-frame']});
+    const ot = new MutationObserver(() => { if (r.text === null) r.text = performance.now(); });
+    ot.observe(text, {subtree: true, childList: true, characterData: true});
+    r.stop = () => { oc.disconnect(); ot.disconnect(); };
+    document.addEventListener(start, () => { if (r.start === null) r.start = performance.now(); },
+                              {capture: true});
+}"""
 
-    The focus moves first and the page is left alone for
-    :data:`FOCUS_SETTLE_MS`: a focus moving into another output makes
-    JupyterLab change the active cell and scroll, main-thread work that would
-    otherwise land inside the measured interval (a student presses keys on the
-    slider already in focus).
-    """
-    page.evaluate("(h) => document.querySelector(h).focus()", handle)
-    page.wait_for_timeout(FOCUS_SETTLE_MS)
-    page.evaluate(ARM, [chart_sel, text_sel])
-    page.keyboard.press(key)
-    done = ("() => window.__fj.key !== null && window.__fj.text !== null && "
-            + ("window.__fj.chart !== null" if chart_sel else "true"))
-    page.wait_for_function(done, timeout=10_000)
+
+def _event(page, root, slider, event, i):
+    """One event on `slider` of the view at `root`: (ms to the figure or None, ms to the readouts)."""
+    handle = page.locator(slider).first
+    handle.focus()
+    page.wait_for_timeout(120)       # JupyterLab's own answer to a focus change is not timed
+    start = "pointermove" if event == "drag" else "keydown"
+    page.evaluate(ARM, [root, start])
+    if event == "drag":
+        box = handle.bounding_box()
+        y = box["y"] + box["height"] / 2
+        x = box["x"] + box["width"] * (0.3 if i % 2 == 0 else 0.7)
+        page.mouse.move(x, y)
+        page.mouse.down()
+        page.mouse.move(x + (25 if i % 2 == 0 else -25), y, steps=5)
+        page.mouse.up()
+    else:
+        key = {"arrow": ("ArrowRight", "ArrowLeft"), "PageUp": ("PageUp", "PageDown")}[event]
+        page.keyboard.press(key[i % 2])
+    chart = root != ".peer-out"        # the peer has no chart
+    done = ("() => window.__fj.start !== null && window.__fj.text !== null"
+            + (" && window.__fj.chart !== null" if chart else ""))
+    page.wait_for_function(done, timeout=15_000)
     r = page.evaluate("() => { window.__fj.stop(); return window.__fj; }")
-    page.wait_for_timeout(150)
-    return (r["chart"] - r["key"] if chart_sel else None), r["text"] - r["key"]
+    page.wait_for_timeout(120)
+    return (r["chart"] - r["start"] if chart else None), r["text"] - r["start"]
 
 
-def _measure(page, handle, chart_sel, text_sel, samples, keys=("ArrowRight", "ArrowLeft")):
-    charts, texts = [], []
-    for i in range(samples):
-        chart, text = _press(page, handle, chart_sel, text_sel, keys[i % len(keys)])
-        texts.append(text)
-        if chart_sel:
-            charts.append(chart)
-    return charts, texts
+def _lab_frame_median(page) -> float:
+    from flexjoint.lessons.browser import ENTRY
+    from flexjoint.view.bundle import bundle
+    from flexjoint.view.live import UPLOT_JS
 
-
-def _alternate(page, targets, samples, keys=("ArrowRight", "ArrowLeft")):
-    """Measure several sliders press by press in turn: {name: (charts, texts)}.
-
-    A target is ``(handle, chart selector, readout selector)``, optionally
-    followed by its own keys (default `keys`)."""
-    out = {name: ([], []) for name in targets}
-    for i in range(samples):
-        for name, (handle, chart_sel, text_sel, *own) in targets.items():
-            these = own[0] if own else keys
-            chart, text = _press(page, handle, chart_sel, text_sel, these[i % len(these)])
-            out[name][0].append(chart)
-            out[name][1].append(text)
-    return out
-
-
-def _burst(page):
-    """20 fast presses on the stiffness slider; does the view end on the final value?"""
-    k0 = float(page.locator(".fj-lab .fj-slider-k .fj-shown").first.inner_text())
-    page.locator(".fj-lab .fj-slider-k input").first.focus()
-    for _ in range(20):
-        page.keyboard.press("ArrowRight")
-    servers.settle(page, quiet_ms=600)
-    shown = float(page.locator(".fj-lab .fj-slider-k .fj-shown").first.inner_text())
-    freq = servers.readout(page, "natural_frequency_hz")
-    image = page.evaluate("() => document.querySelector('.fj-lab .fj-charts canvas').toDataURL()")
-    page.keyboard.press("ArrowLeft")
-    page.keyboard.press("ArrowRight")
-    servers.settle(page, quiet_ms=600)
-    again = page.evaluate("() => document.querySelector('.fj-lab .fj-charts canvas').toDataURL()")
-    ok = (shown == min(k0 + 20 * 0.5, 32.0)
-          and freq == fj.fmt(fj.Joint(k=shown).natural_frequency_hz) and image == again)
-    return ok, shown, freq
+    code = bundle(ENTRY.with_name("lab.js"), prelude=UPLOT_JS.read_text(encoding="utf-8"))
+    return page.evaluate("""async (code) => {
+        const url = URL.createObjectURL(new Blob([code], {type: 'text/javascript'}));
+        const lab = await import(url);
+        let seed = 7;
+        const rand = () => { seed = (seed * 16807) % 2147483647; return seed / 2147483647; };
+        const times = [];
+        for (let i = 0; i < 220; i++) {
+            const values = {k: 1 + Math.round(rand() * 62) / 2, c: Math.round(rand() * 150) / 100,
+                            twist: Math.round((rand() - 0.5) * 40) / 100,
+                            u: Math.round((rand() - 0.5) * 40) / 20, load: 0.0,
+                            theta_dot0: 0.0, q_dot0: 0.0, time: Math.round(rand() * 100) / 100};
+            const t0 = performance.now();
+            lab.panelView(values);
+            if (i >= 20) times.push(performance.now() - t0);
+        }
+        times.sort((a, b) => a - b);
+        return times[times.length >> 1];
+    }""", code)
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--samples", type=int, default=20, help="key presses per slider")
+    parser.add_argument("--samples", type=int, default=12, help="events of each kind per view")
     args = parser.parse_args(argv)
     if not servers.CHROMIUM.exists():
         print(f"{servers.CHROMIUM} is missing: apt-get install -y chromium", file=sys.stderr)
         return 2
+    results = {(route, view, event): ([], []) for route in ("direct", "remote")
+               for view in [*VIEWS, "peer"] for event in EVENTS}
     with tempfile.TemporaryDirectory(prefix="fj-bench-") as tmp:
         home = Path(tmp)
-        with servers.jupyter_lab(home, {BENCH_NOTEBOOK: _notebook()}) as server, \
+        with servers.jupyter_lab(home, {BENCH_NOTEBOOK: _notebook(),
+                                        "remote_" + BENCH_NOTEBOOK: _notebook()}) as server, \
                 servers.chromium(home) as (context, blocked):
-            page = context.new_page()
-            servers.open_lab_in_jupyterlab(page, server, name=BENCH_NOTEBOOK)
-            page.locator(".peer-out").first.wait_for()
-            servers.settle(page)
-            lab_live, panel_live = ".fj-lab .fj-live", ".fj-panel .fj-live"
-            turns = _alternate(page, {
-                "lab": (".fj-lab .fj-slider-k input", lab_live, ".fj-lab .fj-readout-box"),
-                "panel": (".fj-panel .fj-slider-k input", panel_live,
-                          ".fj-panel .fj-readout-box"),
-                "peer": (".peer-slider .noUi-handle", None, ".peer-out")}, args.samples)
-            k_chart, k_text = turns["lab"]
-            p_chart, p_text = turns["panel"]
-            floor = turns["peer"][1]
-            t_chart, t_text = _measure(page, ".fj-lab .fj-slider-time input", lab_live,
-                                       ".fj-lab .fj-readout-box", args.samples)
-            jumps = ("PageUp", "PageDown")
-            leaps = _alternate(page, {
-                "lab": (".fj-lab .fj-slider-k input", lab_live, ".fj-lab .fj-readout-box",
-                        jumps),
-                "panel": (".fj-panel .fj-slider-k input", panel_live,
-                          ".fj-panel .fj-readout-box", jumps),
-                "peer": (".peer-slider .noUi-handle", None, ".peer-out")}, args.samples)
-            ok, k_final, freq = _burst(page)
+            proxy = DelayProxy(int(server.url.rsplit(":", 1)[1].rstrip("/")))
+            try:
+                remote = servers.Server.__new__(servers.Server)
+                remote.url, remote.token = f"http://127.0.0.1:{proxy.port}/", server.token
+                pages = {}
+                for route, srv, name in (("direct", server, BENCH_NOTEBOOK),
+                                         ("remote", remote, "remote_" + BENCH_NOTEBOOK)):
+                    page = pages[route] = context.new_page()
+                    page.set_viewport_size({"width": 1400, "height": 900})
+                    servers.open_lab_in_jupyterlab(page, srv, name=name, timeout=180_000)
+                    page.locator(".peer-out").first.wait_for()
+                    servers.settle(page)
+                for i in range(args.samples):
+                    for event in EVENTS:
+                        for route, page in pages.items():
+                            for view, root in VIEWS.items():
+                                slider = f"{root} input[type=range]"
+                                chart, text = _event(page, root, slider, event, i)
+                                results[(route, view, event)][0].append(chart)
+                                results[(route, view, event)][1].append(text)
+                            if event != "drag":    # the peer: a noUi handle, keys only
+                                _, text = _event(page, ".peer-out", ".peer-slider .noUi-handle",
+                                                 event, i)
+                                results[(route, "peer", event)][1].append(text)
+                frame_ms = _lab_frame_median(pages["direct"])
+            finally:
+                proxy.stop()
     med = statistics.median
-
-    def paired(texts, floor=floor):  # median over rounds of readout / the peer's, same round
-        return med(a / b for a, b in zip(texts, floor))
-
-    def verdict(ok):
-        return "PASS" if ok else "FAIL"
-
-    print(f"samples per slider: {args.samples} (key press -> changed page content, ms)")
-    print(f"peer (bare slider -> kernel -> HTML label) median {med(floor):.1f} ms")
-    print(f"replay-time slider: chart median {med(t_chart):.1f} ms, readout median "
-          f"{med(t_text):.1f} ms")
-    print(f"lab stiffness slider: chart {med(k_chart):.1f} ms = {med(k_chart) / med(floor):.2f}x "
-          f"peer, readout {med(k_text):.1f} ms = {paired(k_text):.2f}x peer "
-          f"(max chart {max(k_chart):.1f} ms)")
-    ratio = med(p_chart) / med(k_chart)
-    print(f"lesson 03 panel stiffness slider: chart {med(p_chart):.1f} ms = {ratio:.2f}x the lab "
-          f"(target <= 60 ms and <= 1.3x: {verdict(med(p_chart) <= 60 and ratio <= 1.3)}), "
-          f"readout {med(p_text):.1f} ms = {paired(p_text):.2f}x peer")
-    for name, texts in (("lab", k_text), ("lesson-panel", p_text)):
-        if med(floor) <= 30:    # the round trip leaves room: the absolute target applies
-            target = f"target <= 30 ms: {verdict(med(texts) <= 30)}"
-        else:                   # no kernel answer can beat the round trip: compare with it
-            target = (f"the peer alone takes over 30 ms, so the target is <= 1.3x the peer: "
-                      f"{verdict(paired(texts) <= 1.3)}")
-        print(f"{name} readouts: {med(texts):.1f} ms = {paired(texts):.2f}x the peer in the same "
-              f"round ({target})")
-    leap_floor = leaps["peer"][1]
-    for name, label in (("lab", "lab"), ("panel", "lesson-panel")):
-        texts = leaps[name][1]
-        print(f"{label} readouts after a jump (PageUp/PageDown, no entry ahead: a kernel round "
-              f"trip): {med(texts):.1f} ms = {paired(texts, leap_floor):.2f}x the peer in the "
-              f"same round ({med(leap_floor):.1f} ms)")
-    print(f"burst of 20 presses: final k = {k_final:g} N m/rad, natural frequency {freq} Hz, "
-          f"final chart identical to a fresh render: {'yes' if ok else 'NO'}")
+    print(f"events per view and kind: {args.samples}; remote route: {1000 * DELAY:.0f} ms each "
+          "way (median ms from the event to the changed figure / readouts)")
+    worst = {}
+    ok = True
+    for view in VIEWS:
+        for event in EVENTS:
+            line = [f"{view:>11} {event:>6}:"]
+            for route in ("direct", "remote"):
+                charts, texts = results[(route, view, event)]
+                c, t = med(charts), med(texts)
+                worst[(route, view)] = max(worst.get((route, view), 0.0), c, t)
+                ok &= c <= 25 and t <= 25
+                line.append(f"{route} figure {c:5.1f} readouts {t:5.1f}")
+            d = max(med(results[("direct", view, event)][0]), med(results[("direct", view, event)][1]))
+            r = max(med(results[("remote", view, event)][0]), med(results[("remote", view, event)][1]))
+            ok &= r <= 1.2 * d
+            line.append(f"remote/direct {r / d:.2f}")
+            print("  ".join(line))
+    for event in ("arrow", "PageUp"):
+        d = med(results[("direct", "peer", event)][1])
+        r = med(results[("remote", "peer", event)][1])
+        print(f"       peer {event:>6}: direct {d:5.1f} ms, remote {r:5.1f} ms (a kernel round trip)")
+    print(f"lab browser view, one frame of 1001 instants: median {frame_ms:.3f} ms "
+          f"(target <= 1 ms: {'PASS' if frame_ms <= 1.0 else 'FAIL'})")
     print(f"requests leaving 127.0.0.1: {len(blocked)}")
-    print(f"lesson-panel median {med(p_chart):.0f} ms, lab median {med(k_chart):.0f} ms")
-    return 0 if ok else 1
+    print(f"every median <= 25 ms and remote <= 1.2x direct: {'PASS' if ok else 'FAIL'}")
+    panels = [v for v in VIEWS if v != "lab"]
+    print(f"remote: lab {worst[('remote', 'lab')]:.0f} ms, panels "
+          f"{max(worst[('remote', v)] for v in panels):.0f} ms; direct: lab "
+          f"{worst[('direct', 'lab')]:.0f} ms, panels {max(worst[('direct', v)] for v in panels):.0f} ms")
+    return 0 if ok and frame_ms <= 1.0 else 1
 
 
 if __name__ == "__main__":

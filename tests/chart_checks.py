@@ -63,12 +63,13 @@ def curve(source, key):
     return np.atleast_1d(x), np.atleast_1d(y)
 
 
-def sent(panel, key):
-    """``(x, y)`` of curve `key` as the browser receives it (float32 bytes)."""
-    from flexjoint.view.live import unpack
+def drawn_spec(panel, i=0):
+    """The chart spec the browser builds for plot `i` of the panel's current view.
 
-    keys = [[c.key for c in p.curves] for p in panel.current.plots]
-    for plot_keys, cols in zip(keys, unpack(panel.widget.data, panel.widget.frame["index"])):
-        if key in plot_keys:
-            return cols[plot_keys.index(key)]
-    raise KeyError(key)
+    The browser computes the view (its ``panelView``, held to the Python view by
+    ``tests/js/test_panels.py``) and builds each chart with ``plotSpec``, the twin
+    of :func:`flexjoint.view.live.plot_spec`.
+    """
+    from flexjoint.view.live import plot_spec
+
+    return plot_spec(panel.current.plots[i], f"plot{i}")

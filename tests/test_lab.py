@@ -26,9 +26,10 @@ from flexjoint.lessons.lab import (
     LabState,
     Settings,
     lab_figure,
+    panel_view,
     readout_html,
 )
-from flexjoint.view.live import STATIC_CLASS, LiveView, unpack
+from flexjoint.view.live import STATIC_CLASS, LiveView
 
 
 def shown(state, *keys):
@@ -124,22 +125,22 @@ def test_cumulative_damper_loss_needs_an_even_grid():
         cumulative_damper_loss(r)
 
 
-def test_the_browser_gets_every_series_in_panel_order():
+def test_the_lab_view_holds_every_series_in_panel_order():
     lab = Lab(Settings(c=0.2, u=0.5))
     order = [[key for key, *_ in series] for _, _, _, series in PANELS]
-    curves = unpack(lab.widget.data, lab.widget.frame["index"])
-    n_sent = GRID[::CHART_STRIDE].size
-    assert n_sent == 501 and [len(c) for c in curves] == [len(o) for o in order]
+    view = panel_view(**lab.widget.values)
+    sent = GRID[::CHART_STRIDE]
+    assert sent.size == 501 and [[c.key for c in p.curves] for p in view.plots] == order
     series = lab.state.series()
-    for keys, cols in zip(order, curves):
-        for key, (t, y) in zip(keys, cols):
-            np.testing.assert_allclose(t, GRID[::CHART_STRIDE], rtol=1e-7)
-            np.testing.assert_allclose(y, series[key][::CHART_STRIDE], rtol=2e-7, atol=1e-9)
+    for plot in view.plots:
+        for curve in plot.curves:
+            np.testing.assert_array_equal(curve.x, sent)
+            np.testing.assert_array_equal(curve.y, series[curve.key][::CHART_STRIDE])
+        assert plot.cursor == 0.1 and plot.cursor_label == "Replay time 0.10 s"
     eq = (0.08 * 0.5) / (0.1 * 8.0)  # (Jl*u + Jm*load) / ((Jm + Jl) k)
     np.testing.assert_allclose(series["twist_eq"], eq, rtol=1e-15)
-    # one time axis, sent once for all eight curves
-    assert len(lab.widget.data) == 4 * n_sent * (1 + sum(len(o) for o in order))
     assert [p["title"] for p in lab.widget.spec["plots"]] == [t for _, t, _, _ in PANELS]
+    assert lab.widget.spec["view"] == "lab"    # lab.js computes it in the browser
 
 
 @pytest.mark.parametrize("changes, fragment", [
@@ -198,31 +199,50 @@ def test_lab_widget_buttons_and_sliders():
     assert repr(lab) == ("Lab(k=8, c=0, twist=0.1, u=0, load=0, theta_dot0=0, "
                          "q_dot0=0, time=0.1)")
     assert "0x" not in repr(lab.widget)
-    assert 'data-key="twist">-0.061727<' in lab.widget.readouts
 
-    data = lab.widget.data
+    def shown():  # what the browser shows for the lab's values (lab.js is its twin)
+        return panel_view(**lab.widget.values).readouts_html
+
+    assert 'data-key="twist">-0.061727<' in shown()
     lab.buttons["damped"].click()
     assert lab.sliders["c"].value == fj.PRESETS["damped"].c
-    assert lab.widget.values["c"] == fj.PRESETS["damped"].c          # the slider moved too
-    assert 'data-key="twist">-0.016094<' in lab.widget.readouts
-    assert 'data-key="transmitted_torque">-0.337821<' in lab.widget.readouts
-    assert lab.widget.data != data
+    assert lab.state.settings.c == fj.PRESETS["damped"].c            # the state followed
+    assert 'data-key="twist">-0.016094<' in shown()
+    assert 'data-key="transmitted_torque">-0.337821<' in shown()
+    assert fj.fmt(lab.state.readouts()["twist"]) == "-0.016094"
 
     lab.sliders["k"].value = 16.0
     hz = fj.fmt(fj.Joint(k=16).natural_frequency_hz)
-    assert f'data-key="natural_frequency_hz">{hz}<' in lab.widget.readouts
+    assert f'data-key="natural_frequency_hz">{hz}<' in shown()
 
-    data = lab.widget.data
-    lab.widget.set_state({"values": {**lab.widget.values, "time": 0.42}, "request": 3})
-    assert lab.widget.frame["cursors"] == [0.42] * 3 and lab.widget.data == data
-    assert lab.widget.frame["ack"] == 3
-    assert "Readouts at 0.42 s" in lab.widget.readouts
+    # the browser moves the replay time: the kernel learns it, the experiment stays solved
+    solved = lab.state.response
+    lab.widget.set_state({"values": {**lab.widget.values, "time": 0.42}})
+    assert lab.state.settings.time == 0.42 and lab.state.response is solved
+    assert "Readouts at 0.42 s" in shown()
 
     lab.buttons["reset"].click()
     assert lab.state.settings == Settings()
     assert [lab.sliders[ctl.name].value for ctl in CONTROLS] == [
         getattr(Settings(), ctl.name) for ctl in CONTROLS]
-    assert 'data-key="twist">-0.061727<' in lab.widget.readouts
+    assert 'data-key="twist">-0.061727<' in shown()
+
+
+def test_each_button_carries_the_values_its_preset_sets():
+    buttons = {b["name"]: b for b in Lab().widget.spec["buttons"]}
+    for name, p in fj.PRESETS.items():
+        state = LabState(Settings(time=0.37))
+        state.apply_preset(name)   # the Python reference: the preset, replay time kept
+        moved = {**Lab(Settings(time=0.37)).widget.values, **buttons[name]["values"]}
+        assert Settings(**moved) == state.settings, name
+    assert Settings(**buttons["reset"]["values"]) == Settings()
+
+
+def test_values_the_lab_refuses_leave_the_state_as_it_was():
+    lab = Lab()
+    before = lab.state.settings
+    lab.widget.set_state({"values": {**lab.widget.values, "k": 1e9}})   # a tampered page
+    assert lab.state.settings == before
 
 
 def test_lab_sliders_are_labelled_with_their_units():
@@ -241,10 +261,11 @@ def test_regime_line_follows_damping_across_critical():
     seen = []
     for c in (0.0, 0.5, 0.71, 0.72, 1.5):
         lab.sliders["c"].value = c
-        seen.append(re.search(r'data-regime="(\w+)"', lab.widget.status).group(1))
+        line = panel_view(**lab.widget.values).status_html
+        seen.append(re.search(r'data-regime="(\w+)"', line).group(1))
     assert 0.71 < critical < 0.72
     assert seen == ["undamped", "underdamped", "underdamped", "overdamped", "overdamped"]
-    assert "0.7155 N m s/rad" in lab.widget.status
+    assert "0.7155 N m s/rad" in line
 
 
 def test_initial_speed_without_torque_keeps_the_mean_turning():

@@ -10,7 +10,7 @@ import re
 
 import numpy as np
 import pytest
-from chart_checks import convention_problems
+from chart_checks import convention_problems, drawn_spec
 
 import flexjoint as fj
 from flexjoint.lessons import common, damping, energy, numerical
@@ -123,9 +123,7 @@ def test_damping_panel_names_the_regime_live(expm_reference):
     assert got["Critical damping c_crit (N m s/rad)"] == "0.715542"  # seed
     assert got["Regime"] == "underdamped"
     assert got["Twist δ at 0.1 s (rad)"] == "-0.016094"              # seed
-    data = p.widget.data
     p.set(c=1.0)
-    assert p.widget.data != data
     assert p.readout_values()["Regime"] == "overdamped"
     assert p.current.note == fj.status(fj.solve(fj.Joint(k=8, c=1.0), 0.1, theta0=0.1))
     twist = _curve(p, "twist")
@@ -134,7 +132,7 @@ def test_damping_panel_names_the_regime_live(expm_reference):
     # the twist takes its regime's colour and line style, as in the four-regime figure
     from flexjoint.view.style import COLORS, REGIME_LINESTYLES
     assert (twist.color, twist.linestyle) == ("overdamped", REGIME_LINESTYLES["overdamped"])
-    series = p.widget.spec["plots"][0]["series"]
+    series = drawn_spec(p)["series"]
     assert series[0]["color"] == COLORS["overdamped"] and series[0]["label"] == "twist, overdamped"
     assert series[1]["color"] == COLORS["undamped"] != COLORS["critical"]
     p.set(k=32.0, c=0.0)
@@ -142,7 +140,7 @@ def test_damping_panel_names_the_regime_live(expm_reference):
     assert got["Regime"] == "undamped"
     assert float(got["Critical damping c_crit (N m s/rad)"]) == pytest.approx(
         2 * math.sqrt(32 * MU), abs=5e-7)
-    assert "undamped" in p.widget.frame["description"]
+    assert "undamped" in p.current.description
 
 
 def _curve(panel, key):
@@ -207,7 +205,7 @@ def test_energy_panel_updates_the_ledger():
     p.set(c=0.5, time=1.0)
     r = fj.solve(fj.Joint(k=8, c=0.5), 1.0, theta0=0.1)
     assert p.readout_values()["Damper loss, exact (J)"] == fj.fmt(r.damper_loss_exact)
-    assert p.widget.frame["cursors"] == [1.0]
+    assert [plot.cursor for plot in p.current.plots] == [1.0]
 
 
 # -- lesson 06 ------------------------------------------------------------------------

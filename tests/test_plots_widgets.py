@@ -11,7 +11,7 @@ import sys
 
 import numpy as np
 import pytest
-from chart_checks import UNIT, curve, sent
+from chart_checks import UNIT, curve
 
 import flexjoint as fj
 from flexjoint.lessons import common, coupling, damping, modal, numerical, start, twist
@@ -167,31 +167,25 @@ def test_hold_panel_update_changes_readouts_and_lines():
     assert p.readout_values()["Static twist δ = τl/k (rad)"] == "0.062500"   # seed
     assert p.readout_values()["Static twist (degrees)"] == "3.581"             # seed: about 3.58
     assert p.readout_values()["Twist at 0.1 s from zero twist (rad)"] == "0.072559"  # seed
-    data_before = p.widget.data
     p.set(k=16.0)
     expected = fj.solve(fj.Joint(k=16, c=0.2), common.time_grid(), u=0.5, load=0.5)
     np.testing.assert_allclose(curve(p, "twist")[1], expected.twist, rtol=0, atol=1e-15)
     np.testing.assert_allclose(curve(p, "equilibrium")[1], 0.03125)
-    # ...and the browser gets the same curves as float32
-    t32, twist32 = sent(p, "twist")
-    np.testing.assert_allclose(t32, common.time_grid(), rtol=1e-7)
-    np.testing.assert_allclose(twist32, expected.twist, rtol=1e-6, atol=1e-9)
+    np.testing.assert_array_equal(curve(p, "twist")[0], common.time_grid())
     assert p.readout_values()["Static twist δ = τl/k (rad)"] == "0.031250"    # seed
-    assert "0.031250" in p.widget.readouts
-    assert p.widget.data != data_before
+    assert "0.031250" in panel.readout_html(p.current)
     assert p.controls["k"].value == 16.0
 
 
 def test_moving_a_slider_updates_the_panel():
     p = modal.panel()
-    p.widget.set_state({"values": {"k": 8.0, "u": 0.5, "load": 0.0}, "request": 7})  # a browser move
+    p.widget.set_state({"values": {"k": 8.0, "u": 0.5, "load": 0.0}})  # a browser move
     got = p.readout_values()
     assert got["Relative equilibrium δ_eq (rad)"] == "0.050000"      # seed
     assert got["Common acceleration (rad/s²)"] == "5.000000"         # seed
     r = fj.solve(fj.Joint(k=8), common.time_grid(), theta0=0.1, u=0.5)
     np.testing.assert_allclose(curve(p, "mean")[1], r.mean_angle, atol=1e-15)
-    assert "5.000" in p.widget.frame["description"]
-    assert p.widget.frame["ack"] == 7                                  # the browser may send again
+    assert "5.000" in p.current.description
     p.controls["u"].value = 0.0          # from code, the same path
     assert p.readout_values()["Common acceleration (rad/s²)"] == "0.000000"
 
@@ -233,7 +227,7 @@ def test_gear_panel_preserves_energy_and_power():
     assert not any(re.search(r"\([^()]*\) \(", label) for label in got), "a doubled unit"
 
 
-def test_panel_set_rejects_unknown_controls_and_shows_errors_as_text():
+def test_panel_set_rejects_unknown_controls_and_a_view_error_names_the_parameter():
     p = twist.panel()
     with pytest.raises(ValueError, match="unknown control"):
         p.set(stiffness=3)
@@ -242,9 +236,9 @@ def test_panel_set_rejects_unknown_controls_and_shows_errors_as_text():
         return twist.panel_view(k=k) if k > 0 else fj.Joint(k=k)
 
     q = panel.LivePanel(bad_view, {"k": panel.slider("k", 8.0, -1.0, 10.0, 0.5, "N m/rad")})
-    q.set(k=-1.0)
-    assert "k (N m/rad) must be greater than 0" in q.widget.readouts
-    assert q.widget.frame["ack"] == q.widget.request         # the browser is not left waiting
+    q.set(k=-1.0)                                  # the browser would say "Cannot compute"
+    with pytest.raises(ValueError, match=r"k \(N m/rad\) must be greater than 0"):
+        q.current
 
 
 def test_every_readout_row_is_read_with_its_label():

@@ -461,19 +461,25 @@ function live(model, host) {
       }
       controlArea.appendChild(bar);
     }
-    root.appendChild(controlArea);
-    const body = el("div", "fj-body");
+    // Two columns: the controls and the charts, and beside them the readouts, which stay in
+    // sight (sticky) while any slider of the view is on the screen; one column only where
+    // the view itself is too narrow for both (live.css).
+    const frame = el("div", "fj-frame");
+    const main = el("div", "fj-main");
+    main.appendChild(controlArea);
     chartBox = el("div", "fj-charts");
     chartBox.style.maxWidth = (spec.chart_width || 560) + "px";
     descBox = el("p", "fj-description");
     descBox.id = id + "-description";
-    body.appendChild(chartBox);
+    main.appendChild(chartBox);
+    const side = el("div", "fj-side");
     readoutBox = el("div", "fj-readout-box");
     readoutBox.setAttribute("aria-live", "polite");
     readoutBox.setAttribute("role", "region");
     readoutBox.setAttribute("aria-label", spec.readouts_label || "Readouts");
-    body.appendChild(readoutBox);
-    root.appendChild(body);
+    side.appendChild(readoutBox);
+    frame.append(main, side);
+    root.appendChild(frame);
     showValues();
     update();
     const again = refocus && document.getElementById(refocus);
@@ -501,7 +507,7 @@ function live(model, host) {
       lastWidth = w;
       for (const { u } of plots) u.setSize({ width: w, height: u.height });
     });
-    resize.observe(chartBox.parentElement);
+    resize.observe(chartBox);
   }
   root.dataset.ready = "true";
   return () => {

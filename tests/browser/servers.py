@@ -278,13 +278,11 @@ def settle(page, quiet_ms=400, timeout_ms=10_000):
 
 
 def readouts_during_key_press(page, root, name, key="ArrowRight") -> dict:
-    """Press `key` on slider `name` of the live view under `root`; the readouts' text seen
-    inside the slider's ``input`` event (before any kernel message can be handled), before
-    the press, and once the view has settled on the kernel's answer."""
+    """Press `key` on slider `name` of the live view under `root`: the readouts' text seen
+    inside the slider's ``input`` event -- the same task as the key press, before the page
+    can handle any message from a kernel -- and before the press."""
     handle = page.locator(f"{root} .fj-slider-{name} input").first
     handle.focus()
-    page.wait_for_selector(f'{root} .fj-live[data-ahead="{name}"]', state="attached",
-                           timeout=10_000)
     before = page.evaluate("""([root, name]) => {
         const input = document.querySelector(`${root} .fj-slider-${name} input`);
         const box = document.querySelector(`${root} .fj-readout-box`);

@@ -6,15 +6,17 @@ is checked against :class:`flexjoint.Joint` computed here.
 
 from __future__ import annotations
 
+import re
+
 import pytest
 from servers import (
     readout,
-    readouts_during_key_press,
     settle,
     wait_for_lab,
 )
 
 import flexjoint as fj
+from flexjoint.lessons.lab import panel_view
 
 pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.timeout(240)]
 
@@ -157,24 +159,69 @@ def test_a_move_rewrites_only_the_readouts_that_change(notebook):
     assert not page.page_errors, page.page_errors
 
 
-def test_a_key_press_shows_its_readouts_without_waiting_for_the_kernel(notebook):
-    # The kernel has sent the readouts one step either side of the focused slider,
-    # so the press shows them in its own event; the kernel's answer then agrees.
+def _values(page) -> dict:
+    """The lab's slider values as the page shows them (each slider's shown text)."""
+    return page.evaluate("""() => Object.fromEntries([...document.querySelectorAll(
+        '.fj-lab .fj-control')].map(row => [row.className.match(/fj-slider-(\\S+)/)[1],
+        Number(row.querySelector('.fj-shown').textContent)]))""")
+
+
+def _python_readouts(page) -> dict:
+    """What Python's lab view shows at the page's values: {readout key: text}."""
+    html = panel_view(**_values(page)).readouts_html
+    return dict(re.findall(r'data-key="(\w+)">([^<]*)<', html))
+
+
+def _seen_in_the_event(page, event, selector, act):
+    """The readouts' text inside the first `event` on `selector` that `act()` causes."""
+    page.evaluate("""([event, selector]) => {
+        const target = document.querySelector(selector);
+        const box = document.querySelector('.fj-lab .fj-readout-box');
+        window.__fjSeen = null;
+        target.addEventListener(event, () => { window.__fjSeen = box.textContent; },
+                                {once: true});
+    }""", [event, selector])
+    act()
+    page.wait_for_function("() => window.__fjSeen !== null", timeout=10_000)
+    return page.evaluate("() => window.__fjSeen")
+
+
+def test_every_slider_event_is_answered_in_its_own_task(notebook):
+    # The browser computes (lab.js): whatever moves a slider -- a key, a page jump, the
+    # ends, a drag, a preset, Reset -- shows its readouts inside that event, before the page
+    # could handle any kernel message; they are what Python's lab view gives there.
     page = _lab(notebook)
-    seen = readouts_during_key_press(page, ".fj-lab", "k")
-    expected = fj.fmt(fj.Joint(k=8.5).natural_frequency_hz)
-    assert "3.558813" in seen["before"]
-    assert expected in seen["during"], seen["during"]
+    k = ".fj-lab .fj-slider-k input"
+    events = [("ArrowRight", "input", k), ("PageUp", "input", k), ("End", "input", k),
+              ("Home", "input", k)]
+    for key, event, selector in events:
+        page.locator(selector).focus()
+        seen = _seen_in_the_event(page, event, selector, lambda: page.keyboard.press(key))
+        want = _python_readouts(page)
+        assert want["natural_frequency_hz"] in seen, (key, _values(page))
+        assert readout(page, "natural_frequency_hz") == want["natural_frequency_hz"], key
+    assert _values(page)["k"] == 1.0                           # Home: the slider's low end
+    # a 25 px drag of the replay time, then a preset and Reset (buttons)
+    box = page.locator(".fj-lab .fj-slider-time input").bounding_box()
+    y = box["y"] + box["height"] / 2
+    x = box["x"] + box["width"] * 0.1
+
+    def drag():
+        page.mouse.move(x, y)
+        page.mouse.down()
+        page.mouse.move(x + 25, y, steps=5)
+        page.mouse.up()
+
+    seen = _seen_in_the_event(page, "input", ".fj-lab .fj-slider-time input", drag)
     settle(page)
-    assert readout(page, "natural_frequency_hz") == expected
-    final = page.locator(".fj-lab .fj-readout-box").first.text_content()
-    assert final == seen["during"]
-    # the replay time, and back down along it
-    seen = readouts_during_key_press(page, ".fj-lab", "time", "ArrowLeft")
-    settle(page)
-    assert seen["during"] != seen["before"]
-    assert page.locator(".fj-lab .fj-readout-box").first.text_content() == seen["during"]
-    assert "Readouts at 0.09 s" in seen["during"]
+    assert _values(page)["time"] > 0.1 and readout(page, "twist") == _python_readouts(page)["twist"]
+    for button in ("damped", "reset"):
+        selector = f".fj-lab .fj-preset-{button}"
+        seen = _seen_in_the_event(page, "click", selector,
+                                  lambda: page.locator(selector).first.click())
+        want = _python_readouts(page)
+        assert want["twist"] in seen and want["transmitted_torque"] in seen, button
+    assert readout(page, "twist") == SEED_DEFAULT["twist"]     # Reset: the free release
     assert not page.page_errors, page.page_errors
 
 

@@ -1,31 +1,28 @@
-"""The live view's message protocol, message by message, in a blank Chromium page.
+"""The live view's contract with its model, event by event, in a blank Chromium page.
 
-The module the kernel ships (``LiveView._esm``: vendored uPlot and ``live.js``)
-runs against a stand-in model: it keeps the browser's writes and lets a test
-play the kernel's messages in any order, which a running kernel cannot be made
-to do on purpose. Each test ends by checking what the page shows once every
-message is handled.
+The course's module (``course_js()``, what CourseView ships: uPlot, ``live.js`` and every lesson's browser
+view) runs against a stand-in model: Backbone's get/set/on, with ``save_changes()``
+recording what would be sent to the kernel and ``kernel(state)`` playing an update from
+it. So a test can check what a running kernel cannot be made to show on purpose: that a
+move is computed and drawn before anything is sent, that a drag sends at most once a
+frame, that the kernel's own moves are drawn, and that a value the view refuses is said
+plainly instead of breaking the page.
 """
 
 from __future__ import annotations
 
 import pytest
 
-from flexjoint.view.live import LiveView
-from flexjoint.view.panel import slider
+from flexjoint.lessons import modal
+from flexjoint.lessons.browser import course_js
 
 pytestmark = [pytest.mark.browser, pytest.mark.timeout(120)]
 
-#: A stand-in for the widget model: Backbone's get/set/on and change events,
-#: save_changes() records what would be sent; kernel(state) plays an update.
 HARNESS = """async ([code, state]) => {
     class Model {
-        constructor(s) { this.s = s; this.h = {}; this.sent = []; this.msgs = []; this.diff = {}; }
+        constructor(s) { this.s = s; this.h = {}; this.sent = []; this.diff = {}; }
         get(k) { return this.s[k]; }
-        set(k, v) {
-            if (JSON.stringify(this.s[k]) === JSON.stringify(v)) return;
-            this.s[k] = v; this.diff[k] = v; this.fire(k);
-        }
+        set(k, v) { this.s[k] = v; this.diff[k] = v; this.fire(k); }
         fire(k) { (this.h['change:' + k] || []).forEach(f => f()); }
         on(e, f) { (this.h[e] ||= []).push(f); }
         off() {}
@@ -33,95 +30,86 @@ HARNESS = """async ([code, state]) => {
             if (Object.keys(this.diff).length) this.sent.push(JSON.parse(JSON.stringify(this.diff)));
             this.diff = {};
         }
-        send(c) { this.msgs.push(c); }
-        kernel(state) {
-            for (const k in state) this.s[k] = state[k];
-            for (const k in state) this.fire(k);
-        }
+        send() {}
+        kernel(state) { for (const k in state) { this.s[k] = state[k]; this.fire(k); } }
     }
     const url = URL.createObjectURL(new Blob([code], {type: 'text/javascript'}));
-    const live = (await import(url)).default;
+    const live = await import(url);
     const host = document.createElement('div');
+    host.style.width = '900px';
     document.body.appendChild(host);
     window.m = new Model(state);
     live.render({model: window.m, el: host});
 }"""
 
-SPEC = {"layout": "panel", "plots": [],
-        "controls": [{**slider("k", 8.0, 2.0, 32.0, 0.5, "N m/rad").spec(), "name": "k"},
-                     {**slider("c", 0.5, 0.0, 1.5, 0.01, "N m s/rad").spec(), "name": "c"}]}
-
-
-def _entry(k, c=0.5):
-    return {"values": {"k": k, "c": c}, "readouts": f"<p>R({k:g})</p>", "status": ""}
-
 
 @pytest.fixture
 def view(page):
+    panel = modal.panel()
     page.set_content("<!doctype html><html><body></body></html>")
-    page.evaluate(HARNESS, [LiveView._esm, {
-        "spec": SPEC, "values": {"k": 8.0, "c": 0.5}, "readouts": "<p>R(8)</p>", "status": "",
-        "frame": {}, "ahead": {}, "data": None}])
+    page.evaluate(HARNESS, [course_js(),
+                            {"spec": panel.widget.spec, "values": panel.widget.values}])
     yield page
     assert not page.page_errors, page.page_errors
 
 
-def _sliders(page):
-    return page.evaluate("() => [...document.querySelectorAll('input.fj-range')].map("
-                         "i => i.getAttribute('aria-valuetext'))")
+def _readout(page, label):
+    return page.evaluate("""(label) => [...document.querySelectorAll('.fj-readout-table tr')]
+        .find(r => r.querySelector('th').textContent === label).querySelector('td').textContent""",
+        label)
 
 
-def _readouts(page):
-    return page.locator(".fj-readout-box").inner_text()
+def test_a_key_press_is_drawn_before_anything_is_sent(view):
+    label = "Natural frequency (Hz)"
+    assert _readout(view, label) == modal.panel().readout_values()[label]
+    seen = view.evaluate("""() => {
+        const input = document.querySelector('.fj-slider-k input');
+        input.focus();
+        input.value = '8.5';
+        input.dispatchEvent(new Event('input'));      // what a key press fires
+        return {frame: document.querySelector('.fj-live').dataset.frame, sent: m.sent.length};
+    }""")
+    panel = modal.panel()
+    panel.set(k=8.5)
+    assert _readout(view, label) == panel.readout_values()[label]   # computed in that event
+    assert seen["sent"] == 0                                         # nothing waited for
+    view.wait_for_function("() => m.sent.length === 1")             # the kernel learns it
+    assert view.evaluate("() => m.sent[0].values.k") == 8.5
 
 
-def _sent(page):
-    return page.evaluate("() => m.sent")
+def test_a_drag_sends_at_most_once_a_frame_and_ends_on_the_last_value(view):
+    view.evaluate("""() => {
+        const input = document.querySelector('.fj-slider-k input');
+        for (const v of [9, 9.5, 10, 10.5, 11]) {
+            input.value = String(v);
+            input.dispatchEvent(new Event('input'));
+        }
+    }""")
+    view.wait_for_function("() => m.sent.length >= 1")
+    view.wait_for_timeout(100)
+    sent = view.evaluate("() => m.sent")
+    assert len(sent) == 1 and sent[-1]["values"]["k"] == 11.0
+    panel = modal.panel()
+    panel.set(k=11.0)
+    label = "Natural frequency (Hz)"
+    assert _readout(view, label) == panel.readout_values()[label]
 
 
-def test_a_burst_that_comes_back_to_the_values_in_flight_does_not_stall(view):
-    page = view
-    page.focus("input.fj-range")
-    for key in ("ArrowRight", "ArrowRight", "ArrowLeft"):     # 8.5 in flight, then 9, then 8.5
-        page.keyboard.press(key)
-    assert _sent(page) == [{"values": {"k": 8.5, "c": 0.5}, "request": 1}]
-    page.evaluate("() => m.kernel({readouts: '<p>R(8.5)</p>'})")
-    page.evaluate("() => m.kernel({frame: {ack: 1}})")
-    # nothing new to ask: no request without values (the kernel would never answer it)
-    assert _sent(page) == [{"values": {"k": 8.5, "c": 0.5}, "request": 1}]
-    assert _readouts(page) == "R(8.5)" and _sliders(page)[0] == "8.5 N m/rad"
-    page.keyboard.press("ArrowRight")        # the next press goes out at once, not after 4 s
-    assert _sent(page)[-1] == {"values": {"k": 9.0, "c": 0.5}, "request": 2}
+def test_a_move_made_by_the_kernel_is_drawn(view):
+    view.evaluate("() => m.kernel({values: {k: 16.0, u: 0.5, load: 0.0}})")   # panel.set
+    panel = modal.panel()
+    panel.set(k=16.0, u=0.5)
+    for label in ("Natural frequency (Hz)", "Common acceleration (rad/s²)"):
+        assert _readout(view, label) == panel.readout_values()[label]
+    assert view.locator(".fj-slider-k input").get_attribute("aria-valuetext") == "16.0 N m/rad"
+    assert view.evaluate("() => m.sent.length") == 0            # nothing echoed back
 
 
-def test_a_rebuild_while_a_change_waits_shows_the_waiting_values(view):
-    page = view
-    page.focus("input.fj-range")
-    page.keyboard.press("ArrowRight")        # 8.5 in flight
-    page.keyboard.press("ArrowRight")        # 9 waits
-    page.evaluate("(s) => m.kernel({spec: s})", {**SPEC, "title": "Another regime"})
-    assert _sliders(page) == ["9.0 N m/rad", "0.50 N m s/rad"]
-    assert page.evaluate("() => document.activeElement.id").endswith("-k")
-
-
-def test_readouts_ahead_show_at_once_and_older_answers_do_not_overwrite_them(view):
-    page = view
-    page.evaluate("(a) => m.kernel({ahead: a})", {"name": "k", "entries": [_entry(8.5),
-                                                                          _entry(7.5)]})
-    page.focus("input.fj-range")
-    page.keyboard.press("ArrowRight")        # 8.5: in `ahead`
-    assert _readouts(page) == "R(8.5)"
-    page.keyboard.press("ArrowRight")        # 9: not in `ahead`, waits behind 8.5
-    assert _readouts(page) == "R(8.5)"
-    page.evaluate("() => m.kernel({readouts: '<p>R(8.5)</p>'})")
-    page.evaluate("() => m.kernel({frame: {ack: 1}})")      # 9 goes out now
-    page.evaluate("(a) => m.kernel({ahead: a})", {"name": "k", "entries": [_entry(9.0),
-                                                                          _entry(8.0)]})
-    assert _readouts(page) == "R(9)"         # shown from the new `ahead` before its answer
-    page.keyboard.press("ArrowLeft")         # 8.5: waits behind 9, not in `ahead`
-    page.evaluate("() => m.kernel({readouts: '<p>R(9)</p>'})")    # the answer to 9 is shown
-    assert _readouts(page) == "R(9)"
-    page.evaluate("() => m.kernel({frame: {ack: 2}})")
-    page.evaluate("() => m.kernel({readouts: '<p>R(8.5)</p>', frame: {ack: 3}})")
-    assert _readouts(page) == "R(8.5)" and _sliders(page)[0] == "8.5 N m/rad"
-    assert [s["values"]["k"] for s in _sent(page)] == [8.5, 9.0, 8.5]
+def test_a_value_the_view_refuses_says_why_and_keeps_the_charts(view):
+    frame = view.evaluate("() => document.querySelector('.fj-live').dataset.frame")
+    view.evaluate("() => m.kernel({values: {k: -1.0, u: 0.0, load: 0.0}})")   # a tampered page
+    text = view.locator(".fj-readout-box").inner_text()
+    assert text.startswith("Cannot compute:") and "k (N m/rad) must be greater than 0" in text
+    assert view.evaluate("() => document.querySelector('.fj-live').dataset.frame") == frame
+    view.evaluate("() => m.kernel({values: {k: 8.0, u: 0.0, load: 0.0}})")    # and back
+    assert _readout(view, "Natural frequency (Hz)") == "3.558813"

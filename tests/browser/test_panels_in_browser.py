@@ -156,3 +156,80 @@ def test_voila_lab_page_reads_stand_alone_and_passes_axe(voila_server, browser, 
         .filter(a => a.offsetParent !== null).map(a => a.getAttribute('href'))""")
     assert not [h for h in visible_links if ".ipynb" in h], visible_links
     assert _axe_problems(page, "body") == []
+
+
+def _readouts_in_sight(page, root) -> list:
+    """Each slider of the view under `root`, scrolled to the middle of the screen: where its
+    readouts are then (they must be on the screen and beside the charts, not under them)."""
+    return page.evaluate("""(root) => [...document.querySelectorAll(root + ' input[type=range]')]
+        .map((input) => {
+            input.scrollIntoView({block: 'center'});
+            const view = input.closest('.fj-live');
+            const box = view.querySelector('.fj-readout-box').getBoundingClientRect();
+            const charts = view.querySelector('.fj-charts').getBoundingClientRect();
+            return {slider: input.id, top: Math.round(box.top), bottom: Math.round(box.bottom),
+                    left: Math.round(box.left), chartsRight: Math.round(charts.right),
+                    height: window.innerHeight, width: window.innerWidth};
+        })""", root)
+
+
+@pytest.mark.parametrize("viewport", [{"width": 1280, "height": 720}, VIEWPORT],
+                         ids=["1280x720", "1400x900"])
+def test_the_readouts_stay_beside_the_figure_in_sight_of_every_slider(notebook, viewport):
+    # JupyterLab's default layout (the file browser open): an 848 px notebook column at
+    # 1280x720. Wherever a student moves a slider, the readouts are on the screen too.
+    for name, root in ((LESSON, ".fj-panel"), ("07_lab.ipynb", ".fj-lab")):
+        page = notebook(name, wait=wait_for_panel if root == ".fj-panel" else wait_for_lab)
+        page.set_viewport_size(viewport)
+        page.wait_for_timeout(300)                 # JupyterLab lays itself out again
+        for where in _readouts_in_sight(page, root):
+            visible = min(where["bottom"], where["height"]) - max(where["top"], 0)
+            assert visible >= 120, (name, where)   # the top rows at least: in sight
+            assert where["left"] >= where["chartsRight"], (name, where)   # beside, not under
+    page.set_viewport_size(VIEWPORT)
+
+
+def _kernel_of(server, name) -> str:
+    import json
+    import urllib.request
+
+    with urllib.request.urlopen(f"{server.url}api/sessions?token={server.token}") as reply:
+        sessions = json.load(reply)
+    return next(s["kernel"]["id"] for s in sessions if s["path"].endswith(name))
+
+
+def _run_cell(page, code) -> str:
+    """Add a code cell at the end of the open notebook, run it, return what it printed."""
+    page.keyboard.press("Escape")
+    page.locator(".jp-Notebook .jp-Cell").last.locator(".jp-InputPrompt").click()
+    page.keyboard.press("b")                           # a new cell below, command mode
+    page.keyboard.press("Enter")                       # edit it
+    page.keyboard.type(code)
+    page.keyboard.press("Shift+Enter")
+    out = page.locator(".jp-Notebook .jp-CodeCell").last.locator(".jp-OutputArea-output")
+    out.first.wait_for(timeout=30_000)
+    return out.first.inner_text()
+
+
+def test_a_panel_answers_after_its_kernel_is_shut_down(jupyterlab, notebook):
+    # The kernel learns a slider move; then the kernel goes (a culled hub server, a crash,
+    # Kernel > Shut Down) and the panel keeps computing in the browser, as Python would.
+    import urllib.request
+
+    page = _open_lesson(notebook, "02_twist_under_load.ipynb")
+    page.locator(".fj-panel .fj-slider-k input").focus()
+    page.keyboard.press("ArrowRight")
+    settle_panel(page)
+    assert "'k': 8.5" in _run_cell(page, "print(panel.values)")  # the kernel has learnt it
+    kernel = _kernel_of(jupyterlab, "02_twist_under_load.ipynb")
+    request = urllib.request.Request(f"{jupyterlab.url}api/kernels/{kernel}?token="
+                                     f"{jupyterlab.token}", method="DELETE")
+    urllib.request.urlopen(request).close()
+    page.locator("#jp-main-statusbar").get_by_text("No Kernel").wait_for(timeout=30_000)
+    page.locator(".fj-panel").first.scroll_into_view_if_needed()
+    seen = readouts_during_key_press(page, ".fj-panel", "k")
+    from flexjoint.lessons import twist
+    want = dict(twist.panel_view(k=9.0, load=0.5).readouts)
+    assert seen["during"] != seen["before"]
+    for label, value in want.items():
+        assert value in seen["during"], (label, value)
