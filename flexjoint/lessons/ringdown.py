@@ -7,18 +7,23 @@ sheet's questions: :mod:`flexjoint.exercises.questions.ringdown`.
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 
 import numpy as np
 
-from ..core.identify import decrement_estimate, identify_ringdown, ringdown_measurement
+from ..core.identify import (RINGDOWN_NOISE_SEED, RINGDOWN_RATE, decrement_estimate,
+                             identify_ringdown, ringdown_measurement)
 from ..core.model import Joint
 from ..core.readouts import fmt
 from ..view.chart import Chart, Curve, Plot, chart
-from ..view.panel import LivePanel, View, slider
+from ..view.panel import LivePanel, View, choice
+from .browser import live_panel
 
 __all__ = ["ringdown_traces_figure", "ringdown_fit_plot", "ringdown_fit_figure", "panel_view",
-           "panel"]
+           "panel", "panel_table", "NOISE_OPTIONS", "DURATION_OPTIONS", "DAMPING_OPTIONS",
+           "FIT_FIELDS"]
 
 def ringdown_traces_figure(t, theta, q, *, Jm=0.02, Jl=0.08) -> Chart:
     """Lesson 9: what the two encoders record in a ring-down, and their difference.
@@ -191,24 +196,114 @@ def panel_view(noise=0.5, duration=1.0, c=0.2, *, k=8.0) -> View:
                 f"{fmt(100 * abs(fit.c / c - 1), 2)} % in c.")
 
 
+#: The panel's noise levels, mrad on each encoder: none, then roughly doubling (the fit's
+#: errors grow in proportion) up to where the course joint's trace is refused.
+NOISE_OPTIONS = (0.0, 0.1, 0.2, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0)
+#: The panel's record lengths, s: finely around the shortest record that holds one damped
+#: period (0.35 s is refused, 0.4 s is not), coarser up to 2 s.
+DURATION_OPTIONS = (0.2, 0.3, 0.35, 0.4, 0.5, 0.75, 1.0, 1.5, 2.0)
+#: The panel's true damping, N m s/rad: from light (many turning points) to towards critical
+#: (0.72 N m s/rad at the course joint: the swings vanish).
+DAMPING_OPTIONS = (0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6)
+#: The :class:`flexjoint.RingdownFit` attributes a row of :func:`panel_table` holds, in order.
+FIT_FIELDS = ("k", "c", "zeta", "natural_frequency", "damped_frequency", "log_decrement",
+              "log_decrement_initial", "damped_frequency_initial", "offset", "amplitude",
+              "phase", "t0")
+
+
+def panel_table(noise=NOISE_OPTIONS, duration=DURATION_OPTIONS, c=DAMPING_OPTIONS, *,
+                k=8.0) -> dict:
+    """The fits behind lesson 9's panel, for every setting of its sliders (JSON-ready).
+
+    The browser computes the measured twist itself (the exact response plus
+    the noise, from the standard normals given here) and looks up what
+    :func:`flexjoint.identify_ringdown` (scipy's least squares) made of it.
+    The same table for the same grid is computed once per process.
+
+    Parameters
+    ----------
+    noise : sequence of float, default :data:`NOISE_OPTIONS`
+        Noise levels, mrad on each encoder.
+    duration : sequence of float, default :data:`DURATION_OPTIONS`
+        Record lengths, s.
+    c : sequence of float, default :data:`DAMPING_OPTIONS`
+        True damping, N m s/rad.
+    k : float, default 8.0
+        True stiffness, N m/rad (course inertias).
+
+    Returns
+    -------
+    dict
+        ``k``; the grid ``noise``, ``duration`` and ``c`` (lists, as given);
+        ``normal``: ``numpy.random.default_rng(RINGDOWN_NOISE_SEED).standard_normal(2 n)``
+        for the longest record's ``n`` samples, as a list (``standard_normal((2, m))`` of a
+        shorter record is its first ``2 m``, row by row: the motor's ``m``, then the
+        load's); ``fields``: :data:`FIT_FIELDS`; ``reasons``: the distinct messages of
+        the refused traces; ``fits``: one entry per setting, noise slowest and ``c``
+        fastest (index ``(i_noise * len(duration) + i_duration) * len(c) + i_c``), either
+        ``{"fit": [the fit's FIT_FIELDS], "peaks": [its turning points' indices]}`` or
+        ``{"refused": index into reasons}`` when ``identify_ringdown`` raises ValueError.
+    """
+    return copy.deepcopy(_table(tuple(map(float, noise)), tuple(map(float, duration)),
+                                tuple(map(float, c)), float(k)))
+
+
+@functools.lru_cache(maxsize=4)
+def _table(noises, durations, dampings, k):
+    n_max = max(int(round(d * RINGDOWN_RATE)) + 1 for d in durations)
+    normal = np.random.default_rng(RINGDOWN_NOISE_SEED).standard_normal(2 * n_max)
+    reasons, fits = [], [None] * (len(noises) * len(durations) * len(dampings))
+    for i_c, c in enumerate(dampings):
+        joint = Joint(k=k, c=c)
+        for i_d, duration in enumerate(durations):
+            for i_n, noise in enumerate(noises):
+                # the trace panel_view fits: ringdown_measurement(joint, 1e-3 * noise, duration)
+                t, twist = ringdown_measurement(joint, 1e-3 * noise, duration)
+                try:
+                    fit = identify_ringdown(t, twist, Jm=joint.Jm, Jl=joint.Jl)
+                except ValueError as err:
+                    if str(err) not in reasons:
+                        reasons.append(str(err))
+                    entry = {"refused": reasons.index(str(err))}
+                else:
+                    entry = {"fit": [float(getattr(fit, f)) for f in FIT_FIELDS],
+                             "peaks": [int(i) for i in fit.peaks]}
+                fits[(i_n * len(durations) + i_d) * len(dampings) + i_c] = entry
+    return {"k": k, "noise": list(noises), "duration": list(durations), "c": list(dampings),
+            "normal": normal.tolist(), "fields": list(FIT_FIELDS), "reasons": reasons,
+            "fits": fits}
+
+
 def panel(noise=0.5, duration=1.0, c=0.2) -> LivePanel:
     """Lesson 9: sliders for the noise, the record length and the true damping.
+
+    Each slider steps through a few values (:data:`NOISE_OPTIONS`,
+    :data:`DURATION_OPTIONS`, :data:`DAMPING_OPTIONS`), for each of which the
+    fit is computed once, when the panel is built (:func:`panel_table`); the
+    browser looks it up.
 
     Parameters
     ----------
     noise : float, default 0.5
-        Initial noise of each encoder, mrad, in [0, 5].
+        Initial noise of each encoder, mrad, one of :data:`NOISE_OPTIONS` (0 to 5).
     duration : float, default 1.0
-        Initial record length, s, in [0.2, 2].
+        Initial record length, s, one of :data:`DURATION_OPTIONS` (0.2 to 2).
     c : float, default 0.2
-        Initial true damping, N m s/rad, in [0.02, 0.6].
+        Initial true damping, N m s/rad, one of :data:`DAMPING_OPTIONS` (0.02 to 0.6).
 
     Returns
     -------
     LivePanel
-        Controls ``noise``, ``duration`` and ``c``; view :func:`panel_view`.
+        Controls ``noise``, ``duration`` and ``c``; view :func:`panel_view`,
+        computed in the browser by ``lessons/ringdown.js`` from :func:`panel_table`.
+
+    Raises
+    ------
+    ValueError
+        A value not among its slider's options.
     """
-    controls = {"noise": slider("noise", noise, 0.0, 5.0, 0.1, "mrad"),
-                "duration": slider("record length", duration, 0.2, 2.0, 0.05, "s"),
-                "c": slider("true c", c, 0.02, 0.6, 0.01, "N m s/rad")}
-    return LivePanel(panel_view, controls, title="Identify k and c from a noisy tap test")
+    controls = {"noise": choice("noise", noise, NOISE_OPTIONS, "mrad"),
+                "duration": choice("record length", duration, DURATION_OPTIONS, "s"),
+                "c": choice("true c", c, DAMPING_OPTIONS, "N m s/rad")}
+    return live_panel(panel_view, controls, table=panel_table(),
+                      title="Identify k and c from a noisy tap test")
