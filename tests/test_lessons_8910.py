@@ -8,6 +8,7 @@ the issue states for the course joint (k = 8 N m/rad, c = 0.2 N m s/rad) -- neve
 with the chart code under test.
 """
 
+import json
 import math
 
 import numpy as np
@@ -217,6 +218,54 @@ def test_ringdown_panel_reads_out_the_fit_of_identify_ringdown():
     got = p.readout_values()
     assert got["Stiffness k, fit (N m/rad)"] == "8.0000"
     assert got["Damping c, fit (N m s/rad)"] == "0.0500"
+
+
+def test_ringdown_panel_table_holds_identify_ringdowns_fits():
+    """What the browser looks up: the fits of the tap test written out here, field by field."""
+    table = ringdown.panel_table()
+    sizes = [len(table[name]) for name in ("noise", "duration", "c")]
+    assert table["k"] == 8.0 and len(table["fits"]) == math.prod(sizes) == 11 * 9 * 8
+
+    def entry(noise, duration, c):
+        i = ((table["noise"].index(noise) * sizes[1] + table["duration"].index(duration))
+             * sizes[2] + table["c"].index(c))
+        return table["fits"][i]
+
+    for noise, duration, c in [(0.5, 1.0, 0.2), (0.0, 2.0, 0.05), (2.0, 1.5, 0.02),
+                               (0.1, 0.4, 0.3), (5.0, 0.75, 0.1)]:
+        t, twist = _tap_trace(1e-3 * noise, duration, JOINT.replace(c=c))
+        fit = fj.identify_ringdown(t, twist, Jm=0.02, Jl=0.08)
+        got = dict(zip(table["fields"], entry(noise, duration, c)["fit"]))
+        assert got == {"k": fit.k, "c": fit.c, "zeta": fit.zeta,
+                       "natural_frequency": fit.natural_frequency,
+                       "damped_frequency": fit.damped_frequency,
+                       "log_decrement": fit.log_decrement,
+                       "log_decrement_initial": fit.log_decrement_initial,
+                       "damped_frequency_initial": fit.damped_frequency_initial,
+                       "offset": fit.offset, "amplitude": fit.amplitude, "phase": fit.phase,
+                       "t0": 0.0}
+        assert entry(noise, duration, c)["peaks"] == fit.peaks.tolist()
+    for noise, duration, c in [(5.0, 1.0, 0.2), (0.0, 0.35, 0.2), (0.0, 1.0, 0.5),
+                               (0.0, 2.0, 0.6)]:
+        with pytest.raises(ValueError) as refusal:
+            fj.identify_ringdown(*_tap_trace(1e-3 * noise, duration, JOINT.replace(c=c)),
+                                 Jm=0.02, Jl=0.08)
+        assert table["reasons"][entry(noise, duration, c)["refused"]] == str(refusal.value)
+    # the noise the browser scales: numpy's (2, n) draw is the first 2 n numbers, row by row
+    normal = np.array(table["normal"])
+    for duration in table["duration"]:
+        n = int(round(duration * 1000)) + 1
+        np.testing.assert_array_equal(normal[:2 * n].reshape(2, n),
+                                      np.random.default_rng(9).standard_normal((2, n)))
+    text = json.dumps(table, allow_nan=False)
+    assert len(text) < 250_000 and json.loads(text) == table     # small, and exact in JSON
+    p = ringdown.panel()
+    assert p.widget.spec["table"] == table and p.widget.spec["view"] == "ringdown"
+    assert [[v for _, v in p.sliders[name].options] for name in ("noise", "duration", "c")] \
+        == [table["noise"], table["duration"], table["c"]]
+    assert p.values == {"noise": 0.5, "duration": 1.0, "c": 0.2}
+    with pytest.raises(ValueError, match="must be one of"):
+        p.set(noise=0.7)
 
 
 def test_decrement_estimate_inverts_the_log_decrement():
