@@ -1,10 +1,12 @@
 // Twin of flexjoint/core/model.py: the Joint (k, c, Jm, Jl), its derived quantities with the same
 // formulas, words and thresholds, and the same validation with the same messages
-// (flexjoint.Joint.__post_init__ and require_joint). Names follow Python (snake_case
-// properties) so a field reads the same in both. Units: docs/conventions.md.
+// (flexjoint.Joint.__post_init__ and require_joint); the gear reflection the lessons use
+// (reflect_rotor_inertia, rotor_angle, motor_torque) and static_hold. Names follow Python
+// (snake_case properties, camelCase functions) so a field reads the same in both. Units:
+// docs/conventions.md.
 // Pure functions, no DOM, no dependencies besides checks.js and pyformat.js.
 
-import { CannotCompute, nonnegative, positive, pyDiv } from "./validate.js";
+import { CannotCompute, nonnegative, positive, pyDiv, real } from "./validate.js";
 import { floatRepr, pyRepr, pyTypeName } from "./pyformat.js";
 
 /**
@@ -162,4 +164,93 @@ export function requireJoint(joint, name = "joint") {
       `${pyTypeName(joint)}`, "TypeError");
   }
   return joint;
+}
+
+/** model._ratio: the gear ratio N as a finite number > 0, or Python's message. */
+function ratio(N) {
+  return positive(N, "N", "gear ratio, dimensionless");
+}
+
+/**
+ * numpy.asarray(x, dtype=float)[()] for the numbers and arrays of numbers the twins pass: a
+ * number stays a number, an array or typed array becomes a Float64Array (a copy).
+ * Anything else is refused: Python would let numpy coerce it (None to nan, True to 1.0), which
+ * the browser twin does not mirror.
+ */
+function asFloats(x, name, unit) {
+  if (typeof x === "number") return x;
+  if (Array.isArray(x) && x.every((v) => typeof v === "number")) return Float64Array.from(x);
+  if (ArrayBuffer.isView(x) && !(x instanceof DataView) && typeof x[0] !== "bigint") return Float64Array.from(x);
+  throw new CannotCompute(
+    `${name} (${unit}) must be a number or an array of numbers in the browser twin, got ${pyRepr(x)}`,
+    "TypeError");
+}
+
+/** x (number or Float64Array) times or divided by the number n, elementwise. */
+function scaled(x, f) {
+  return typeof x === "number" ? f(x) : x.map(f);
+}
+
+/**
+ * Rotor inertia seen on the joint side of an ideal gear, N**2 * J_rotor, kg m^2
+ * (model.reflect_rotor_inertia: (N * N) * J_rotor, N validated first).
+ * @param {number} J_rotor physical rotor inertia, kg m^2 (> 0).
+ * @param {number} N gear ratio (rotor turns per joint turn), dimensionless (> 0).
+ * @returns {number} Jm, kg m^2.
+ * @throws {CannotCompute} Python's message: N or J_rotor not a finite number > 0, or a
+ *   product outside floating-point range (0 or infinite).
+ */
+export function reflectRotorInertia(J_rotor, N) {
+  const n = ratio(N);
+  const Jm = n * n * positive(J_rotor, "J_rotor", "kg m^2");
+  if (!(Jm > 0.0 && Jm < Infinity)) {
+    throw new CannotCompute(`N (gear ratio) = ${floatRepr(n)} and J_rotor (kg m^2) = ${pyRepr(J_rotor)} give a ` +
+      "reflected inertia outside floating-point range");
+  }
+  return Jm;
+}
+
+/**
+ * Physical rotor angle from the joint-side coordinate, phi = N * theta, rad (model.rotor_angle;
+ * the same for speeds: N * theta_dot, rad/s).
+ * @param {number|Float64Array|number[]} theta motor coordinate on the joint side, rad.
+ * @param {number} N gear ratio, dimensionless (> 0).
+ * @returns {number|Float64Array} phi, rad, a number for a number `theta`.
+ * @throws {CannotCompute} N not a finite number > 0 (Python's message, checked first), or
+ *   `theta` not a number or an array of numbers.
+ */
+export function rotorAngle(theta, N) {
+  const n = ratio(N);
+  return scaled(asFloats(theta, "theta", "rad"), (v) => n * v);
+}
+
+/**
+ * Physical rotor torque from the reflected torque, tau_motor = u / N, N m (model.motor_torque).
+ * @param {number|Float64Array|number[]} u reflected motor torque on the joint side, N m.
+ * @param {number} N gear ratio, dimensionless (> 0).
+ * @returns {number|Float64Array} tau_motor, N m, a number for a number `u`.
+ * @throws {CannotCompute} `u` not a number or an array of numbers (checked first, as
+ *   Python converts it first), or N not a finite number > 0 (Python's message).
+ */
+export function motorTorque(u, N) {
+  const x = asFloats(u, "u", "N m");
+  const n = ratio(N);
+  return scaled(x, (v) => v / n);
+}
+
+/**
+ * The equilibrium that holds a constant load still (model.static_hold): u = load,
+ * twist = load / k, spring energy 0.5 k twist^2.
+ * @param {Joint} joint
+ * @param {number} load signed load torque, N m.
+ * @returns {{u: number, twist: number, spring_energy: number}} N m, rad, J (frozen, the
+ *   fields of Python's StaticHold).
+ * @throws {CannotCompute} `joint` not a Joint, or `load` not a finite number (Python's
+ *   messages).
+ */
+export function staticHold(joint, load) {
+  requireJoint(joint);
+  const tau = real(load, "load", "N m");
+  const twist = tau / joint.k;
+  return Object.freeze({ u: tau, twist, spring_energy: 0.5 * joint.k * twist * twist });
 }

@@ -13,6 +13,7 @@ from ..core.model import Joint, motor_torque, reflect_rotor_inertia, rotor_angle
 from ..core.readouts import fmt
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
+from .browser import live_panel
 from .common import angle_plot, time_grid, torque_plot, twist_plot
 
 __all__ = ["release_chart", "torque_split_chart", "GEAR_ROTOR_INERTIA", "panel_view", "panel"]
@@ -133,5 +134,5 @@ def panel_view(N: float = 10.0, *, J_rotor: float = GEAR_ROTOR_INERTIA, u: float
 
 def panel() -> LivePanel:
     """Lesson 1's panel: a gear-ratio slider."""
-    return LivePanel(panel_view, {"N": slider("N", 10.0, 1.0, 40.0, 0.5, "gear ratio")},
-                     title="Gear reflection: the rotor behind an ideal gear of ratio N")
+    return live_panel(panel_view, {"N": slider("N", 10.0, 1.0, 40.0, 0.5, "gear ratio")},
+                      title="Gear reflection: the rotor behind an ideal gear of ratio N")

@@ -13,6 +13,7 @@ from ..core.readouts import fmt, status
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
 from ..view.style import REGIME_LINESTYLES
+from .browser import live_panel
 from .common import LESSON_TIMES, short
 
 __all__ = ["damping_cases", "damping_regimes_figure", "common_rotation_figure",
@@ -214,4 +215,4 @@ def panel(k=8.0, c=0.2) -> LivePanel:
     """
     controls = {"k": slider("k", k, 1.0, 32.0, 0.5, "N m/rad"),
                 "c": slider("c", c, 0.0, 3.0, 0.01, "N m s/rad")}
-    return LivePanel(panel_view, controls, title="Damping regimes of the released twist")
+    return live_panel(panel_view, controls, title="Damping regimes of the released twist")

@@ -15,6 +15,7 @@ from ..core.numeric import fitted_order
 from ..core.readouts import fmt
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
+from .browser import live_panel
 from .common import LESSON_TIMES, order_reference, short
 
 __all__ = ["LEDGER_CURVES", "ledger_plot", "energy_ledger_figure",
@@ -200,4 +201,4 @@ def panel(c=0.2, time=0.1) -> LivePanel:
     """
     controls = {"c": slider("c", c, 0.0, 1.5, 0.01, "N m s/rad"),
                 "time": slider("time", time, 0.0, 1.0, 0.01, "s")}
-    return LivePanel(panel_view, controls, title="Energy ledger of the free release")
+    return live_panel(panel_view, controls, title="Energy ledger of the free release")

@@ -7,6 +7,7 @@ from ..core.exact import solve
 from ..core.model import Joint
 from ..core.readouts import fmt
 from ..view.panel import LivePanel, View, slider
+from .browser import live_panel
 from .common import angle_plot, time_grid, twist_plot
 
 __all__ = ["panel_view", "panel"]
@@ -42,7 +43,7 @@ def panel_view(twist: float = 0.1, time: float = 0.1, k: float = 8.0) -> View:
 
 def panel() -> LivePanel:
     """Lesson 0's panel: sliders for the initial twist and the readout time."""
-    return LivePanel(panel_view, {
+    return live_panel(panel_view, {
         "twist": slider("initial twist", 0.1, -0.2, 0.2, 0.01, "rad"),
         "time": slider("readout time", 0.1, 0.0, 1.0, 0.01, "s")},
         title="Free release: move the sliders and watch the readouts follow")

@@ -13,6 +13,7 @@ from ..core.model import Joint, static_hold
 from ..core.readouts import fmt
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
+from .browser import live_panel
 from .common import angle_plot, time_grid, twist_plot
 
 __all__ = ["restart_chart", "panel_view", "panel"]
@@ -93,7 +94,7 @@ def panel_view(load: float = 0.5, k: float = 8.0, *, c: float = 0.2) -> View:
 
 def panel() -> LivePanel:
     """Lesson 2's panel: sliders for the load torque and the stiffness."""
-    return LivePanel(panel_view, {
+    return live_panel(panel_view, {
         "load": slider("load τl", 0.5, -1.0, 1.0, 0.05, "N m"),
         "k": slider("k", 8.0, 2.0, 32.0, 0.5, "N m/rad")},
         title="Twist under load: hold it still, or start from zero twist")

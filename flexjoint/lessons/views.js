@@ -3,11 +3,21 @@
 // panel whose spec says {"view": "modal"} is computed by lessons/modal.js's panelView.
 
 import { mount as liveMount, mountAll as liveMountAll, register, render as liveRender } from "../view/live.js";
+import { panelView as coupling } from "./coupling.js";
+import { panelView as damping } from "./damping.js";
+import { panelView as energy } from "./energy.js";
 import { panelView as lab } from "./lab.js";
 import { panelView as modal } from "./modal.js";
+import { panelView as start } from "./start.js";
+import { panelView as twist } from "./twist.js";
 
+register("coupling", coupling);
+register("damping", damping);
+register("energy", energy);
 register("lab", lab);
 register("modal", modal);
+register("start", start);
+register("twist", twist);
 
 /** anywidget's entry (view/live.js render). */
 export const render = liveRender;
