@@ -123,9 +123,9 @@ def test_damping_panel_names_the_regime_live(expm_reference):
     assert got["Critical damping c_crit (N m s/rad)"] == "0.715542"  # seed
     assert got["Regime"] == "underdamped"
     assert got["Twist δ at 0.1 s (rad)"] == "-0.016094"              # seed
-    data = p.widget.data
+    values = p.widget.values
     p.set(c=1.0)
-    assert p.widget.data != data
+    assert p.widget.values != values and p.widget.values["c"] == 1.0   # what the browser draws
     assert p.readout_values()["Regime"] == "overdamped"
     assert p.current.note == fj.status(fj.solve(fj.Joint(k=8, c=1.0), 0.1, theta0=0.1))
     twist = _curve(p, "twist")
@@ -134,7 +134,8 @@ def test_damping_panel_names_the_regime_live(expm_reference):
     # the twist takes its regime's colour and line style, as in the four-regime figure
     from flexjoint.view.style import COLORS, REGIME_LINESTYLES
     assert (twist.color, twist.linestyle) == ("overdamped", REGIME_LINESTYLES["overdamped"])
-    series = p.widget.spec["plots"][0]["series"]
+    from flexjoint.view.live import plot_spec
+    series = plot_spec(p.current.plots[0], "plot0")["series"]   # what the browser draws (tests/js)
     assert series[0]["color"] == COLORS["overdamped"] and series[0]["label"] == "twist, overdamped"
     assert series[1]["color"] == COLORS["undamped"] != COLORS["critical"]
     p.set(k=32.0, c=0.0)
@@ -142,7 +143,7 @@ def test_damping_panel_names_the_regime_live(expm_reference):
     assert got["Regime"] == "undamped"
     assert float(got["Critical damping c_crit (N m s/rad)"]) == pytest.approx(
         2 * math.sqrt(32 * MU), abs=5e-7)
-    assert "undamped" in p.widget.frame["description"]
+    assert "undamped" in p.current.description
 
 
 def _curve(panel, key):
@@ -207,7 +208,7 @@ def test_energy_panel_updates_the_ledger():
     p.set(c=0.5, time=1.0)
     r = fj.solve(fj.Joint(k=8, c=0.5), 1.0, theta0=0.1)
     assert p.readout_values()["Damper loss, exact (J)"] == fj.fmt(r.damper_loss_exact)
-    assert p.widget.frame["cursors"] == [1.0]
+    assert [plot.cursor for plot in p.current.plots] == [1.0]
 
 
 # -- lesson 06 ------------------------------------------------------------------------
