@@ -34,6 +34,11 @@ export function panelView({ c = 0.2, time = 0.1, twist = 0.1 } = {}) {
     `at ${g(time)} s the joint stores ${fmt(at.stored_energy)} J and the damper ` +
     `has taken ${fmt(at.damper_loss)} J of the initial ` +
     `${fmt(at.initial_energy)} J.`;
+  // The residual's ".2e" shows its rounding noise: without a damper it is only the last bits of
+  // the stored energy (6.94e-18, -0.00e+00), which follow the last bit of tan, and V8's
+  // Math.tan differs from the glibc tan numpy calls in about 4% of arguments. So at c = 0
+  // this one readout can differ from Python's (5 of the 15251 settings of the slider grid,
+  // all at c = 0); everywhere else the residual is Simpson's error, far above the noise.
   const readouts = [
     [`Kinetic energy at ${g(time)} s (J)`, fmt(at.kinetic_energy)],
     ["Spring energy (J)", fmt(at.spring_energy)],
