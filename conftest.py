@@ -27,6 +27,15 @@ ROOT = Path(__file__).resolve().parent
 # (scipy's expm, least squares) ten times slower. Results do not depend on it.
 for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_name, "1")
+
+
+def pytest_configure(config):
+    """Read addopts' ``--nbval-sanitize-with`` file from the repository, whatever the folder."""
+    name = getattr(config.option, "nbval_sanitize_with", None)
+    if name and not Path(name).is_absolute() and not Path(name).exists():
+        config.option.nbval_sanitize_with = str(ROOT / name)
+
+
 def group_of(path: Path) -> str:
     """The xdist group of a test collected from `path`."""
     rel = path.resolve().relative_to(ROOT)

@@ -28,6 +28,7 @@ from flexjoint.lessons.lab import (
     lab_figure,
     readout_html,
 )
+from flexjoint.view.chart import png_html
 from flexjoint.view.live import STATIC_CLASS, LiveView, unpack
 
 
@@ -292,6 +293,7 @@ def test_lab_bundle_carries_the_static_figure_beside_the_widget():
     assert "application/vnd.jupyter.widget-view+json" in bundle     # live front ends draw this
     assert base64.b64decode(bundle["image/png"]) == lab.figure().png()   # GitHub/nbviewer: this
     assert metadata == {"image/png": {"alt": lab.state.description()}}
+    assert bundle["text/html"] == png_html(bundle["image/png"], lab.state.description())
     assert bundle["text/plain"] == repr(lab) == (
         "Lab(k=8, c=0.2, twist=0.1, u=0, load=0, theta_dot0=0, q_dot0=0, time=0.1)")
 
@@ -301,7 +303,9 @@ def test_static_view_is_the_report_in_a_block_the_live_lab_hides():
     bundle = state.static_view()._repr_mimebundle_()
     assert bundle["text/plain"] == f"{STATIC_NOTE}\n{state.description()}\n{state.report()}"
     html_text = bundle["text/html"]
-    assert html_text.startswith(f'<div class="{STATIC_CLASS}">')
+    # it names the lab's builder and its values: the static site mounts the live lab there
+    assert html_text.startswith(f'<div class="{STATIC_CLASS}" data-fj-panel="flexjoint.lessons.lab:Lab"'
+                                ' data-fj-values="{&quot;c&quot;: 0.0, &quot;k&quot;: 8.0,')
     assert "Twist (rad)" in html_text and SEED_DEFAULT["twist"] in html_text
     assert not re.search(r"kernel|GitHub|cell", STATIC_NOTE, re.I)
     # The live view's CSS reaches the page only with a live view, and it hides the block.
@@ -321,5 +325,5 @@ def test_saved_lab_notebook_reads_without_a_kernel():
     assert lab_out.metadata["image/png"]["alt"] == LabState().description()
     assert lab_out.data["text/plain"] == repr(Lab())
     static = outputs[outputs.index(lab_out) + 1]
-    assert static.data["text/html"].startswith(f'<div class="{STATIC_CLASS}">')
+    assert static.data["text/html"].startswith(f'<div class="{STATIC_CLASS}"')
     assert static.data["text/plain"] == repr(LabState().static_view())

@@ -5,6 +5,7 @@ functions evaluated independently of the chart/panel code.
 """
 
 import base64
+import html
 import re
 import subprocess
 import sys
@@ -17,6 +18,7 @@ import flexjoint as fj
 from flexjoint.lessons import common, coupling, damping, modal, numerical, start, twist
 from flexjoint.view import chart as view_chart
 from flexjoint.view import panel
+from flexjoint.view.chart import png_html
 
 
 def _charts():
@@ -46,9 +48,12 @@ def test_every_chart_is_labelled_with_units_legend_and_description(chart):
     png = chart.png()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     bundle, metadata = chart._repr_mimebundle_()
-    assert set(bundle) == {"image/png", "text/plain"}
+    assert set(bundle) == {"image/png", "text/html", "text/plain"}
     assert bundle["text/plain"] == chart.description
     assert metadata == {"image/png": {"alt": chart.description}}    # alt text of the stored PNG
+    # JupyterLab, Voila and nbconvert show the text/html: the same PNG, with the alt text
+    assert bundle["text/html"] == (f'<img src="data:image/png;base64,{bundle["image/png"]}" '
+                                   f'alt="{html.escape(chart.description)}">')
     assert "0x" not in repr(chart)
 
 
@@ -263,8 +268,9 @@ def test_panel_and_snapshot_reprs_are_stable():
     assert bundle["text/plain"] == p.current.description               # stable, one line
     assert base64.b64decode(bundle["image/png"]) == p.figure().png()   # GitHub, nbviewer
     assert metadata == {"image/png": {"alt": p.current.description}}
+    assert bundle["text/html"] == png_html(bundle["image/png"], p.current.description)
     static = p.static_view()._repr_mimebundle_()
-    assert static["text/html"].startswith('<div class="fj-static-view">')
+    assert static["text/html"].startswith('<div class="fj-static-view"')
     assert panel.STATIC_NOTE in static["text/plain"] and "LivePanel" not in static["text/plain"]
     s = p.snapshot()
     assert "0x" not in repr(s) and "0x" not in repr(p.widget)

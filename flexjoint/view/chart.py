@@ -4,7 +4,13 @@ Every figure is a :class:`Chart`: a :class:`matplotlib.figure.Figure` (made
 without pyplot, so no global figure state is left behind) together with a
 one-line ``description`` in words. In a notebook a chart shows as its PNG
 followed by its description; the PNG's ``text/plain`` is the description
-too, so strict nbval compares the words, not the pixels.
+too, and its ``alt`` text: the bundle carries the PNG twice, as ``image/png``
+(GitHub, nbviewer) and as an ``<img alt="...">`` in ``text/html``
+(:func:`png_html`), the form JupyterLab, Voila and ``nbconvert --to html``
+prefer and the only one whose ``alt`` they show (they ignore the ``alt`` in
+the output's metadata). Strict nbval compares the words, not the pixels: it
+skips ``image/png``, and ``tests/nbval-sanitize.cfg`` blanks the PNG inside
+the ``text/html``.
 
 Most charts are declared, not drawn: a list of :class:`Plot` (one per axes,
 stacked vertically), each holding :class:`Curve` objects, goes to
@@ -23,6 +29,7 @@ Importing this module imports matplotlib; ``import flexjoint`` does not.
 from __future__ import annotations
 
 import base64
+import html
 import io
 import math
 from typing import NamedTuple, Sequence
@@ -34,7 +41,7 @@ from matplotlib.figure import Figure
 from .style import COLORS, DASHED, hex_color
 
 __all__ = ["DPI", "WIDTH", "PANEL_HEIGHT", "Curve", "Plot", "new_figure", "finish_axes",
-           "Chart", "chart"]
+           "png_html", "Chart", "chart"]
 
 #: Resolution of every PNG, dots per inch.
 DPI = 100
@@ -114,6 +121,28 @@ class Plot(NamedTuple):
     cursor: float | None = None
     ylim: tuple[float, float] | None = None
     cursor_label: str | None = None
+
+
+def png_html(png: str, alt: str) -> str:
+    """A PNG as an HTML ``<img>`` with its alt text, for a display bundle's ``text/html``.
+
+    JupyterLab prefers ``text/html`` to ``image/png`` (and keeps ``src`` and
+    ``alt`` through its sanitizer), so the figure it shows has an alt text;
+    ``nbconvert --to html`` and Voila pick it too.
+
+    Parameters
+    ----------
+    png : str
+        The PNG, base64-encoded (as in ``image/png``).
+    alt : str
+        The figure's one-line description.
+
+    Returns
+    -------
+    str
+        ``<img src="data:image/png;base64,..." alt="...">``, `alt` HTML-escaped.
+    """
+    return f'<img src="data:image/png;base64,{png}" alt="{html.escape(alt)}">'
 
 
 def _one_line(description) -> str:
@@ -264,8 +293,9 @@ class Chart:
     Notes
     -----
     In IPython a chart displays as two outputs: the PNG (whose
-    ``text/plain`` and ``alt`` text, in the output's metadata, are the
-    description) and the description as text.
+    ``text/plain`` and ``alt`` text -- in the output's metadata and in the
+    ``<img>`` of its ``text/html`` -- are the description) and the
+    description as text.
     :meth:`_repr_mimebundle_` gives the first of them to other front ends.
     """
 
@@ -356,8 +386,14 @@ class Chart:
         return f"Chart: {self.description}"
 
     def _repr_mimebundle_(self, include=None, exclude=None):
-        """The PNG and its description: ``(data, metadata)``, the description also as ``alt``."""
-        return ({"image/png": base64.b64encode(self.png()).decode("ascii"),
+        """The PNG and its description: ``(data, metadata)``, the description also as ``alt``.
+
+        ``image/png``, the same PNG in an ``<img alt>`` as ``text/html``
+        (:func:`png_html`) and the description as ``text/plain``; the
+        metadata gives ``image/png`` its ``alt`` too.
+        """
+        png = base64.b64encode(self.png()).decode("ascii")
+        return ({"image/png": png, "text/html": png_html(png, self.description),
                  "text/plain": self.description},
                 {"image/png": {"alt": self.description}})
 

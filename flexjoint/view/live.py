@@ -53,7 +53,7 @@ import anywidget
 import traitlets
 
 from .bundle import bundle
-from .chart import Plot
+from .chart import Plot, png_html
 from .style import DASHED, hex_color
 
 __all__ = ["UPLOT_VERSION", "CANNOT_COMPUTE", "Slider", "ControlHandle", "ButtonHandle",
@@ -300,8 +300,11 @@ def static_bundle(widget, chart, text: str):
     """A widget's display bundle plus its static figure, for pages without a kernel.
 
     A front end with a widget manager (JupyterLab, Voila) draws the live
-    widget; GitHub, nbviewer and ``nbconvert --to html`` show the PNG, whose
-    ``alt`` text (output metadata) is the chart's description.
+    widget; GitHub and nbviewer show the PNG, whose ``alt`` text (output
+    metadata) is the chart's description; ``nbconvert --to html`` and
+    JupyterLab without a kernel (an untrusted notebook: no widget) show the
+    same PNG as an ``<img alt>`` (``text/html``, :func:`flexjoint.view.chart.png_html`),
+    the only ``alt`` they show.
 
     Parameters
     ----------
@@ -315,13 +318,15 @@ def static_bundle(widget, chart, text: str):
     Returns
     -------
     data : dict
-        ``application/vnd.jupyter.widget-view+json``, ``image/png`` and ``text/plain``.
+        ``application/vnd.jupyter.widget-view+json``, ``image/png``, ``text/html``
+        (the PNG in an ``<img>`` with its ``alt``) and ``text/plain``.
     metadata : dict
         ``{"image/png": {"alt": chart.description}}``.
     """
     bundle = widget._repr_mimebundle_() or {}
     data = dict(bundle[0] if isinstance(bundle, tuple) else bundle)
     data["image/png"] = base64.b64encode(chart.png()).decode("ascii")
+    data["text/html"] = png_html(data["image/png"], chart.description)
     data["text/plain"] = text
     return data, {"image/png": {"alt": chart.description}}
 

@@ -6,7 +6,8 @@ each, with a visible focus ring; a key press changes readouts and chart; the
 static copy saved for GitHub is hidden. Lesson 06's choice slider reads out its
 option ("0.005 s"). axe-core finds no serious or critical violation inside the
 notebook outputs of a lesson and of the lab, in JupyterLab and on the Voila page,
-and the Voila page shows no notebook-only text.
+and the Voila page shows no notebook-only text. Lesson 01's figures carry their
+descriptions as alt text in JupyterLab (axe's image-alt passes on them).
 """
 
 from __future__ import annotations
@@ -143,6 +144,34 @@ def test_axe_finds_no_serious_violation_in_lesson_and_lab_outputs(notebook):
     page = notebook("07_lab.ipynb")
     settle(page)
     assert _axe_problems(page, ".jp-OutputArea") == []
+
+
+def _wait_for_figures(page, timeout=60_000, count=2):
+    """Wait until the lesson's figures are shown in its outputs (JupyterLab renders them as HTML)."""
+    page.wait_for_function(
+        "(n) => document.querySelectorAll('.jp-OutputArea-output img').length >= n",
+        arg=count, timeout=timeout)
+
+
+def test_axe_finds_no_figure_without_alt_text_in_a_lesson(notebook):
+    # Lesson 01's figures are Charts: JupyterLab shows their text/html, an <img> whose alt is
+    # the description (it ignores the alt in the output's metadata, which gave 20 images
+    # without one across the lessons).
+    page = notebook("01_two_coordinates.ipynb", wait=_wait_for_figures, viewport=VIEWPORT)
+    figures = page.evaluate("""() => [...document.querySelectorAll('.jp-OutputArea-output img')]
+        .map(i => ({alt: (i.getAttribute('alt') || '').trim(), drawn: i.naturalWidth > 0}))""")
+    assert len(figures) >= 2, figures
+    assert all(len(f["alt"]) > 40 and f["drawn"] for f in figures), figures   # src kept too
+    results = _axe(page, ".jp-OutputArea")
+    assert [v["id"] for v in results["violations"] if v["id"] == "image-alt"] == []
+    assert "image-alt" in {rule["id"] for rule in results["passes"]}
+    assert _axe_problems(page, ".jp-OutputArea") == []
+
+
+def _axe(page, context) -> dict:
+    from axe_playwright_python.sync_playwright import Axe
+
+    return Axe().run(page, context=context).response
 
 
 def test_voila_lab_page_reads_stand_alone_and_passes_axe(voila_server, browser, page):
