@@ -395,11 +395,16 @@ class LabState:
         flexjoint.view.live.StaticView
             Displays as HTML in an element of class ``fj-static-view``, which
             the live view's CSS hides wherever the live lab is running (Voila,
-            JupyterLab with a kernel); on GitHub and nbviewer it shows.
+            JupyterLab with a kernel); on GitHub and nbviewer it shows. It
+            names the lab's builder (``flexjoint.lessons.lab:Lab``) and its
+            slider values, so the static site (:mod:`flexjoint.site`) mounts
+            the live lab in its place.
         """
         from ..view.live import StaticView
 
-        return StaticView(STATIC_NOTE, self.description(), self.report())
+        values = {name: getattr(self.settings, name) for name in _LAYOUT}
+        return StaticView(STATIC_NOTE, self.description(), self.report(),
+                          source=f"{__name__}:Lab", values=values)
 
 
 #: The friendly line shown with the lab's static copy (GitHub, nbviewer, nbconvert).
