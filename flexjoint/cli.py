@@ -33,6 +33,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "grade": ("flexjoint.grading.batch", "grade submitted sheets in fresh kernels and write a CSV"),
     "key": ("flexjoint.grading.key", "write the instructor's answer key of each student's variant"),
     "export": ("flexjoint.grading.export", "turn a grades CSV into a gradebook (Canvas or plain)"),
+    "site": ("flexjoint.site", "write the course as a static site (every panel live, no kernel)"),
 }
 
 
