@@ -22,6 +22,7 @@ import { CannotCompute, positive, real, timesRange } from "./validate.js";
 import { floatRepr } from "./pyformat.js";
 import { requireJoint } from "./model.js";
 import { exactDamperLoss, simpsonDamperLoss } from "./quadrature.js";
+import { tan } from "./libm.js";
 
 /** Longest Simpson interval of the lab's damper-loss ledger, s (exact.DEFAULT_QUADRATURE_STEP). */
 export const DEFAULT_QUADRATURE_STEP = 0.002;
@@ -127,7 +128,7 @@ class TwistMode {
       const half = this.halfWd;
       for (let i = 0; i < n; i++) {
         const em1 = Math.expm1(t[i] * rate);
-        const T = Math.tan(t[i] * half);
+        const T = tan(t[i] * half);
         const T2 = T * T;
         const G = (em1 + 1.0) / (T2 + 1.0);
         Em1[i] = em1;

@@ -21,6 +21,7 @@ from ..core.presets import preset
 from ..core.readouts import fmt, order_bound
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, choice
+from .browser import live_panel
 from .common import order_reference, short
 
 __all__ = ["rk4_convergence_figure", "agreement_figure", "RK4_PANEL_STEPS", "panel_view",
@@ -179,5 +180,5 @@ def panel(h=0.005) -> LivePanel:
     """
     if h not in RK4_PANEL_STEPS:
         raise ValueError(f"h (s) must be one of {RK4_PANEL_STEPS}, got {h!r}")
-    return LivePanel(panel_view, {"h": choice("h", h, RK4_PANEL_STEPS, "s")},
-                     title="RK4 step and its error")
+    return live_panel(panel_view, {"h": choice("h", h, RK4_PANEL_STEPS, "s")},
+                      title="RK4 step and its error")

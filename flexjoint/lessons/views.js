@@ -5,9 +5,11 @@
 import { mount as liveMount, mountAll as liveMountAll, register, render as liveRender } from "../view/live.js";
 import { panelView as lab } from "./lab.js";
 import { panelView as modal } from "./modal.js";
+import { panelView as numerical } from "./numerical.js";
 
 register("lab", lab);
 register("modal", modal);
+register("numerical", numerical);
 
 /** anywidget's entry (view/live.js render). */
 export const render = liveRender;
