@@ -20,6 +20,7 @@ from ..core.readouts import fmt
 from ..core.servo import ServoMove
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
+from .browser import live_panel
 from .common import short
 
 __all__ = ["BODE_OMEGA", "bode_omega", "bode_plots", "bode_description", "bode_figure",
@@ -289,5 +290,5 @@ def panel(k=8.0, c=0.2, ratio=4.0) -> LivePanel:
     controls = {"k": slider("k", k, 1.0, 32.0, 0.5, "N m/rad"),
                 "c": slider("c", c, 0.01, 1.0, 0.01, "N m s/rad"),
                 "ratio": slider("Jl/Jm", ratio, 0.25, 16.0, 0.25)}
-    return LivePanel(panel_view, controls, plot_height=200,
-                     title="What a torque does to the motor and to the load")
+    return live_panel(panel_view, controls, plot_height=200,
+                      title="What a torque does to the motor and to the load")

@@ -3,10 +3,12 @@
 // panel whose spec says {"view": "modal"} is computed by lessons/modal.js's panelView.
 
 import { mount as liveMount, mountAll as liveMountAll, register, render as liveRender } from "../view/live.js";
+import { panelView as encoder } from "./encoder.js";
 import { panelView as lab } from "./lab.js";
 import { panelView as modal } from "./modal.js";
 import { panelView as numerical } from "./numerical.js";
 
+register("encoder", encoder);
 register("lab", lab);
 register("modal", modal);
 register("numerical", numerical);
