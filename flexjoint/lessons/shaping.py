@@ -24,6 +24,7 @@ from ..core.shaping import (
 )
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, choice, slider
+from .browser import live_panel
 from .common import LESSON_TIMES, short
 
 __all__ = ["SHAPER_STYLES", "shaped_steps_figure", "SENSITIVITY_RATIOS", "sensitivity_plot",
@@ -280,4 +281,4 @@ def panel(k_assumed=8.0, k_true=8.0, kind="zv") -> LivePanel:
                 "k_true": slider("true k", k_true, lo, hi, 0.5, "N m/rad"),
                 "kind": choice("shaper", float(names.index(kind)), range(len(names)),
                                labels=[label for _, label in SHAPER_CHOICES])}
-    return LivePanel(panel_view, controls, title="Shape a torque step for a stiffness")
+    return live_panel(panel_view, controls, title="Shape a torque step for a stiffness")

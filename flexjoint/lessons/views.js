@@ -7,11 +7,13 @@ import { panelView as encoder } from "./encoder.js";
 import { panelView as lab } from "./lab.js";
 import { panelView as modal } from "./modal.js";
 import { panelView as numerical } from "./numerical.js";
+import { panelView as shaping } from "./shaping.js";
 
 register("encoder", encoder);
 register("lab", lab);
 register("modal", modal);
 register("numerical", numerical);
+register("shaping", shaping);
 
 /** anywidget's entry (view/live.js render). */
 export const render = liveRender;
