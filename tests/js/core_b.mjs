@@ -1,0 +1,104 @@
+// Test runner for the core twins of lessons 06, 08 and 10 (numeric.js, frequency.js,
+// piecewise.js, shaping.js, libm.js): reads {"cases": [...]} on stdin and writes
+// {"results": [{"ok": value} | {"error": {"name", "message", "pyType"}}], "elapsed_ms"}.
+// Same codec as runner.mjs ({"$float": ...}, {"$f64": base64}).
+
+import { readFileSync } from "node:fs";
+import { Joint } from "../../flexjoint/core/model.js";
+import { simulate } from "../../flexjoint/core/numeric.js";
+import { frequencyResponse, loadPerMotor } from "../../flexjoint/core/frequency.js";
+import { segmentTable, solvePiecewise } from "../../flexjoint/core/piecewise.js";
+import { residualVibration, settlingTime, shapedStep, shaper, shaperSensitivity, toleranceBand } from "../../flexjoint/core/shaping.js";
+import { exp, fma, pow10, pyHypot, tan } from "../../flexjoint/core/libm.js";
+import { geomspace, unique } from "../../flexjoint/core/numpy.js";
+
+function decode(key, value) {
+  if (value !== null && typeof value === "object" && !Array.isArray(value)) {
+    if ("$float" in value) return { nan: NaN, inf: Infinity, "-inf": -Infinity, "-0": -0 }[value.$float];
+    if ("$f64" in value) return new Float64Array(new Uint8Array(Buffer.from(value.$f64, "base64")).buffer);
+  }
+  return value;
+}
+
+function encode(key, value) {
+  if (value instanceof Float64Array) {
+    return { $f64: Buffer.from(value.buffer, value.byteOffset, value.byteLength).toString("base64") };
+  }
+  if (typeof value === "number") {
+    if (Number.isNaN(value)) return { $float: "nan" };
+    if (value === Infinity) return { $float: "inf" };
+    if (value === -Infinity) return { $float: "-inf" };
+    if (Object.is(value, -0)) return { $float: "-0" };
+  }
+  return value;
+}
+
+const joint = (p) => (p && typeof p === "object" && "k" in p ? new Joint(p) : p);
+const f64 = (x) => (typeof x === "number" ? x : Float64Array.from(x));
+
+const OPS = {
+  simulate: ({ joint: j, duration, options }) => {
+    const tr = simulate(joint(j), duration, options);
+    return { t: tr.t, state: tr.state, twist: tr.twist, final: tr.final, transmitted_torque: tr.transmitted_torque,
+      stored_energy: tr.stored_energy };
+  },
+  frequency: ({ joint: j, omega }) => {
+    const fr = frequencyResponse(joint(j), omega);
+    const out = { omega: fr.omega };
+    for (const o of ["theta", "q", "twist"]) {
+      out[o] = fr[o];
+      out[`${o}_mag`] = fr.magnitude(o);
+      out[`${o}_db`] = fr.magnitude_db(o);
+      out[`${o}_angle`] = fr.phase(o);
+      out[`${o}_phase`] = fr.phase(o, { unwrapped: true });
+      out[`${o}_deg`] = fr.phase_deg(o);
+    }
+    return out;
+  },
+  frequencyOutput: ({ joint: j, omega, output }) => frequencyResponse(joint(j), omega).magnitude(output),
+  loadPerMotor: ({ joint: j, omega }) => loadPerMotor(joint(j), omega),
+  segmentTable: ({ segments }) => segmentTable(segments),
+  piecewise: ({ joint: j, t, segments, initial, fields }) => {
+    const r = solvePiecewise(joint(j), f64(t), segments, initial);
+    const out = {};
+    for (const f of fields) out[f] = f === "segment" ? Float64Array.from(r.segment) : r[f];
+    return out;
+  },
+  shaper: ({ joint: j, kind }) => {
+    const s = shaper(joint(j), kind);
+    return { times: s.times, amplitudes: s.amplitudes, delay: s.delay, damped_frequency: s.damped_frequency,
+      damping_ratio: s.damping_ratio, step: s.shapeStep(1.0), step2: s.shapeStep(0.7) };
+  },
+  residual: ({ joint: j, segments, initial }) => residualVibration(joint(j), segments, initial),
+  designResidual: ({ k, c, kind }) => {
+    const j = new Joint({ k, c });
+    return residualVibration(j, shapedStep(j, kind, 1.0));
+  },
+  sensitivity: ({ joint: j, kind, ratios }) => shaperSensitivity(joint(j), kind, f64(ratios)),
+  shapedStep: ({ joint: j, kind, u }) => shapedStep(joint(j), kind, u),
+  settling: ({ t, twist, equilibrium, band }) => settlingTime(t, twist, equilibrium, band),
+  tolerance: ({ ratios, values, limit }) => toleranceBand(ratios, values, limit),
+  libm: ({ fn, x, y, z }) => {
+    const f = { tan, exp, pow10 }[fn];
+    if (f) return Float64Array.from(x, f);
+    if (fn === "hypot") return Float64Array.from(x, (v, i) => pyHypot(v, y[i]));
+    if (fn === "fma") return Float64Array.from(x, (v, i) => fma(v, y[i], z[i]));
+    throw new Error(`unknown fn ${fn}`);
+  },
+  geomspace: ({ start, stop, num }) => geomspace(start, stop, num),
+  unique: ({ values }) => unique(values),
+};
+
+const input = JSON.parse(readFileSync(0, "utf-8"), decode);
+const results = [];
+const start = performance.now();
+for (const c of input.cases) {
+  try {
+    const op = OPS[c.op];
+    if (op === undefined) throw new Error(`core_b: unknown op ${c.op}`);
+    results.push({ ok: op(c) });
+  } catch (err) {
+    results.push({ error: { name: err.name, message: String(err.message), pyType: err.pyType ?? null } });
+  }
+}
+process.stdout.write(JSON.stringify({ results, elapsed_ms: performance.now() - start }, encode));
