@@ -5,21 +5,28 @@
 import { mount as liveMount, mountAll as liveMountAll, register, render as liveRender } from "../view/live.js";
 import { panelView as coupling } from "./coupling.js";
 import { panelView as damping } from "./damping.js";
+import { panelView as encoder } from "./encoder.js";
 import { panelView as energy } from "./energy.js";
 import { panelView as lab } from "./lab.js";
 import { panelView as modal } from "./modal.js";
+import { panelView as numerical } from "./numerical.js";
 import { panelView as ringdown } from "./ringdown.js";
+import { panelView as shaping } from "./shaping.js";
 import { panelView as start } from "./start.js";
 import { panelView as twist } from "./twist.js";
 
 register("coupling", coupling);
 register("damping", damping);
+register("encoder", encoder);
 register("energy", energy);
 register("lab", lab);
 register("modal", modal);
+register("numerical", numerical);
 register("ringdown", ringdown);
+register("shaping", shaping);
 register("start", start);
 register("twist", twist);
+
 
 /** anywidget's entry (view/live.js render). */
 export const render = liveRender;
