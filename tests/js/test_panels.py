@@ -9,7 +9,12 @@ two ends and at :data:`SETTINGS` random settings on the sliders' own grid (numpy
 
 * every curve (x and y, broadcast as the chart receives them, before any float32 packing)
   agrees within :data:`RTOL` of that curve's scale, the largest magnitude it holds (a
-  curve that is exactly zero must be exactly zero in both);
+  curve that is exactly zero must be exactly zero in both), or, for a curve that is the
+  difference of two computed curves (:data:`DIFFERENCES`), within :data:`OPERAND_ULPS`
+  units in the last place of its operands' scale, if that is more: each operand carries its
+  own rounding (numpy's ``tan`` is glibc's, not correctly rounded in
+  about 0.25 % of arguments; the browser's is), and their difference cannot be closer than
+  that;
 * every readout, the description, the note and the readouts' HTML are the same strings;
 * every plot's labels, scales, cursor, limits and curves' keys, labels, colours, dashes
   and markers agree, and so does the chart spec the browser builds from them
@@ -36,6 +41,15 @@ PANELS = Path(__file__).with_name("panels.mjs")
 SETTINGS = 200
 #: Largest difference between the two languages, relative to a curve's scale.
 RTOL = 1e-12
+#: How far a difference of two computed curves may differ, in last places of its operands.
+OPERAND_ULPS = 8
+#: Curves that are a difference of two computed curves: (lesson, curve key) -> the scale of
+#: the operands at the panel's values (rad). Lesson 06's error |RK4 - exact| twist is about
+#: 2e-13 rad at h = 1e-4, where one last bit of the exact twist (0.1 rad) is 1e-17 rad.
+DIFFERENCES = {
+    ("numerical", "error"): lambda values: abs(importlib.import_module(
+        "flexjoint.core.presets").preset("free").twist),
+}
 
 
 def twins():
@@ -96,7 +110,7 @@ def data(curve_x, curve_y):
     return np.atleast_1d(x), np.atleast_1d(y)
 
 
-def within_scale(ref, got):
+def within_scale(ref, got, operands=0.0):
     ref, got = np.asarray(ref, dtype=float), np.asarray(got, dtype=float)
     if ref.shape != got.shape:
         return f"shape {got.shape} instead of {ref.shape}"
@@ -108,13 +122,18 @@ def within_scale(ref, got):
         return None
     scale = float(np.max(np.abs(ref[finite])))
     worst = float(np.max(np.abs(ref[finite] - got[finite])))
-    if worst > RTOL * scale or (scale == 0.0 and worst != 0.0):
+    allowed = max(RTOL * scale, OPERAND_ULPS * np.spacing(operands))
+    if worst > allowed or (allowed == 0.0 and worst != 0.0):
         return f"off by {worst:.3g}, {worst / scale if scale else math.inf:.3g} of the scale {scale:.3g}"
     return None
 
 
-def differences(py, js, py_html, js_out, specs_py):
-    """Everything in which the browser's view differs from Python's, as sentences."""
+def differences(py, js, py_html, js_out, specs_py, operands=lambda key: 0.0):
+    """Everything in which the browser's view differs from Python's, as sentences.
+
+    ``operands(key)`` is the scale of the operands of a curve that is a difference
+    (:data:`DIFFERENCES`), else 0.
+    """
     out = []
     jv = js_out["view"]
     for field in ("description", "note", "readouts_html", "status_html"):
@@ -146,7 +165,7 @@ def differences(py, js, py_html, js_out, specs_py):
                            f"{pc.linestyle!r}")
             (px, py_), (jx, jy) = data(pc.x, pc.y), data(jc["x"], jc["y"])
             for axis, ref, got in (("x", px, jx), ("y", py_, jy)):
-                problem = within_scale(ref, got)
+                problem = within_scale(ref, got, operands(pc.key) if axis == "y" else 0.0)
                 if problem:
                     out.append(f"curve {pc.key} {axis}: {problem}")
         if js_out["specs"][i] != specs_py[i]:
@@ -175,7 +194,8 @@ def test_the_browser_view_is_the_python_view(name):
             problems.append((values, f"the browser refuses: {result['error']}"))
             continue
         specs = [plot_spec(p, f"plot{i}") for i, p in enumerate(py.plots)]
-        found = differences(py, result["ok"], readout_html(py), result["ok"], specs)
+        found = differences(py, result["ok"], readout_html(py), result["ok"], specs,
+                            lambda key, v=values: DIFFERENCES.get((name, key), lambda _: 0.0)(v))
         if found:
             problems.append((values, found[:4]))
     assert len(cases) >= SETTINGS
