@@ -208,6 +208,18 @@ def test_energy_panel_updates_the_ledger():
     assert [plot.cursor for plot in p.current.plots] == [1.0]
 
 
+def test_without_a_damper_the_residual_readout_is_a_bound_that_holds_over_the_replay():
+    """At c = 0 the residual is rounding noise whose digits differ between maths libraries;
+    the readout gives the bound instead, and the bound is true at every replay time."""
+    times = np.round(np.arange(0.0, 1.0 + 1e-9, 0.01), 2)   # the time slider's grid
+    shown = {energy.panel_view(c=0.0, time=t).readouts[-1][1] for t in times}
+    assert shown == {"< 1e-15"}
+    r = fj.solve(fj.Joint(k=8.0, c=0.0), times, theta0=0.1)
+    assert np.max(np.abs([r(t).energy_residual for t in times])) < 1e-15
+    damped = dict(energy.panel_view(c=0.01, time=0.1).readouts)["Energy balance residual (J)"]
+    assert damped == f"{fj.solve(fj.Joint(k=8.0, c=0.01), 0.1, theta0=0.1).energy_residual:.2e}"
+
+
 # -- lesson 06 ------------------------------------------------------------------------
 def test_rk4_convergence_figure_shows_the_fourth_order():
     c = numerical.rk4_convergence_figure(fj.Joint(k=8), 0.1, theta0=0.1)

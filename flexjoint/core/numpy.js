@@ -59,3 +59,19 @@ export function unique(values) {
   }
   return sorted.slice(0, n);
 }
+
+const SPACING_F64 = new Float64Array(1);
+const SPACING_BITS = new BigInt64Array(SPACING_F64.buffer);
+
+/**
+ * numpy.spacing(x) for a finite x: the distance from x to the next double away from zero.
+ * @param {number} x
+ * @returns {number} negative for x < 0, else positive (numpy.spacing(-0.0) is positive too).
+ */
+export function spacing(x) {
+  const a = Math.abs(x);
+  SPACING_F64[0] = a;
+  SPACING_BITS[0] += 1n;
+  const gap = SPACING_F64[0] - a;
+  return x < 0 ? -gap : gap;
+}

@@ -9,6 +9,17 @@ import { CannotCompute } from "./validate.js";
 import { DEFAULT_QUADRATURE_STEP } from "./exact.js";
 import { fmt, formatFixed } from "./pyformat.js";
 
+/**
+ * "< 1e-13": the smallest power of ten above |value|, "= 0" for zero (readouts.order_bound).
+ * @param {number} value a finite difference (any unit)
+ * @returns {string}
+ */
+export function orderBound(value) {
+  const magnitude = Math.abs(value);
+  if (magnitude === 0) return "= 0";
+  return `< 1e${Math.floor(Math.log10(magnitude)) + 1}`;
+}
+
 /** Keys of readouts(), in display order, each [label, unit] (readouts.READOUT_KEYS). */
 export const READOUT_KEYS = Object.freeze({
   theta: ["Motor coordinate \u03b8, joint side", "rad"],

@@ -3,10 +3,22 @@
 
 import { solve } from "../core/exact.js";
 import { Joint } from "../core/model.js";
+import { spacing } from "../core/numpy.js";
 import { fmt, formatFloat } from "../core/pyformat.js";
+import { orderBound } from "../core/readouts.js";
 import { Curve, Plot } from "../view/chart.js";
 import { View } from "../view/panel.js";
 import { LESSON_TIMES } from "./common.js";
+
+/** Without a damper the residual is rounding alone, within this many last places of the
+ * initial energy (energy.ROUNDING_ULPS). */
+export const ROUNDING_ULPS = 64;
+
+/** The residual as "-3.05e-10" or, with no damper, "< 1e-15" (energy._residual_text). */
+function residualText(residual, c, initialEnergy) {
+  if (c === 0.0) return orderBound(ROUNDING_ULPS * spacing(initialEnergy));
+  return formatFloat(residual, ".2e");
+}
 
 /**
  * Lesson 5's panel for slider values {c, time} (energy.panel_view).
@@ -34,11 +46,6 @@ export function panelView({ c = 0.2, time = 0.1, twist = 0.1 } = {}) {
     `at ${g(time)} s the joint stores ${fmt(at.stored_energy)} J and the damper ` +
     `has taken ${fmt(at.damper_loss)} J of the initial ` +
     `${fmt(at.initial_energy)} J.`;
-  // The residual's ".2e" shows its rounding noise: without a damper it is only the last bits of
-  // the stored energy (6.94e-18, -0.00e+00), which follow the last bit of tan, and V8's
-  // Math.tan differs from the glibc tan numpy calls in about 4% of arguments. So at c = 0
-  // this one readout can differ from Python's (5 of the 15251 settings of the slider grid,
-  // all at c = 0); everywhere else the residual is Simpson's error, far above the noise.
   const readouts = [
     [`Kinetic energy at ${g(time)} s (J)`, fmt(at.kinetic_energy)],
     ["Spring energy (J)", fmt(at.spring_energy)],
@@ -47,7 +54,7 @@ export function panelView({ c = 0.2, time = 0.1, twist = 0.1 } = {}) {
     ["Damper loss, exact (J)", fmt(at.damper_loss_exact)],
     ["Motor work (J)", fmt(at.motor_work)],
     ["Signed load work (J)", fmt(at.load_work)],
-    ["Energy balance residual (J)", formatFloat(at.energy_residual, ".2e")],
+    ["Energy balance residual (J)", residualText(at.energy_residual, c, at.initial_energy)],
   ];
   const note = c === 0.0
     ? "No damper, no external torque: the stored energy never changes."

@@ -12,7 +12,7 @@ from ..core.energy import QUADRATURE_INTERVALS, damper_loss_study
 from ..core.exact import solve
 from ..core.model import Joint
 from ..core.numeric import fitted_order
-from ..core.readouts import fmt
+from ..core.readouts import fmt, order_bound
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
 from .browser import live_panel
@@ -133,6 +133,18 @@ def damper_loss_convergence_figure(response, intervals=QUADRATURE_INTERVALS) -> 
                        yscale="log")], desc, height=3.4)
 
 
+#: Without a damper the ledger's residual is rounding alone, within this many last places
+#: of the initial energy (lesson 5's test checks it over the whole replay).
+ROUNDING_ULPS = 64
+
+
+def _residual_text(residual, c, initial_energy) -> str:
+    """The residual as ``-3.05e-10`` or, with no damper (nothing but rounding), ``< 1e-15``."""
+    if c == 0.0:
+        return order_bound(ROUNDING_ULPS * np.spacing(float(initial_energy)))
+    return f"{float(residual):.2e}"
+
+
 def panel_view(c=0.2, time=0.1, twist=0.1) -> View:
     """Lesson 5's panel: the energy ledger of the free release for one damping.
 
@@ -175,7 +187,7 @@ def panel_view(c=0.2, time=0.1, twist=0.1) -> View:
         ("Damper loss, exact (J)", fmt(at.damper_loss_exact)),
         ("Motor work (J)", fmt(at.motor_work)),
         ("Signed load work (J)", fmt(at.load_work)),
-        ("Energy balance residual (J)", f"{float(at.energy_residual):.2e}"),
+        ("Energy balance residual (J)", _residual_text(at.energy_residual, c, at.initial_energy)),
     ]
     note = ("No damper, no external torque: the stored energy never changes."
             if c == 0.0 else

@@ -22,6 +22,8 @@ export const SHAPER_STYLES = Object.freeze({
 export const SHAPER_CHOICES = Object.freeze([["none", "none"], ["zv", "ZV"], ["zvd", "ZVD"]]);
 /** Stiffnesses the panel's sliders offer, N m/rad (shaping.SHAPING_K_RANGE). */
 export const SHAPING_K_RANGE = Object.freeze([2.0, 32.0]);
+/** A residual vibration below this, rad, is rounding: shown as none (shaping._NO_RINGING). */
+const NO_RINGING = 1e-12;
 
 /**
  * The marker of one setting on sensitivityPlot (shaping.sensitivity_mark).
@@ -88,7 +90,8 @@ export function panelView({ k_assumed = 8.0, k_true = 8.0, kind = 1.0, c = 0.2, 
   const t = LESSON_TIMES;
   const shaped = solvePiecewise(trueJoint, t, segments);
   const plain = solvePiecewise(trueJoint, t, plainSegments);
-  const R = residualVibration(trueJoint, segments);
+  const vibration = residualVibration(trueJoint, segments);
+  const R = vibration < NO_RINGING ? 0.0 : vibration;   // rounding, as shaping.py
   const R0 = residualVibration(trueJoint, plainSegments);
   const eqs = shaped.relative_equilibrium_twist;
   const eq = eqs[eqs.length - 1];

@@ -220,6 +220,8 @@ def panel_view(k_assumed=8.0, k_true=8.0, kind=1.0, *, c=0.2, u=1.0) -> View:
     shaped = solve_piecewise(true, t, segments)
     plain = solve_piecewise(true, t, plain_segments)
     R, R0 = residual_vibration(true, segments), residual_vibration(true, plain_segments)
+    if R < _NO_RINGING:
+        R = 0.0   # rounding (about 1e-17 rad where the shaper is designed for the true joint)
     eq = float(shaped.relative_equilibrium_twist[-1])
     color, style = SHAPER_STYLES[name][1:]
     legend = "plain step (no shaper)" if name == "none" else f"{label}-shaped step"

@@ -10,7 +10,8 @@ import { frequencyResponse, loadPerMotor } from "../../flexjoint/core/frequency.
 import { segmentTable, solvePiecewise } from "../../flexjoint/core/piecewise.js";
 import { residualVibration, settlingTime, shapedStep, shaper, shaperSensitivity, toleranceBand } from "../../flexjoint/core/shaping.js";
 import { exp, fma, pow10, pyHypot, tan } from "../../flexjoint/core/libm.js";
-import { geomspace, unique } from "../../flexjoint/core/numpy.js";
+import { geomspace, spacing, unique } from "../../flexjoint/core/numpy.js";
+import { orderBound } from "../../flexjoint/core/readouts.js";
 
 function decode(key, value) {
   if (value !== null && typeof value === "object" && !Array.isArray(value)) {
@@ -87,6 +88,8 @@ const OPS = {
   },
   geomspace: ({ start, stop, num }) => geomspace(start, stop, num),
   unique: ({ values }) => unique(values),
+  spacing: ({ values }) => Array.from(values, spacing),
+  orderBound: ({ values }) => Array.from(values, orderBound),
 };
 
 const input = JSON.parse(readFileSync(0, "utf-8"), decode);

@@ -95,6 +95,17 @@ def test_geomspace_and_unique_are_numpys():
     assert np.array_equal(results[3]["ok"], np.unique(values))
 
 
+def test_spacing_and_order_bound_are_numpys_and_readouts():
+    from flexjoint.core.readouts import order_bound
+    rng = np.random.default_rng(5)
+    values = np.concatenate([[0.0, -0.0, 1.0, -1.0, 0.04, 5e-324, 2.0 ** -1022, 1e300],
+                             10.0 ** rng.uniform(-300, 300, 200) * rng.choice([-1, 1], 200)])
+    results, _ = Batch([{"op": "spacing", "values": values},
+                        {"op": "orderBound", "values": values[1:]}], runner=RUNNER).result()
+    assert np.array_equal(results[0]["ok"], np.spacing(values))
+    assert results[1]["ok"] == [order_bound(v) for v in values[1:]]
+
+
 BAD = [("theta", [-1.0]), ("theta", [float("nan")]), ("theta", "x"), ("theta", [1.0, "a"]),
        ("speed", [1.0]), ("q", [float("inf"), 1.0])]
 
