@@ -34,6 +34,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "key": ("flexjoint.grading.key", "write the instructor's answer key of each student's variant"),
     "export": ("flexjoint.grading.export", "turn a grades CSV into a gradebook (Canvas or plain)"),
     "site": ("flexjoint.site", "write the course as a static site (every panel live, no kernel)"),
+    "execute": ("flexjoint.execute", "run notebooks and save them with their outputs (for strict nbval)"),
 }
 
 
