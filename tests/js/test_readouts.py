@@ -24,7 +24,7 @@ from flexjoint.lessons import lab
 from flexjoint.lessons.lab import GRID, LabState, Settings, readout_html, status_html
 from flexjoint.core.readouts import NO_VALUE
 from jsrun import Batch
-from test_exact import FIELDS, _scales
+from .test_exact import FIELDS, _scales
 
 READOUT_FIELDS = [k for k in fj.readouts(fj.solve(fj.Joint(k=8.0), 0.1)) if k in FIELDS]
 LAB_STEPS = {"k": (1.0, 32.0, 0.5), "c": (0.0, 1.5, 0.01), "twist": (-0.2, 0.2, 0.0025),
