@@ -1,7 +1,7 @@
 // Twin of flexjoint/core/energy.py's cumulative_damper_loss: the damper loss from 0 to every instant
 // of an evenly spaced response (the lab's energy chart), by Simpson panels on a fine grid
 // made exactly as numpy.linspace makes it.
-// Pure functions, no DOM, no dependencies besides checks.js.
+// Pure functions, no DOM, no dependencies besides validate.js and numpy.js.
 
 import { CannotCompute } from "./validate.js";
 import { linspace } from "./numpy.js";

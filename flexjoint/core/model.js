@@ -4,7 +4,7 @@
 // (reflect_rotor_inertia, rotor_angle, motor_torque) and static_hold. Names follow Python
 // (snake_case properties, camelCase functions) so a field reads the same in both. Units:
 // docs/conventions.md.
-// Pure functions, no DOM, no dependencies besides checks.js and pyformat.js.
+// Pure functions, no DOM, no dependencies besides validate.js and pyformat.js.
 
 import { CannotCompute, nonnegative, positive, pyDiv, real } from "./validate.js";
 import { floatRepr, pyRepr, pyTypeName } from "./pyformat.js";

@@ -3,7 +3,7 @@
 // 10-point Gauss-Legendre on panels sized to the twist mode's rates (the "exact" loss), with
 // the same node counts, panel edges, limits and messages. The twist rate is a callable, as in
 // Python: twistRateAt(times: Float64Array) -> Float64Array (rad/s).
-// Pure functions, no DOM, no dependencies besides checks.js and pyformat.js.
+// Pure functions, no DOM, no dependencies besides validate.js and pyformat.js.
 
 import { CannotCompute, nonnegative, positive, pyDiv, timesRange } from "./validate.js";
 import { floatRepr, formatGeneral, formatThousands } from "./pyformat.js";

@@ -42,7 +42,7 @@ export function pyDiv(a, b) {
 }
 
 /**
- * `_checks.real`: `value` as a finite number, or a message naming `name` and `unit`.
+ * `validate.real`: `value` as a finite number, or a message naming `name` and `unit`.
  * @param {*} value a number (a bigint stands for a Python int).
  * @param {string} name parameter name.
  * @param {string} [unit=""] its unit.
@@ -65,7 +65,7 @@ export function real(value, name, unit = "") {
 }
 
 /**
- * `_checks.positive`: a finite number > 0.
+ * `validate.positive`: a finite number > 0.
  * @param {*} value
  * @param {string} name
  * @param {string} [unit=""]
@@ -79,7 +79,7 @@ export function positive(value, name, unit = "") {
 }
 
 /**
- * `_checks.nonnegative`: a finite number >= 0 (-0 passes, as in Python).
+ * `validate.nonnegative`: a finite number >= 0 (-0 passes, as in Python).
  * @param {*} value
  * @param {string} name
  * @param {string} [unit=""]
@@ -93,7 +93,7 @@ export function nonnegative(value, name, unit = "") {
 }
 
 /**
- * `_checks.times_range`: finite times >= 0, their latest, and whether `t` was a scalar.
+ * `validate.times_range`: finite times >= 0, their latest, and whether `t` was a scalar.
  *
  * Takes a number or a flat array (Array or typed array) of numbers; as numpy does, booleans
  * mixed with numbers count as 0 and 1, and an array of booleans alone is refused. Nested

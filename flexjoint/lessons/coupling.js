@@ -5,6 +5,7 @@ import { solve } from "../core/exact.js";
 import { Joint, motorTorque, reflectRotorInertia, rotorAngle } from "../core/model.js";
 import { linspace } from "../core/numpy.js";
 import { fmt } from "../core/pyformat.js";
+import { real } from "../core/validate.js";
 import { Curve, Plot } from "../view/chart.js";
 import { View } from "../view/panel.js";
 import { anglePlot, timeGrid } from "./common.js";
@@ -21,6 +22,9 @@ export const GEAR_ROTOR_INERTIA = 2.0e-4;
  */
 export function panelView({ N = 10.0, J_rotor = GEAR_ROTOR_INERTIA, u = 0.5, theta_dot = 1.0, k = 8.0,
                             twist = 0.1 } = {}) {
+  u = real(u, "u", "N m");
+  theta_dot = real(theta_dot, "theta_dot", "rad/s");
+  twist = real(twist, "twist", "rad");
   const Jm = reflectRotorInertia(J_rotor, N);
   const joint = new Joint({ k, Jm });
   const ratios = linspace(1.0, 40.0, 157);

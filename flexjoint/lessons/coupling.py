@@ -11,6 +11,7 @@ import numpy as np
 from ..core.exact import solve
 from ..core.model import Joint, motor_torque, reflect_rotor_inertia, rotor_angle
 from ..core.readouts import fmt
+from ..core.validate import real
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
 from .browser import live_panel
@@ -104,6 +105,9 @@ def panel_view(N: float = 10.0, *, J_rotor: float = GEAR_ROTOR_INERTIA, u: float
         Top: reflected inertia ``N**2 * J_rotor`` against N, with the load
         inertia for comparison. Bottom: the free release with that ``Jm``.
     """
+    u = real(u, "u", "N m")
+    theta_dot = real(theta_dot, "theta_dot", "rad/s")
+    twist = real(twist, "twist", "rad")
     Jm = reflect_rotor_inertia(J_rotor, N)
     joint = Joint(k=k, Jm=Jm)
     ratios = np.linspace(1.0, 40.0, 157)

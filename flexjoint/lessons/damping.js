@@ -5,6 +5,7 @@ import { solve } from "../core/exact.js";
 import { Joint } from "../core/model.js";
 import { fmt, formatFloat } from "../core/pyformat.js";
 import { status } from "../core/readouts.js";
+import { real } from "../core/validate.js";
 import { Curve, Plot } from "../view/chart.js";
 import { View } from "../view/panel.js";
 import { REGIME_LINESTYLES } from "../view/style.js";
@@ -17,6 +18,7 @@ import { LESSON_TIMES } from "./common.js";
  * @returns {object} View
  */
 export function panelView({ k = 8.0, c = 0.2, twist = 0.1 } = {}) {
+  twist = real(twist, "twist", "rad");
   const joint = new Joint({ k, c });
   const t = LESSON_TIMES;
   const r = solve(joint, t, { theta0: twist });

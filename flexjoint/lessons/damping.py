@@ -10,6 +10,7 @@ from __future__ import annotations
 from ..core.exact import solve
 from ..core.model import Joint
 from ..core.readouts import fmt, status
+from ..core.validate import real
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
 from ..view.style import REGIME_LINESTYLES
@@ -171,6 +172,7 @@ def panel_view(k=8.0, c=0.2, twist=0.1) -> View:
         dotted in the undamped colour behind it; readouts of zeta, the critical damping, the natural frequency and
         the twist at 0.1 s; the note is :func:`flexjoint.status`.
     """
+    twist = real(twist, "twist", "rad")
     joint = Joint(k=k, c=c)
     t = LESSON_TIMES
     r = solve(joint, t, theta0=twist)

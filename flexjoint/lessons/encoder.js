@@ -5,7 +5,7 @@ import { frequencyResponse, loadPerMotor } from "../core/frequency.js";
 import { Joint } from "../core/model.js";
 import { geomspace, unique } from "../core/numpy.js";
 import { floatRepr, fmt } from "../core/pyformat.js";
-import { CannotCompute } from "../core/validate.js";
+import { CannotCompute, positive } from "../core/validate.js";
 import { Curve, Plot } from "../view/chart.js";
 import { View } from "../view/panel.js";
 import { short } from "./common.js";
@@ -100,6 +100,8 @@ export function bodeDescription(joint, plots) {
  * @returns {object} View
  */
 export function panelView({ k = 8.0, c = 0.2, ratio = 4.0, Jl = 0.08 } = {}) {
+  ratio = positive(ratio, "ratio", "Jl/Jm, dimensionless");
+  Jl = positive(Jl, "Jl", "kg m^2");
   const joint = new Joint({ k, c, Jm: Jl / ratio, Jl });
   const plots = bodePlots(joint);
   const wa = joint.antiresonance;

@@ -18,6 +18,7 @@ from ..core.frequency import frequency_response, load_per_motor
 from ..core.model import Joint
 from ..core.readouts import fmt
 from ..core.servo import ServoMove
+from ..core.validate import positive
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
 from .browser import live_panel
@@ -250,6 +251,8 @@ def panel_view(k=8.0, c=0.2, ratio=4.0, *, Jl=0.08) -> View:
         antiresonance (rad/s and Hz), their ratio, the damping ratio and how
         far the load moves per motor motion at the antiresonance.
     """
+    ratio = positive(ratio, "ratio", "Jl/Jm, dimensionless")
+    Jl = positive(Jl, "Jl", "kg m^2")
     joint = Joint(k=k, c=c, Jm=Jl / ratio, Jl=Jl)
     chart_plots = bode_plots(joint)
     wa, wn = joint.antiresonance, joint.natural_frequency

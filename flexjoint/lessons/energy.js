@@ -6,6 +6,7 @@ import { Joint } from "../core/model.js";
 import { spacing } from "../core/numpy.js";
 import { fmt, formatFloat } from "../core/pyformat.js";
 import { orderBound } from "../core/readouts.js";
+import { real } from "../core/validate.js";
 import { Curve, Plot } from "../view/chart.js";
 import { View } from "../view/panel.js";
 import { LESSON_TIMES } from "./common.js";
@@ -28,6 +29,8 @@ function residualText(residual, c, initialEnergy) {
  * @returns {object} View
  */
 export function panelView({ c = 0.2, time = 0.1, twist = 0.1 } = {}) {
+  time = real(time, "time", "s");
+  twist = real(twist, "twist", "rad");
   const joint = new Joint({ k: 8.0, c });
   const t = LESSON_TIMES;
   const r = solve(joint, t, { theta0: twist });

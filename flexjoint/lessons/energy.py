@@ -13,6 +13,7 @@ from ..core.exact import solve
 from ..core.model import Joint
 from ..core.numeric import fitted_order
 from ..core.readouts import fmt, order_bound
+from ..core.validate import real
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
 from .browser import live_panel
@@ -163,6 +164,8 @@ def panel_view(c=0.2, time=0.1, twist=0.1) -> View:
         Kinetic, spring, damper loss and stored + loss (J) against time (s),
         the cursor at `time`; readouts of every ledger entry at `time`.
     """
+    time = real(time, "time", "s")
+    twist = real(twist, "twist", "rad")
     joint = Joint(k=8.0, c=c)
     t = LESSON_TIMES
     r = solve(joint, t, theta0=twist)

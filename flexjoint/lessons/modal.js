@@ -4,6 +4,7 @@
 import { solve } from "../core/exact.js";
 import { Joint } from "../core/model.js";
 import { fmt } from "../core/pyformat.js";
+import { real } from "../core/validate.js";
 import { View } from "../view/panel.js";
 import { anglePlot, overTime, timeGrid } from "./common.js";
 
@@ -26,6 +27,7 @@ export function modalPlots(r, { cursor = null } = {}) {
  * @returns {object} View
  */
 export function panelView({ k = 8.0, u = 0.0, load = 0.0, twist = 0.1 } = {}) {
+  twist = real(twist, "twist", "rad");
   const joint = new Joint({ k });
   const r = solve(joint, timeGrid(), { theta0: twist, u, load });
   const half = r.at(joint.period / 2);

@@ -9,6 +9,7 @@ from __future__ import annotations
 from ..core.exact import solve
 from ..core.model import Joint
 from ..core.readouts import fmt
+from ..core.validate import real
 from ..view.chart import Plot
 from ..view.panel import LivePanel, View, slider
 from .browser import live_panel
@@ -65,6 +66,7 @@ def panel_view(k: float = 8.0, u: float = 0.0, load: float = 0.0, *,
         and its centre delta_eq on their own axis, so a shift of delta_eq shows.
         Readouts of the modal quantities.
     """
+    twist = real(twist, "twist", "rad")
     joint = Joint(k=k)
     r = solve(joint, time_grid(), theta0=twist, u=u, load=load)
     half = r(joint.period / 2)

@@ -6,7 +6,7 @@
 import { RingdownFit, decrementEstimate, ringdownMeasurement } from "../core/identify.js";
 import { Joint } from "../core/model.js";
 import { fmt } from "../core/pyformat.js";
-import { CannotCompute } from "../core/validate.js";
+import { CannotCompute, nonnegative, positive } from "../core/validate.js";
 import { Curve, Plot } from "../view/chart.js";
 import { View } from "../view/panel.js";
 import { short } from "./common.js";
@@ -90,8 +90,10 @@ export function lookUpFit(table, noise, duration, c) {
  * @throws {CannotCompute} a setting the table does not hold
  */
 export function panelView({ noise = 0.5, duration = 1.0, c = 0.2, k = 8.0 } = {}, table) {
-  if (k !== table.k) throw new CannotCompute(`k (N m/rad) = ${short(k)} is not the table's ${short(table.k)}`);
+  noise = nonnegative(noise, "noise", "mrad");
+  duration = positive(duration, "duration", "s");
   const joint = new Joint({ k, c });
+  if (k !== table.k) throw new CannotCompute(`k (N m/rad) = ${short(k)} is not the table's ${short(table.k)}`);
   const { t, twist } = ringdownMeasurement(joint, 1e-3 * noise, duration, table.normal);
   const { fit, message } = lookUpFit(table, noise, duration, c);
   const zeta = joint.damping_ratio;

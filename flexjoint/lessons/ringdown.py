@@ -17,6 +17,7 @@ from ..core.identify import (RINGDOWN_NOISE_SEED, RINGDOWN_RATE, decrement_estim
                              identify_ringdown, ringdown_measurement)
 from ..core.model import Joint
 from ..core.readouts import fmt
+from ..core.validate import nonnegative, positive
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, choice
 from .browser import live_panel
@@ -150,6 +151,8 @@ def panel_view(noise=0.5, duration=1.0, c=0.2, *, k=8.0) -> View:
         :func:`flexjoint.identify_ringdown` refuses the trace, the fit's
         curves are empty, its readouts are dashes and the note says why.
     """
+    noise = nonnegative(noise, "noise", "mrad")
+    duration = positive(duration, "duration", "s")
     joint = Joint(k=k, c=c)
     t, twist = ringdown_measurement(joint, 1e-3 * noise, duration)
     try:

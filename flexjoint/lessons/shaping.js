@@ -5,9 +5,9 @@
 import { Joint } from "../core/model.js";
 import { linspace } from "../core/numpy.js";
 import { solvePiecewise } from "../core/piecewise.js";
-import { fmt, formatFloat, pyRepr } from "../core/pyformat.js";
+import { floatRepr, fmt, formatFloat, pyRepr } from "../core/pyformat.js";
 import { residualVibration, settlingTime, shapedStep, shaperSensitivity } from "../core/shaping.js";
-import { CannotCompute } from "../core/validate.js";
+import { CannotCompute, positive, real } from "../core/validate.js";
 import { Curve, Plot } from "../view/chart.js";
 import { View } from "../view/panel.js";
 import { LESSON_TIMES, short } from "./common.js";
@@ -20,6 +20,20 @@ export const SHAPER_STYLES = Object.freeze({
 });
 /** The shaper kinds of the panel in slider order, and what the slider shows (shaping.SHAPER_CHOICES). */
 export const SHAPER_CHOICES = Object.freeze([["none", "none"], ["zv", "ZV"], ["zvd", "ZVD"]]);
+
+/**
+ * The shaper that the panel's `kind` slider selects (shaping.shaper_choice).
+ * @param {*} kind index into SHAPER_CHOICES (0, 1 or 2), dimensionless.
+ * @returns {string[]} [name, label].
+ * @throws {CannotCompute} `kind` is not one of the indices (Python's message).
+ */
+export function shaperChoice(kind) {
+  const index = real(kind, "kind", "shaper index");
+  if (!Number.isInteger(index) || index < 0 || index >= SHAPER_CHOICES.length) {
+    throw new CannotCompute(`kind (shaper index) must be 0, 1 or 2 (none, ZV, ZVD), got ${floatRepr(index)}`);
+  }
+  return SHAPER_CHOICES[index];
+}
 /** Stiffnesses the panel's sliders offer, N m/rad (shaping.SHAPING_K_RANGE). */
 export const SHAPING_K_RANGE = Object.freeze([2.0, 32.0]);
 /** A residual vibration below this, rad, is rounding: shown as none (shaping._NO_RINGING). */
@@ -82,7 +96,9 @@ function sensitivityCurves(kAssumed, c) {
  * @returns {object} View
  */
 export function panelView({ k_assumed = 8.0, k_true = 8.0, kind = 1.0, c = 0.2, u = 1.0 } = {}) {
-  const [name, label] = SHAPER_CHOICES[Math.trunc(kind)];
+  k_assumed = positive(k_assumed, "k_assumed", "N m/rad");
+  k_true = positive(k_true, "k_true", "N m/rad");
+  const [name, label] = shaperChoice(kind);
   const assumed = new Joint({ k: k_assumed, c });
   const trueJoint = new Joint({ k: k_true, c });
   const segments = shapedStep(assumed, name, u);

@@ -22,13 +22,14 @@ from ..core.shaping import (
     shaper_sensitivity,
     tolerance_band,
 )
+from ..core.validate import positive, real
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, choice, slider
 from .browser import live_panel
 from .common import LESSON_TIMES, short
 
 __all__ = ["SHAPER_STYLES", "shaped_steps_figure", "SENSITIVITY_RATIOS", "sensitivity_plot",
-           "sensitivity_mark", "sensitivity_figure", "SHAPER_CHOICES", "SHAPING_K_RANGE",
+           "sensitivity_mark", "sensitivity_figure", "SHAPER_CHOICES", "shaper_choice", "SHAPING_K_RANGE",
            "panel_view", "panel"]
 
 #: How lessons 10's figures draw each shaper: (legend, colour, line style).
@@ -176,6 +177,30 @@ def sensitivity_figure(joint, ratios=SENSITIVITY_RATIOS, limit=0.05) -> Chart:
 
 #: The shaper kinds of lesson 10's panel, in slider order, and what the slider shows.
 SHAPER_CHOICES = (("none", "none"), ("zv", "ZV"), ("zvd", "ZVD"))
+
+
+def shaper_choice(kind) -> tuple[str, str]:
+    """The shaper that the panel's `kind` slider selects.
+
+    Parameters
+    ----------
+    kind : float
+        Index into :data:`SHAPER_CHOICES` (0, 1 or 2), dimensionless.
+
+    Returns
+    -------
+    tuple of str
+        ``(name, label)``: the name :func:`flexjoint.shaper` takes and what the slider shows.
+
+    Raises
+    ------
+    ValueError, TypeError
+        `kind` is not one of the indices (the message names it).
+    """
+    index = real(kind, "kind", "shaper index")
+    if index not in range(len(SHAPER_CHOICES)):
+        raise ValueError(f"kind (shaper index) must be 0, 1 or 2 (none, ZV, ZVD), got {index!r}")
+    return SHAPER_CHOICES[int(index)]
 #: Stiffnesses lesson 10's sliders offer, N m/rad (both the assumed and the true one).
 SHAPING_K_RANGE = (2.0, 32.0)
 
@@ -212,7 +237,9 @@ def panel_view(k_assumed=8.0, k_true=8.0, kind=1.0, *, c=0.2, u=1.0) -> View:
         bottom: :func:`flexjoint.lessons.shaping.sensitivity_plot` of both shapers
         against every true stiffness the panel offers, this setting marked. Readouts of the shaper, the delay and the residual vibration.
     """
-    name, label = SHAPER_CHOICES[int(kind)]
+    k_assumed = positive(k_assumed, "k_assumed", "N m/rad")
+    k_true = positive(k_true, "k_true", "N m/rad")
+    name, label = shaper_choice(kind)
     assumed, true = Joint(k=k_assumed, c=c), Joint(k=k_true, c=c)
     segments = shaped_step(assumed, name, u)
     plain_segments = [(0.0, float(u))]

@@ -4,6 +4,7 @@
 import { solve } from "../core/exact.js";
 import { Joint } from "../core/model.js";
 import { fmt } from "../core/pyformat.js";
+import { real } from "../core/validate.js";
 import { View } from "../view/panel.js";
 import { anglePlot, timeGrid, twistPlot } from "./common.js";
 
@@ -14,6 +15,8 @@ import { anglePlot, timeGrid, twistPlot } from "./common.js";
  * @returns {object} View
  */
 export function panelView({ twist = 0.1, time = 0.1, k = 8.0 } = {}) {
+  twist = real(twist, "twist", "rad");
+  time = real(time, "time", "s");
   const r = solve(new Joint({ k }), timeGrid(), { theta0: twist });
   const at = r.at(time);
   return View(

@@ -6,6 +6,7 @@ from __future__ import annotations
 from ..core.exact import solve
 from ..core.model import Joint
 from ..core.readouts import fmt
+from ..core.validate import real
 from ..view.panel import LivePanel, View, slider
 from .browser import live_panel
 from .common import angle_plot, time_grid, twist_plot
@@ -29,6 +30,8 @@ def panel_view(twist: float = 0.1, time: float = 0.1, k: float = 8.0) -> View:
     View
         Twist and angle plots over one second; readouts at `time`.
     """
+    twist = real(twist, "twist", "rad")
+    time = real(time, "time", "s")
     r = solve(Joint(k=k), time_grid(), theta0=twist)
     at = r(time)
     return View(

@@ -25,6 +25,7 @@ two ends and at :data:`SETTINGS` random settings on the sliders' own grid (numpy
 from __future__ import annotations
 
 import importlib
+import inspect
 import math
 from pathlib import Path
 
@@ -211,3 +212,35 @@ def test_every_lesson_panel_has_its_browser_view():
         if "def panel(" in py.read_text(encoding="utf-8") and py.stem not in twins():
             missing.append(py.stem)
     assert missing == [], f"lessons without a browser view beside their panel: {missing}"
+
+
+@pytest.mark.parametrize("name", twins())
+def test_a_value_that_is_not_a_number_is_refused_alike(name):
+    """Every numeric parameter of a view, set to NaN, is refused by name in both languages.
+
+    A view shows no "—" for a parameter it was given: Python raises a message naming the
+    parameter (and its unit), and the browser raises the same message.
+    """
+    module = importlib.import_module(f"flexjoint.lessons.{name}")
+    panel, _ = build(name)
+    params = dict.fromkeys([p.name for p in inspect.signature(module.panel_view).parameters.values()
+                            if type(p.default) is float] + list(panel.widget.values))
+    cases = [{param: math.nan} for param in params]
+    table = panel.widget.spec.get("table")
+    results, _ = Batch([{"op": "view", "lesson": name, "values": v, "table": table}
+                        for v in cases], runner=PANELS).result()
+    problems = []
+    for values, result in zip(cases, results):
+        (param,) = values
+        try:
+            module.panel_view(**values)
+            problems.append(f"Python shows a view for {param} = nan")
+            continue
+        except (ValueError, TypeError) as err:
+            message = str(err)
+        if param not in message.split(" ", 1)[0] and not message.startswith("Cannot"):
+            problems.append(f"{param} = nan: the message does not name it: {message}")
+        if "error" not in result or result["error"]["message"] != message:
+            problems.append(f"{param} = nan: Python says {message!r}, the browser {result}")
+    assert params
+    assert not problems, problems
