@@ -234,7 +234,7 @@ def _run_cell(page, code) -> str:
     page.keyboard.press("b")                           # a new cell below, command mode
     page.keyboard.press("Enter")                       # edit it
     page.keyboard.type(code)
-    page.keyboard.press("Shift+Enter")
+    page.keyboard.press("Control+Enter")                # run it and stay on it (Shift+Enter adds a cell)
     out = page.locator(".jp-Notebook .jp-CodeCell").last.locator(".jp-OutputArea-output")
     out.first.wait_for(timeout=30_000)
     return out.first.inner_text()
@@ -251,10 +251,11 @@ def test_a_panel_answers_after_its_kernel_is_shut_down(jupyterlab, notebook):
     settle_panel(page)
     assert "'k': 8.5" in _run_cell(page, "print(panel.values)")  # the kernel has learnt it
     kernel = _kernel_of(jupyterlab, "02_twist_under_load.ipynb")
-    request = urllib.request.Request(f"{jupyterlab.url}api/kernels/{kernel}?token="
-                                     f"{jupyterlab.token}", method="DELETE")
-    urllib.request.urlopen(request).close()
+    page.locator(".lm-MenuBar-itemLabel", has_text="Kernel").click()
+    page.get_by_role("menuitem", name="Shut Down Kernel").click()
     page.locator("#jp-main-statusbar").get_by_text("No Kernel").wait_for(timeout=30_000)
+    with urllib.request.urlopen(f"{jupyterlab.url}api/kernels?token={jupyterlab.token}") as r:
+        assert kernel not in r.read().decode(), "the server still runs the lesson's kernel"
     page.locator(".fj-panel").first.scroll_into_view_if_needed()
     seen = readouts_during_key_press(page, ".fj-panel", "k")
     from flexjoint.lessons import twist
