@@ -16,6 +16,14 @@ dependencies when used (``docs/architecture.md``).
 -0.061727 -0.493818
 """
 
+from .core.control import (
+    PDGains,
+    PDLoop,
+    characteristic_polynomial,
+    pd_gains,
+    pd_loop,
+    root_locus,
+)
 from .core.energy import damper_loss_study, energy_ledger
 from .core.exact import DEFAULT_QUADRATURE_STEP, Response, solve
 from .core.frequency import FrequencyResponse, frequency_response, load_per_motor
@@ -26,6 +34,7 @@ from .core.identify import (
     ringdown_measurement,
     ringdown_noise_study,
 )
+from .core.loop_response import LoopFrequencyResponse, StepResponse
 from .core.model import (
     CouplingTorque,
     Joint,
@@ -54,6 +63,7 @@ from .core.shaping import (
     shaper_sensitivity,
     tolerance_band,
 )
+from .core.stability import HeldLoad, critical_bandwidth, held_load
 
 __version__ = "0.1.0"
 
@@ -69,5 +79,7 @@ __all__ = [
     "shaper_sensitivity", "shaped_step", "settling_time", "tolerance_band",
     "damper_loss_study", "rk4_study", "fitted_order", "solve_ivp_state", "load_per_motor",
     "servo_move", "ServoMove", "decrement_estimate", "ringdown_measurement",
-    "ringdown_noise_study",
+    "ringdown_noise_study", "pd_loop", "PDLoop", "pd_gains", "PDGains",
+    "characteristic_polynomial", "critical_bandwidth", "held_load", "HeldLoad", "root_locus",
+    "StepResponse", "LoopFrequencyResponse",
 ]

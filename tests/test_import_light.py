@@ -38,5 +38,6 @@ def test_readouts_command_stays_light():
 def test_core_modules_import_light():
     core = ("core.model", "core.exact", "core.energy", "core.numeric", "core.presets",
             "core.readouts", "core.frequency", "core.identify", "core.shaping", "core.servo",
+            "core.control", "core.stability", "core.loop_response", "core.expm",
             "cli", "view.style", "checks")
     assert loaded_after("\n".join(f"import flexjoint.{m}" for m in core)) == ["numpy"]
