@@ -12,6 +12,10 @@ import { residualVibration, settlingTime, shapedStep, shaper, shaperSensitivity,
 import { exp, fma, pow10, pyHypot, tan } from "../../flexjoint/core/libm.js";
 import { geomspace, spacing, unique } from "../../flexjoint/core/numpy.js";
 import { orderBound } from "../../flexjoint/core/readouts.js";
+import { pdLoop } from "../../flexjoint/core/control.js";
+import { criticalBandwidth, heldLoad } from "../../flexjoint/core/stability.js";
+import { roots } from "../../flexjoint/core/polynomial.js";
+import { expm } from "../../flexjoint/core/expm.js";
 
 function decode(key, value) {
   if (value !== null && typeof value === "object" && !Array.isArray(value)) {
@@ -90,6 +94,24 @@ const OPS = {
   unique: ({ values }) => unique(values),
   spacing: ({ values }) => Array.from(values, spacing),
   orderBound: ({ values }) => Array.from(values, orderBound),
+  roots: ({ p }) => roots(p).map((z) => [z.re, z.im]),
+  expm: ({ M, m }) => expm(Float64Array.from(M), m),
+  pdLoop: ({ joint: j, bandwidth, sensor, zeta, t, r }) => {
+    const L = pdLoop(joint(j), bandwidth, sensor, zeta);
+    const out = { Kp: L.Kp, Kd: L.Kd, characteristic: L.characteristic, poles: L.poles.map((z) => [z.re, z.im]),
+      stable: L.stable, critical_bandwidth: L.critical_bandwidth, load_pole: [L.load_pole.re, L.load_pole.im],
+      load_pole_damping: L.load_pole_damping };
+    if (t !== undefined) {
+      const s = L.step(f64(t), r);
+      Object.assign(out, { theta: s.theta, q: s.q, theta_dot: s.theta_dot, q_dot: s.q_dot });
+    }
+    return out;
+  },
+  critical: ({ joint: j, sensor, zeta }) => criticalBandwidth(joint(j), sensor, zeta),
+  held: ({ joint: j }) => {
+    const h = heldLoad(joint(j));
+    return [h.antiresonance, h.damping_ratio, h.pole.re, h.pole.im, h.bandwidth];
+  },
 };
 
 const input = JSON.parse(readFileSync(0, "utf-8"), decode);
