@@ -3,6 +3,7 @@
 // panel whose spec says {"view": "modal"} is computed by lessons/modal.js's panelView.
 
 import { mount as liveMount, mountAll as liveMountAll, register, render as liveRender } from "../view/live.js";
+import { panelView as control } from "./control.js";
 import { panelView as coupling } from "./coupling.js";
 import { panelView as damping } from "./damping.js";
 import { panelView as encoder } from "./encoder.js";
@@ -15,6 +16,7 @@ import { panelView as shaping } from "./shaping.js";
 import { panelView as start } from "./start.js";
 import { panelView as twist } from "./twist.js";
 
+register("control", control);
 register("coupling", coupling);
 register("damping", damping);
 register("encoder", encoder);
