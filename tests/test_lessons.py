@@ -19,12 +19,13 @@ ROOT = Path(__file__).resolve().parents[1]
 LESSONS = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
 EXERCISES = ROOT / "exercises"
 MAX_CODE_LINES = 15
-#: Lessons 08-10 and the exercise sheets their "Try it" links to by these exact names. The
+#: Lessons 08-11 and the exercise sheets their "Try it" links to by these exact names. The
 #: sheets are written beside the lessons; while one is not in the checkout yet, the checks
 #: that need its file skip and name it (they pass once it is there).
 NEW_LESSONS = {"08_what_the_encoder_sees": "08_encoder.ipynb",
                "09_identify_from_a_ringdown": "09_ringdown.ipynb",
-               "10_move_without_ringing": "10_shaping.ipynb"}
+               "10_move_without_ringing": "10_shaping.ipynb",
+               "11_close_the_loop": "11_close_the_loop.ipynb"}
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 
 
