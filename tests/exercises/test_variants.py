@@ -225,12 +225,43 @@ def answers_10(s, expm_state):
     }
 
 
+def answers_11(s, expm_state):
+    """Gains, the quartic by polynomial products, roots by numpy, the crossing by bisection."""
+    J = s.Jm + s.Jl
+
+    def poly(k, c, Jm, Jl, Kp, Kd, on_load):
+        D = [Jm * Jl, c * (Jm + Jl), k * (Jm + Jl)]
+        N = [c, k] if on_load else [Jl, c, k]
+        return list(np.polyadd(np.polymul([1.0, 0.0, 0.0], D), np.polymul([Kd, Kp], N)))
+
+    def unstable(wb):
+        a = poly(s.k, s.c, s.Jm, s.Jl, J * wb * wb, 2 * s.zeta_c * J * wb, 1)
+        return np.roots(a).real.max() >= 0
+
+    lo, hi = 1e-3, 1e-3
+    while not unstable(hi):
+        lo, hi = hi, 2 * hi
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if unstable(mid) else (mid, hi)
+    return {
+        "Kp": J * s.wb ** 2, "Kd": 2 * s.zeta_c * J * s.wb, "loop_polynomial": poly,
+        "held_frequency": math.sqrt(s.k / s.Jl), "held_damping": s.c / (2 * math.sqrt(s.k * s.Jl)),
+        "motor_loop_high": "stable at every bandwidth",
+        "where_poles_go": "at the roots of Jl s² + c s + k",
+        "load_loop_high": "unstable" if unstable(s.wb_high) else "stable",
+        "critical_bw": hi,
+    }
+
+
 STUDENT = {"01_coupling": answers_01, "02_twist_under_load": answers_02, "03_modal": answers_03,
            "04_damping": answers_04, "05_energy": answers_05, "06_numerical_check": answers_06,
-           "08_encoder": answers_08, "09_ringdown": answers_09, "10_shaping": answers_10}
+           "08_encoder": answers_08, "09_ringdown": answers_09, "10_shaping": answers_10,
+           "11_close_the_loop": answers_11}
 
 #: Choice questions whose right answer is the same for everyone by the nature of the question.
-SAME_FOR_ALL = {"stiff_effect", "halving_factor", "antiresonant_sensor", "which_signal"}
+SAME_FOR_ALL = {"stiff_effect", "halving_factor", "antiresonant_sensor", "which_signal",
+                "motor_loop_high", "where_poles_go"}
 
 
 @pytest.fixture(scope="module")

@@ -12,6 +12,7 @@ module              sheet
 ``encoder``         ``08_encoder`` -- what the motor encoder misses, ωa and ωr
 ``ringdown``        ``09_ringdown`` -- k and c from the student's own free decay
 ``shaping``         ``10_shaping`` -- ZV and ZVD shapers, a wrong stiffness
+``control``         ``11_close_the_loop`` -- PD gains, the loop's polynomial, ζa, ωc
 ==================  =========================================================
 
 A sheet (:class:`Sheet`, defined in :mod:`flexjoint.exercises.questions.base` with
@@ -30,6 +31,7 @@ from the model for any variant. To add a question or a sheet, see
 from __future__ import annotations
 
 from . import (
+    control,
     coupling,
     damping,
     encoder,
@@ -47,7 +49,7 @@ __all__ = ["Hint", "Question", "Sheet", "SHEETS", "sheet", "seed_for", "KINDS"]
 #: Every sheet, by id, in lesson order.
 SHEETS: dict[str, Sheet] = {m.SHEET.id: m.SHEET
                             for m in (coupling, twist, modal, damping, energy, numerical,
-                                      encoder, ringdown, shaping)}
+                                      encoder, ringdown, shaping, control)}
 
 
 def _check_bank():
