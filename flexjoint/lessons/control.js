@@ -111,8 +111,8 @@ export function panelView({ bandwidth = 8.0, c = 0.2, sensor = 0.0, k = 8.0, zet
   const h = loop.held;
   const wc = loop.critical_bandwidth;
   let critical;
-  if (name === "motor") critical = "none: stable at every gain";
-  else if (wc === 0.0) critical = "0: unstable at every gain (c = 0)";
+  if (name === "motor") critical = "none (stable)";
+  else if (wc === 0.0) critical = "0 (c = 0)";
   else critical = fmt(wc, 3);
   let overshoot;
   if (loop.stable) {
@@ -121,10 +121,10 @@ export function panelView({ bandwidth = 8.0, c = 0.2, sensor = 0.0, k = 8.0, zet
     const over = most / r - 1.0;
     overshoot = over > NO_OVERSHOOT ? fmt(100.0 * over, 1) : "none";
   } else {
-    overshoot = "grows without bound";
+    overshoot = "unbounded";
   }
   const readouts = [
-    ["Encoder", label],
+    ["Encoder", name],
     ["Kp = J ωb² (N m/rad)", fmt(loop.Kp, 3)],
     ["Kd = 2 ζc J ωb (N m s/rad)", fmt(loop.Kd, 3)],
     ["Closed loop", loop.stable ? "stable" : "unstable"],

@@ -376,18 +376,18 @@ def panel_view(bandwidth=8.0, c=0.2, sensor=0.0, *, k=8.0, zeta=DEFAULT_ZETA, r=
     h = loop.held
     wc = loop.critical_bandwidth
     if name == "motor":
-        critical = "none: stable at every gain"
+        critical = "none (stable)"
     elif wc == 0.0:
-        critical = "0: unstable at every gain (c = 0)"
+        critical = "0 (c = 0)"
     else:
         critical = fmt(wc, 3)
     if loop.stable:
         over = float(np.max(s.q)) / r - 1.0
         overshoot = fmt(100.0 * over, 1) if over > _NO_OVERSHOOT else "none"
     else:
-        overshoot = "grows without bound"
+        overshoot = "unbounded"
     readouts = [
-        ("Encoder", label),
+        ("Encoder", name),
         ("Kp = J ωb² (N m/rad)", fmt(loop.Kp, 3)),
         ("Kd = 2 ζc J ωb (N m s/rad)", fmt(loop.Kd, 3)),
         ("Closed loop", "stable" if loop.stable else "unstable"),
