@@ -18,6 +18,13 @@ dependencies when used (``docs/architecture.md``).
 
 from .core.energy import damper_loss_study, energy_ledger
 from .core.exact import DEFAULT_QUADRATURE_STEP, Response, solve
+from .core.feedforward import (
+    Feedforward,
+    MoveOutcome,
+    MoveResponse,
+    flat_feedforward,
+    rigid_feedforward,
+)
 from .core.frequency import FrequencyResponse, frequency_response, load_per_motor
 from .core.identify import (
     RingdownFit,
@@ -69,5 +76,6 @@ __all__ = [
     "shaper_sensitivity", "shaped_step", "settling_time", "tolerance_band",
     "damper_loss_study", "rk4_study", "fitted_order", "solve_ivp_state", "load_per_motor",
     "servo_move", "ServoMove", "decrement_estimate", "ringdown_measurement",
-    "ringdown_noise_study",
+    "ringdown_noise_study", "flat_feedforward", "rigid_feedforward", "Feedforward",
+    "MoveResponse", "MoveOutcome",
 ]

@@ -6,7 +6,8 @@ quadrature in :mod:`.quadrature`), the RK4 cross-check (:mod:`.numeric`),
 energy accounting (:mod:`.energy`), stepped torques (:mod:`.piecewise`), the
 frequency response (:mod:`.frequency`), identification from a ring-down
 (:mod:`.identify`), input shaping (:mod:`.shaping`), the servo move
-(:mod:`.servo`), the lab's presets (:mod:`.presets`) and its readouts
+(:mod:`.servo`), flat feedforward of a planned move (:mod:`.feedforward`, with the
+matrix exponential of :mod:`._expm`), the lab's presets (:mod:`.presets`) and its readouts
 (:mod:`.readouts`). Input checks shared by all of them: :mod:`.validate`.
 
 May import: numpy, and scipy lazily inside the functions that need it -- never
