@@ -123,6 +123,14 @@ SERIES_FROM = 3.0
 _PEAK_GRID = 256
 
 
+def _power(x, n):
+    """``x**n`` for a small integer ``n`` as ``n`` products (as the browser computes it)."""
+    out = 1.0
+    for _ in range(n):
+        out = out * x
+    return out
+
+
 def _s(m, tau):
     """``s^(m)(tau)`` for `tau` in [0, 1] (any shape), evaluated about the nearer end.
 
@@ -457,7 +465,8 @@ class Feedforward:
         j, D, T = joint, self.distance, self.duration
         J = j.total_inertia
         with np.errstate(over="ignore", invalid="ignore"):
-            g = (J / T ** 2, j.c * J / (j.k * T ** 3), j.Jm * j.Jl / (j.k * T ** 4))
+            g = (J / _power(T, 2), j.c * J / (j.k * _power(T, 3)),
+                 j.Jm * j.Jl / (j.k * _power(T, 4)))
             # u = D (g2 s'' + g3 s''' + g4 s''''), N m per rad
             self._gains = g if kind == "flat" else (g[0], 0.0, 0.0)
             u = _monomial(self._gains) * D
@@ -519,7 +528,7 @@ class Feedforward:
             raise ValueError(f"order must be 0, 1, 2, 3 or 4 (which derivative of y), got "
                              f"{order!r}")
         t, tau = self._tau(t)
-        value = _s(order, tau) * (self.distance / self.duration ** order)
+        value = _s(order, tau) * (self.distance / _power(self.duration, order))
         if order:
             value = np.where((t > 0.0) & (t < self.duration), value, 0.0)
         return value[()]
