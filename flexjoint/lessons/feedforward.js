@@ -60,12 +60,12 @@ export function panelView({ duration = 0.3, k_model = 8.0, k_true = 8.0, plan = 
   const [legend, color, style] = PLAN_STYLES[kind];
   const plannedTwist = planned[0].map((v, i) => v - planned[1][i]);
   const loadPlot = Plot([
-    Curve("planned", "planned load path", t, planned[1], "reference", { dashed: true }),
+    Curve("planned_q", "planned load path", t, planned[1], "reference", { dashed: true }),
     Curve("q", "load angle q", t, r.q, "load"),
     Curve("theta", "motor coordinate θ", t, r.theta, "motor")],
   "Time (s)", "Angle (rad)", { cursor: duration });
   const twistPlot = Plot([
-    Curve("planned", "planned twist", t, plannedTwist, "reference", { dashed: true }),
+    Curve("planned_twist", "planned twist", t, plannedTwist, "reference", { dashed: true }),
     Curve("twist", "twist δ", t, r.twist, "twist")],
   "Time (s)", "Twist (rad)", { cursor: duration });
   const torquePlot = Plot([Curve("torque", legend, t, r.u, color, { linestyle: style })],

@@ -233,12 +233,12 @@ def panel_view(duration=0.3, k_model=8.0, k_true=8.0, plan=1.0, *, c=0.2, distan
     legend, color, style = PLAN_STYLES[kind]
     planned_twist = planned[0] - planned[1]
     load_plot = Plot([
-        Curve("planned", "planned load path", t, planned[1], "reference", dashed=True),
+        Curve("planned_q", "planned load path", t, planned[1], "reference", dashed=True),
         Curve("q", "load angle q", t, r.q, "load"),
         Curve("theta", "motor coordinate θ", t, r.theta, "motor")],
         "Time (s)", "Angle (rad)", cursor=duration)
     twist_plot = Plot([
-        Curve("planned", "planned twist", t, planned_twist, "reference", dashed=True),
+        Curve("planned_twist", "planned twist", t, planned_twist, "reference", dashed=True),
         Curve("twist", "twist δ", t, r.twist, "twist")],
         "Time (s)", "Twist (rad)", cursor=duration)
     torque_plot = Plot([Curve("torque", legend, t, r.u, color, linestyle=style)],
