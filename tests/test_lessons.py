@@ -24,7 +24,8 @@ MAX_CODE_LINES = 15
 #: that need its file skip and name it (they pass once it is there).
 NEW_LESSONS = {"08_what_the_encoder_sees": "08_encoder.ipynb",
                "09_identify_from_a_ringdown": "09_ringdown.ipynb",
-               "10_move_without_ringing": "10_shaping.ipynb"}
+               "10_move_without_ringing": "10_shaping.ipynb",
+               "12_plan_the_move": "12_plan_the_move.ipynb"}
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 
 

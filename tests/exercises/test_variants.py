@@ -225,9 +225,32 @@ def answers_10(s, expm_state):
     }
 
 
+def answers_12(s, expm_state):
+    path = [0, 0, 0, 0, 0, 126, -420, 540, -315, 70]  # the lesson's s(tau), lowest power first
+    P = np.polynomial.polynomial
+    J = s.Jm + s.Jl
+
+    def y(m, t, D=s.D, T=s.T):
+        return D * P.polyval(t / T, P.polyder(path, m)) / T ** m
+
+    def flat_torque(t, D, T, k, c, Jm, Jl):
+        return ((Jm + Jl) * y(2, t, D, T) + c * (Jm + Jl) / k * y(3, t, D, T)
+                + Jm * Jl / k * y(4, t, D, T))
+
+    tau = np.linspace(0.0, 1.0, 200001)  # the rigid torque's peak, by brute force
+    return {
+        "load_lead": s.c / s.k * y(1, s.T / 2), "twist_quarter": s.Jl / s.k * y(2, s.T / 4),
+        "torque_quarter": flat_torque(s.T / 4, s.D, s.T, s.k, s.c, s.Jm, s.Jl),
+        "rigid_peak": float(np.abs(J * y(2, tau * s.T)).max()),
+        "better_plan": "the flexible plan" if abs(s.ratio - 1) < 1 else "the rigid plan",
+        "residual_ratio": abs(s.ratio - 1), "flat_torque": flat_torque,
+    }
+
+
 STUDENT = {"01_coupling": answers_01, "02_twist_under_load": answers_02, "03_modal": answers_03,
            "04_damping": answers_04, "05_energy": answers_05, "06_numerical_check": answers_06,
-           "08_encoder": answers_08, "09_ringdown": answers_09, "10_shaping": answers_10}
+           "08_encoder": answers_08, "09_ringdown": answers_09, "10_shaping": answers_10,
+           "12_plan_the_move": answers_12}
 
 #: Choice questions whose right answer is the same for everyone by the nature of the question.
 SAME_FOR_ALL = {"stiff_effect", "halving_factor", "antiresonant_sensor", "which_signal"}

@@ -12,6 +12,7 @@ module              sheet
 ``encoder``         ``08_encoder`` -- what the motor encoder misses, ωa and ωr
 ``ringdown``        ``09_ringdown`` -- k and c from the student's own free decay
 ``shaping``         ``10_shaping`` -- ZV and ZVD shapers, a wrong stiffness
+``feedforward``     ``12_plan_the_move`` -- the flat output, flexible feedforward, a wrong k
 ==================  =========================================================
 
 A sheet (:class:`Sheet`, defined in :mod:`flexjoint.exercises.questions.base` with
@@ -34,6 +35,7 @@ from . import (
     damping,
     encoder,
     energy,
+    feedforward,
     modal,
     numerical,
     ringdown,
@@ -47,7 +49,7 @@ __all__ = ["Hint", "Question", "Sheet", "SHEETS", "sheet", "seed_for", "KINDS"]
 #: Every sheet, by id, in lesson order.
 SHEETS: dict[str, Sheet] = {m.SHEET.id: m.SHEET
                             for m in (coupling, twist, modal, damping, energy, numerical,
-                                      encoder, ringdown, shaping)}
+                                      encoder, ringdown, shaping, feedforward)}
 
 
 def _check_bank():
