@@ -26,6 +26,13 @@ from .core.control import (
 )
 from .core.energy import damper_loss_study, energy_ledger
 from .core.exact import DEFAULT_QUADRATURE_STEP, Response, solve
+from .core.feedforward import (
+    Feedforward,
+    MoveOutcome,
+    MoveResponse,
+    flat_feedforward,
+    rigid_feedforward,
+)
 from .core.frequency import FrequencyResponse, frequency_response, load_per_motor
 from .core.identify import (
     RingdownFit,
@@ -82,4 +89,6 @@ __all__ = [
     "ringdown_noise_study", "pd_loop", "PDLoop", "pd_gains", "PDGains",
     "characteristic_polynomial", "critical_bandwidth", "held_load", "HeldLoad", "root_locus",
     "StepResponse", "LoopFrequencyResponse",
+    "flat_feedforward", "rigid_feedforward", "Feedforward",
+    "MoveResponse", "MoveOutcome",
 ]

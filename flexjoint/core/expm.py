@@ -7,9 +7,10 @@ exponential revisited", SIAM J. Matrix Anal. Appl. 26(4), 2005, Algorithm
 ``theta_13 = 5.37``, where the approximant is exact to unit roundoff
 (backward error below ``2**-53``), and the result is squared ``s`` times.
 The powers of two make the scaling exact. It serves
-:mod:`flexjoint.core.loop_response` (the closed loop's step response), whose
-matrices are 5x5 and come one per instant asked for, so the matrices are
-stacked along a leading axis and done together. Its browser twin is
+:mod:`flexjoint.core.loop_response` (the closed loop's step response) and
+:mod:`flexjoint.core.feedforward` (the twist under a polynomial torque, for moves
+much shorter than a period), whose matrices are 5x5 and 10x10 and come one per
+instant asked for, so the matrices are stacked along a leading axis and done together. Its browser twin is
 ``core/expm.js`` (one matrix at a time, the same steps).
 
 ``scipy.linalg.expm`` (Al-Mohy and Higham's refinement of the same method)

@@ -13,6 +13,7 @@ module              sheet
 ``ringdown``        ``09_ringdown`` -- k and c from the student's own free decay
 ``shaping``         ``10_shaping`` -- ZV and ZVD shapers, a wrong stiffness
 ``control``         ``11_close_the_loop`` -- PD gains, the loop's polynomial, ζa, ωc
+``feedforward``     ``12_plan_the_move`` -- the flat output, flexible feedforward, a wrong k
 ==================  =========================================================
 
 A sheet (:class:`Sheet`, defined in :mod:`flexjoint.exercises.questions.base` with
@@ -36,6 +37,7 @@ from . import (
     damping,
     encoder,
     energy,
+    feedforward,
     modal,
     numerical,
     ringdown,
@@ -49,7 +51,7 @@ __all__ = ["Hint", "Question", "Sheet", "SHEETS", "sheet", "seed_for", "KINDS"]
 #: Every sheet, by id, in lesson order.
 SHEETS: dict[str, Sheet] = {m.SHEET.id: m.SHEET
                             for m in (coupling, twist, modal, damping, energy, numerical,
-                                      encoder, ringdown, shaping, control)}
+                                      encoder, ringdown, shaping, control, feedforward)}
 
 
 def _check_bank():
