@@ -1,6 +1,6 @@
 """Every lesson notebook has the same shape and is saved ready to read without a kernel.
 
-Checked on every ``notebooks/NN_*.ipynb`` (lessons 00-10, whoever wrote them):
+Checked on every ``notebooks/NN_*.ipynb`` (lessons 00-12, whoever wrote them):
 opens with what you'll learn and what you'll need; ends with a "Try it"
 section linking to an exercise sheet in ``exercises/`` (the one with the same
 number when there is one); code cells of at most 15 lines; saved executed,
