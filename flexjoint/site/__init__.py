@@ -48,7 +48,7 @@ from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import urlsplit
 
-from .core.validate import UsageError
+from ..core.validate import UsageError
 
 __all__ = ["Lesson", "Page", "add_arguments", "run", "find_lessons", "markdown_html", "latex_mathml",
            "build_panel", "render_lesson", "build_site"]
@@ -419,7 +419,7 @@ def _panel_state(source: str, values: str) -> str:
 
 @functools.lru_cache(maxsize=1)
 def _registered_views() -> frozenset:
-    from .lessons.browser import ENTRY
+    from ..lessons.browser import ENTRY
 
     return frozenset(re.findall(r"""register\(\s*["'](\w+)["']""",
                                 ENTRY.read_text(encoding="utf-8")))
@@ -662,8 +662,8 @@ def build_site(lessons: list, out: Path) -> list:
         with ``--notebooks``), or a file of `out` that cannot be written
         (named with ``--out``).
     """
-    from .lessons.browser import course_js
-    from .view.live import UPLOT_JS
+    from ..lessons.browser import course_js
+    from ..view.live import UPLOT_JS
 
     try:
         pages = [render_lesson(lesson, lessons) for lesson in lessons]
@@ -672,7 +672,7 @@ def build_site(lessons: list, out: Path) -> list:
     vendor = UPLOT_JS.parent
     files = {"index.html": _index(lessons), "flexjoint.js": course_js(),
              "site.js": SITE_JS.read_text(encoding="utf-8"), "site.css": _site_css(),
-             "live.css": (_HERE / "view" / "live.css").read_text(encoding="utf-8"),
+             "live.css": (_HERE.parent / "view" / "live.css").read_text(encoding="utf-8"),
              "uPlot.min.css": (vendor / "uPlot.min.css").read_text(encoding="utf-8"),
              "uPlot.LICENSE": (vendor / "uPlot.LICENSE").read_text(encoding="utf-8")}
     files.update({lesson.page: page.html for lesson, page in zip(lessons, pages)})
