@@ -15,6 +15,7 @@ import tomllib
 from pathlib import Path
 
 import flexjoint
+import flexjoint.site
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,3 +45,11 @@ def test_every_module_has_its_place_in_the_layers():
     assert {m for m in modules if not has_place(m)} == set(), \
         "add these modules to a layer in pyproject.toml"
     assert placed - modules == set(), "these layers name modules that do not exist"
+
+
+def test_every_module_of_the_site_has_its_place_in_the_site_layers():
+    contract = next(c for c in _contracts() if c.get("containers") == ["flexjoint.site"])
+    placed = {m.strip() for layer in contract["layers"] for m in re.split(r"[|:]", layer)}
+    modules = {info.name for info in pkgutil.iter_modules(flexjoint.site.__path__)}
+    assert modules - placed == set(), "add these modules of flexjoint/site/ to its layers in pyproject.toml"
+    assert placed - modules == set(), "the site's layers name modules that do not exist"
