@@ -1,4 +1,4 @@
-// The static site's script (flexjoint/site.py writes it beside every lesson page): mount
+// The static site's script (flexjoint/site/pages.py writes it beside every lesson page): mount
 // every panel live with the course bundle, then hide each mounted panel's static copy.
 //
 // A panel's box (.fj-site-panel) holds its mount point (.fj-mount, the JSON state of its
