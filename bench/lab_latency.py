@@ -11,7 +11,7 @@ into an HTML label: the kernel round trip. Two headless Chromium tabs open it:
 
 In each tab, for each view, the same events in turn -- an arrow key, a PageUp jump and a
 25 px mouse drag on its first slider -- and for each the time from the event (``keydown``,
-or the first ``pointermove`` of the drag) to
+or the ``pointerdown`` that starts the drag: pressing on the track already moves the value) to
 
 * the figure: the live view's charts redrawn (its ``data-frame`` counter moves);
 * the readouts: the first change of the readouts box.
@@ -95,8 +95,18 @@ class DelayProxy:
         asyncio.set_event_loop(self.loop)
         server = self.loop.run_until_complete(
             asyncio.start_server(self._client, "127.0.0.1", self.port))
+        self.serving = self.loop.create_task(server.serve_forever())
         started.set()
-        self.loop.run_until_complete(server.serve_forever())
+        try:
+            self.loop.run_until_complete(self.serving)
+        except asyncio.CancelledError:
+            pass
+        finally:  # end every connection's pumps before the loop closes, quietly
+            pending = asyncio.all_tasks(self.loop)
+            for task in pending:
+                task.cancel()
+            self.loop.run_until_complete(asyncio.gather(*pending, return_exceptions=True))
+            self.loop.close()
 
     async def _pump(self, reader, writer):
         queue = asyncio.Queue()
@@ -130,7 +140,8 @@ class DelayProxy:
                              return_exceptions=True)
 
     def stop(self):
-        self.loop.call_soon_threadsafe(self.loop.stop)
+        self.loop.call_soon_threadsafe(self.serving.cancel)
+        self.thread.join(10)
 
 
 ARM = """([root, start]) => {
@@ -154,7 +165,7 @@ def _event(page, root, slider, event, i):
     handle = page.locator(slider).first
     handle.focus()
     page.wait_for_timeout(120)       # JupyterLab's own answer to a focus change is not timed
-    start = "pointermove" if event == "drag" else "keydown"
+    start = "pointerdown" if event == "drag" else "keydown"   # a press on the track moves the value
     page.evaluate(ARM, [root, start])
     if event == "drag":
         box = handle.bounding_box()
