@@ -6,6 +6,7 @@ worked examples), with the tolerance of their printed decimals.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import signal
 import threading
@@ -328,9 +329,12 @@ def test_precision_wording_follows_the_tolerance():
     assert sheet("02_twist_under_load").question("hold_twist").precision == \
         "to 4 significant figures (within 0.1 %)"
     assert sheet("05_energy").question("simpson_ratio").precision == \
-        "to 3 significant figures (within 1 %)"
+        "to 4 significant figures (within 0.05 %)"
+    assert sheet("09_ringdown").question("log_decrement").precision == \
+        "to 2 significant figures (within 5 %)"
     assert sheet("06_numerical_check").question("steps_needed").precision == "exactly"
-    assert sheet("06_numerical_check").question("order").precision == "to within ±0.05"
+    loose = dataclasses.replace(sheet("06_numerical_check").question("order"), rtol=0.0, atol=0.05)
+    assert loose.precision == "to within ±0.05"
 
 
 @pytest.mark.parametrize("sid, qid, near", [

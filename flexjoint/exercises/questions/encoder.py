@@ -1,8 +1,16 @@
-"""Sheet 08, *What the encoder sees*: a load error the motor encoder misses, resonance and antiresonance."""
+"""Sheet 08, *What the encoder sees*: a load error the motor encoder misses, resonance and antiresonance.
+
+The resonance and the antiresonance asked for are the poles and zeros of θ/u without the
+damper, √(k/μ) and √(k/Jl): with it, the peak and the dip of |θ/u| move (at c = 0.2 the peak is
+at 21.52 rad/s, 3.8 % below √(k/μ)), and a student who finds them by a dense search of the
+damped |θ/u| is told so.
+"""
 
 from __future__ import annotations
 
 import math
+
+import numpy as np
 
 from ...core.frequency import frequency_response
 from ...core.model import Joint
@@ -38,6 +46,32 @@ def _motor_gain(omega, k, c, Jm, Jl):
                                                    + k * (Jm + Jl))))
 
 
+def _damped_extremum(p, kind):
+    """Where |θ/u| of the damped joint peaks (``"peak"``, near √(k/μ)) or dips (``"dip"``,
+    near √(k/Jl)), rad/s, to about 1e-9 relative.
+
+    Raises
+    ------
+    ValueError
+        The damped |θ/u| has no such extremum (a heavy damper flattens the peak).
+    """
+    from scipy.optimize import minimize_scalar
+
+    wa, wr = _ra(p), _rr(p)
+    w = np.linspace(0.2 * wa, 3.0 * wr, 20001)
+    g = _motor_gain(w, p["k"], p["c"], p["Jm"], p["Jl"])
+    sign = -1.0 if kind == "peak" else 1.0
+    inner = sign * g[1:-1]
+    found = np.flatnonzero((inner < sign * g[:-2]) & (inner < sign * g[2:])) + 1
+    if found.size == 0:
+        raise ValueError(f"|theta/u| has no {kind} here")
+    i = found[np.argmin(np.abs(w[found] - (wr if kind == "peak" else wa)))]
+    best = minimize_scalar(lambda x: sign * _motor_gain(x, p["k"], p["c"], p["Jm"], p["Jl"]),
+                           bounds=(w[i - 1], w[i + 1]), method="bounded",
+                           options={"xatol": 1e-10 * w[i]})
+    return float(best.x)
+
+
 SHEET = Sheet(
     id="08_encoder",
     title="What the encoder sees",
@@ -65,14 +99,19 @@ SHEET = Sheet(
                    Hint(lambda p: -p["load"] * p["k"], "You multiplied by k; δ = τl / k."))),
         Question(
             "antiresonance", 1, "number",
-            "At which angular frequency does a sinusoidal motor torque leave the motor itself "
-            "almost still (the antiresonance ωa of θ/u)?",
+            "Without the damper (c = 0), θ/u has a pair of zeros on the imaginary axis: at that "
+            "angular frequency a sinusoidal motor torque leaves the motor itself still. Which "
+            "angular frequency is it (the antiresonance ωa of θ/u)?",
             _ra, unit="rad/s", frequency=True,
             hints=(Hint(lambda p: math.sqrt(p["k"] / p["Jm"]),
                         "You used Jm; the numerator of θ/u is Jl s² + c s + k: the load "
                         "swinging on the spring alone, √(k/Jl)."),
-                   Hint(_rr, "That is the resonance √(k/μ), where θ/u peaks; the antiresonance "
-                             "is the zero of Jl s² + c s + k, √(k/Jl)."))),
+                   Hint(_rr, "That is the resonance √(k/μ), where θ/u has its poles; the "
+                             "antiresonance is the zero of Jl s² + k, √(k/Jl)."),
+                   Hint(lambda p: _damped_extremum(p, "dip"),
+                        "That is where |θ/u| dips with the damper (c = {c:g} N m s/rad), which "
+                        "moves the dip; the antiresonance asked for is the zero of θ/u without "
+                        "the damper, √(k/Jl)."))),
         Question(
             "antiresonance_hz", 1, "number",
             "And in Hz?",
@@ -80,13 +119,18 @@ SHEET = Sheet(
             hints=(Hint(_ra, "That is in rad/s; a frequency in Hz is ω / (2π)."),)),
         Question(
             "resonance", 1, "number",
-            "At which angular frequency does θ/u peak (the resonance ωr)?",
+            "And without the damper, at which angular frequency does θ/u have its poles, where "
+            "the twist would swing without bound (the resonance ωr)?",
             _rr, unit="rad/s", frequency=True,
             hints=(Hint(_ra, "That is the antiresonance √(k/Jl); the resonance uses the reduced "
                              "inertia μ = Jm Jl/(Jm + Jl)."),
                    Hint(lambda p: math.sqrt(p["k"] / p["Jm"]),
                         "You used Jm; the twist mode has the reduced inertia μ."),
-                   Hint(lambda p: math.sqrt(p["k"] / (p["Jm"] + p["Jl"])), TOTAL_NOT_REDUCED))),
+                   Hint(lambda p: math.sqrt(p["k"] / (p["Jm"] + p["Jl"])), TOTAL_NOT_REDUCED),
+                   Hint(lambda p: _damped_extremum(p, "peak"),
+                        "That is where |θ/u| peaks with the damper (c = {c:g} N m s/rad), which "
+                        "moves the peak below the pole; the resonance asked for is the pole of "
+                        "θ/u without the damper, √(k/μ)."))),
         Question(
             "load_gain", 1, "number",
             "A motor torque u = U cos(ωt) at ω = {omega_probe:g} rad/s: what is the amplitude "

@@ -1,4 +1,9 @@
-"""Sheet 05, *Energy and work*: the ledger of a damped release, Simpson's rule, motor and load work."""
+"""Sheet 05, *Energy and work*: the ledger of a damped release, Simpson's rule, motor and load work.
+
+Simpson's error ratio is checked to 4 significant figures: measured, it is 15.86 to 16.92 over
+the class and never within 0.064 % of the textbook 16, which therefore gets the hint to
+compute the ratio from the two measured errors.
+"""
 
 from __future__ import annotations
 
@@ -84,7 +89,7 @@ SHEET = Sheet(
             "Compute the damper loss at t = {time:g} s yourself with composite Simpson on "
             "c·δ̇², once with intervals h = {h1:g} s and once with h/2. Divide the first error "
             "(Simpson − exact) by the second. What ratio do you get?",
-            _simpson_ratio, rtol=1e-2,
+            _simpson_ratio, rtol=5e-4,
             hints=(Hint(lambda p: 1.0 / _simpson_ratio(p),
                         "That is the inverse: divide the error at h by the error at h/2."),
                    Hint(lambda p: 16.0,

@@ -4,6 +4,9 @@ Errors are the largest twist error over the whole run, not the error at one
 instant: at one instant the error passes through zero as the phase of the
 oscillation changes, so a ratio of two such errors can say almost anything;
 the largest error over the run gives RK4's order, 4.0–4.1, for every variant.
+Measured this way it is 4.009 at the least, so the order is checked to 4
+significant figures: the textbook 4 is accepted only where it is what is
+measured, and elsewhere gets the hint to measure it.
 """
 
 from __future__ import annotations
@@ -104,7 +107,7 @@ SHEET = Sheet(
             "order", 1, "number",
             "Halve the step to h/2 and measure the largest error again. Estimate the order of "
             "the method, p = log2(error at h / error at h/2).",
-            lambda p: math.log2(_error(p, p["h"]) / _error(p, p["h"] / 2)), rtol=0.0, atol=0.05,
+            lambda p: math.log2(_error(p, p["h"]) / _error(p, p["h"] / 2)), rtol=5e-4, atol=0.0,
             hints=(Hint(lambda p: _error(p, p["h"]) / _error(p, p["h"] / 2),
                         "That is the error ratio itself; the order is its base-2 logarithm."),
                    Hint(lambda p: 4.0,

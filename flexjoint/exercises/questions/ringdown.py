@@ -2,10 +2,16 @@
 
 Each variant is a joint the student does not know (its stiffness and damping
 are not shown): the setup cell holds a measured free decay of its twist,
-sampled every ``dt`` seconds, with 0.2 % measurement noise. The answers are
+sampled every ``dt`` seconds, with 0.1 % measurement noise. The answers are
 keyed to what that trace says (:func:`flexjoint.identify_ringdown` on exactly
 the samples shown), with tolerances that an estimate from a handful of
 peaks meets; the true joint sits well inside them.
+
+The damping is heavy enough to tell the damped frequency ωd of the trace from
+the natural frequency ωn it asks for: a variant draws its damping ratio ζ
+from 0.20 to 0.30, so ωn exceeds ωd by 2.1 % to 4.8 % -- twice the tolerance
+of ``omega_n_id`` (1 %) at least, beyond what an estimate from the peaks
+misses by -- and μωd² misses k by twice its tolerance (2 %).
 """
 
 from __future__ import annotations
@@ -23,7 +29,9 @@ from .base import Hint, Question, Sheet
 #: Samples in a trace (the setup cell lists them).
 SAMPLES = 400
 #: Measurement noise, a share of the initial twist.
-NOISE = 0.002
+NOISE = 0.001
+#: Damping ratios a variant's hidden joint has: (lowest, highest, step).
+ZETA_RANGE = (0.20, 0.30, 0.01)
 
 
 def _trace(p, rng):
@@ -31,6 +39,13 @@ def _trace(p, rng):
     t = p["dt"] * np.arange(SAMPLES)
     twist = solve(j, t, theta0=p["twist0"]).twist
     return {"twist": twist + NOISE * p["twist0"] * rng.standard_normal(SAMPLES)}
+
+
+def _damping(p, rng):
+    """The hidden damping: a damping ratio drawn on :data:`ZETA_RANGE`, as a coefficient c_true."""
+    lo, hi, step = ZETA_RANGE
+    zeta = lo + step * int(rng.integers(0, round((hi - lo) / step) + 1))
+    return {"c_true": 2.0 * zeta * math.sqrt(p["k_true"] * _mu(p))}
 
 
 def _fit(p):
@@ -56,11 +71,12 @@ SHEET = Sheet(
     id="09_ringdown",
     title="Identify the joint from a ring-down",
     lesson="notebooks/09_identify_from_a_ringdown.ipynb",
-    defaults=dict(k_true=8.0, c_true=0.05, Jm=0.02, Jl=0.08, dt=0.005, twist0=0.1),
-    ranges=dict(k_true=(5.0, 16.0, 0.5), c_true=(0.02, 0.08, 0.005), twist0=(0.05, 0.15, 0.01)),
+    defaults=dict(k_true=8.0, c_true=0.15, Jm=0.02, Jl=0.08, dt=0.005, twist0=0.1),
+    ranges=dict(k_true=(5.0, 16.0, 0.5), twist0=(0.05, 0.15, 0.01)),
     info=dict(Jm=("kg m²", "motor inertia, joint side"), Jl=("kg m²", "load inertia"),
               dt=("s", "sampling interval: sample i was taken at t = i·dt"),
               twist=("rad", "the measured twist of a free decay")),
+    variant=_damping,
     data=_trace,
     questions=(
         Question(
