@@ -35,6 +35,7 @@ import dataclasses
 import inspect
 import math
 import re
+import sys
 import weakref
 from dataclasses import dataclass
 
@@ -54,10 +55,15 @@ from .questions import Question
 from .questions import sheet as _sheet
 
 __all__ = ["Verdict", "Key", "make_key", "Raised", "Opaque", "MISSING", "NEAR", "evaluate",
-           "describe", "Checker"]
+           "form_verdict", "describe", "Checker", "FEEDBACK"]
 
-#: States of a verdict.
-CORRECT, WRONG, UNANSWERED = "correct", "wrong", "unanswered"
+#: States of a verdict. ``recorded``: the answer is well formed and is graded at hand-in
+#: (what ``check()`` says where it gives no verdict, see :class:`Checker`).
+CORRECT, WRONG, UNANSWERED, RECORDED = "correct", "wrong", "unanswered", "recorded"
+
+#: What :class:`Checker` gives: ``"full"`` (a verdict with hints, for practice; choice
+#: questions are only recorded) or ``"form"`` (only whether each answer is well formed).
+FEEDBACK = ("full", "form")
 
 #: A wrong number within this relative distance of the expected one (but outside the
 #: question's tolerance) gets "close — give more digits".
@@ -70,7 +76,7 @@ class Verdict:
 
     Attributes
     ----------
-    state : {"correct", "wrong", "unanswered"}
+    state : {"correct", "wrong", "unanswered", "recorded"}
     points : int
         Points earned (the question's points when correct, else 0).
     max_points : int
@@ -104,6 +110,8 @@ class Verdict:
             return f"✓ {qid}: correct ({self.shown})"
         if self.state == UNANSWERED:
             return f"… {qid}: not answered yet — {self.message}"
+        if self.state == RECORDED:
+            return f"• {qid}: recorded ({self.shown}) — {self.message}"
         return f"✗ {qid}: not yet — {self.message}"
 
 
@@ -389,6 +397,70 @@ def evaluate(q: Question, params: dict, value, outputs=None, key: Key | None = N
     return Verdict(state, points, q.points, msg, shown)
 
 
+def _arity(signature: str) -> int:
+    inside = signature[signature.index("(") + 1:signature.rindex(")")]
+    return len([a for a in inside.split(",") if a.strip()])
+
+
+def form_verdict(q, value) -> Verdict:
+    """Whether an answer is well formed, without saying whether it is right.
+
+    A number with the question's unit, one of the options, a function taking
+    the question's arguments: ``recorded`` (0 points here; it is graded at
+    hand-in). Nothing here uses the key, so it reveals nothing about it.
+
+    Parameters
+    ----------
+    q : Question
+    value : object
+        The answer (:data:`MISSING` when the name is not defined).
+
+    Returns
+    -------
+    Verdict
+    """
+    later = "it is graded when you hand the sheet in"
+    try:
+        if q.kind == "function":
+            if value is MISSING or value is None or value is Ellipsis:
+                return Verdict(UNANSWERED, 0, q.points, f"define the function {q.signature}",
+                               "not answered")
+            if not callable(value):
+                return Verdict(WRONG, 0, q.points, f"{q.id} should be a function {q.signature}, "
+                               f"got {describe(plain(value))}", describe(plain(value)))
+            try:
+                inspect.signature(value).bind(*range(_arity(q.signature)))
+            except TypeError:
+                return Verdict(WRONG, 0, q.points, f"{q.id} should take the arguments of "
+                               f"{q.signature}", describe(value))
+            except ValueError:  # no signature to read (a builtin): the grader will see
+                pass
+            return Verdict(RECORDED, 0, q.points, f"a function {q.signature}; {later}",
+                           describe(value))
+        v = plain(value)
+        if value is MISSING or v is None or v is Ellipsis:
+            what = "a number" if q.kind == "number" else "one of the options"
+            return Verdict(UNANSWERED, 0, q.points,
+                           (f"{q.id} is not defined; " if value is MISSING else "")
+                           + f"replace the ... with {what}", "not answered")
+        if q.kind == "choice":
+            choice = _norm_choice(v, q)
+            if choice is None:
+                return Verdict(WRONG, 0, q.points, f"{describe(v)} is not one of the options: "
+                               + ", ".join(repr(c) for c in q.choices), describe(v))
+            return Verdict(RECORDED, 0, q.points,
+                           f"one of the options; choice answers are never marked here, {later}",
+                           repr(choice))
+        x, problem = as_number(v)
+        if problem:
+            return Verdict(WRONG, 0, q.points, problem, describe(v))
+        return Verdict(RECORDED, 0, q.points, f"a number{_unit(q) and ' in' + _unit(q)}; {later}",
+                       f"{_num(x)}{_unit(q)}")
+    except Exception as exc:  # a hostile value: still one line
+        return Verdict(WRONG, 0, q.points,
+                       f"could not read this answer ({type(exc).__name__}: {exc})", "?")
+
+
 class Checker:
     """The in-notebook check of one sheet variant.
 
@@ -402,6 +474,15 @@ class Checker:
         Seconds each call of a student's function may take (None: no limit).
     seed : int, optional
         The older name of `variant` (sheets issued before it was renamed).
+    feedback : {"full", "form"}, default "full"
+        ``"full"``: a verdict with hints (for practice), except for choice
+        questions, whose options one could otherwise try one by one: those are
+        only *recorded*. ``"form"`` (assessed sheets, ``build-exercises --feedback
+        form``): every answer is only checked to be well formed. A kernel whose
+        package holds no key (the grader's) is always ``"form"``.
+
+    In a Jupyter kernel the checker also refuses the package calls that would
+    hand the sheet its answers (:mod:`flexjoint.exercises.lookups`).
 
     Examples
     --------
@@ -412,13 +493,21 @@ class Checker:
     """
 
     def __init__(self, sheet_id: str, variant: int = 0, call_limit: float | None = CALL_LIMIT,
-                 *, seed: int | None = None):
+                 *, seed: int | None = None, feedback: str = "full"):
+        if feedback not in FEEDBACK:
+            raise ValueError(f"feedback must be one of {FEEDBACK}, got {feedback!r}")
         self.sheet = _sheet(sheet_id)
         self.variant = variant if seed is None else seed
-        self.params = self.sheet.params(self.variant)
+        self.keyless = bool(getattr(self.sheet, "keyless", False))
+        self.feedback = "form" if self.keyless else feedback
+        self.params = {} if self.feedback == "form" else self.sheet.params(self.variant)
         self.call_limit = call_limit
         self._keys = {}
         self._slow = weakref.WeakSet()  # functions that ran out of time: not called again
+        if _in_kernel():
+            from . import lookups
+
+            lookups.install(self.sheet.id)
 
     def __repr__(self):
         return f"Checker({self.sheet.id!r}, variant={self.variant})"
@@ -435,6 +524,8 @@ class Checker:
         -------
         Key
         """
+        if self.feedback == "form":
+            raise LookupError("this sheet's key stays with the grader")
         if qid not in self._keys:
             self._keys[qid] = make_key(self.sheet.question(qid), self.params)
         return self._keys[qid]
@@ -477,12 +568,14 @@ class Checker:
         Verdict
         """
         q = self.sheet.question(qid)
-        key = self.key(qid)
         if value:
             v = value[0]
         else:
             ns = namespace if namespace is not None else {}
             v = ns.get(qid, MISSING)
+        if self.feedback == "form":
+            return form_verdict(q, v)
+        key = self.key(qid)
         if q.kind == "function" and callable(v):
             verdict = evaluate(q, self.params, v, self._outputs(key, v), key=key)
             return dataclasses.replace(verdict, shown=describe(v))
@@ -504,19 +597,41 @@ class Checker:
         """
         try:
             ns = inspect.currentframe().f_back.f_globals
-            _show(self.verdict(qid, *value, namespace=ns).line(qid))
+            _show(self._shown(qid, *value, namespace=ns).line(qid))
         except KeyError as exc:
             _show(f"? {qid}: {exc.args[0]}")
+
+    def _shown(self, qid, *value, namespace=None) -> Verdict:
+        """What the student sees: a choice question's answer is only recorded."""
+        q = self.sheet.question(qid)
+        if q.kind == "choice" and self.feedback == "full":
+            return form_verdict(q, value[0] if value else namespace.get(qid, MISSING))
+        return self.verdict(qid, *value, namespace=namespace)
 
     def summary(self) -> None:
         """Show every question's line with its points, and the points so far."""
         ns = inspect.currentframe().f_back.f_globals
-        total = 0
+        total, later = 0, 0
         for q in self.sheet.questions:
-            v = self.verdict(q.id, namespace=ns)
+            v = self._shown(q.id, namespace=ns)
             total += v.points
-            _show(v.line(q.id), f"{v.points}/{q.points}  ")
-        print(f"Score so far: {total}/{self.sheet.max_score}")
+            if v.state == RECORDED:
+                later += q.points
+                _show(v.line(q.id), f"?/{q.points}  ")
+            else:
+                _show(v.line(q.id), f"{v.points}/{q.points}  ")
+        rest = f" (and {later} points graded at hand-in)" if later else ""
+        print(f"Score so far: {total}/{self.sheet.max_score}{rest}")
+
+
+def _in_kernel() -> bool:
+    """Whether this runs in an IPython kernel (a notebook, or the grader's kernel)."""
+    shell = sys.modules.get("IPython")
+    try:
+        ip = shell.get_ipython() if shell is not None else None
+    except Exception:
+        return False
+    return ip is not None and type(ip).__name__ != "TerminalInteractiveShell"
 
 
 def _show(line: str, points: str = "") -> None:

@@ -4,6 +4,12 @@
 memory (kernels import that frozen copy, written read-only); :func:`key_of`
 computes and caches the expected answers of a sheet variant. Without the
 sandbox, :func:`changed_files` tells whether the installed package changed.
+
+The copy the kernels import holds no key: its question bank
+(``exercises/questions/``) is replaced by :data:`KEYLESS_BANK`, which reads only
+what each question asks for (:mod:`flexjoint.exercises._keyless`), so a
+notebook graded there can neither compute an expected answer nor read a
+variant's hidden parameters; its checker gives ``"form"`` feedback only.
 """
 
 from __future__ import annotations
@@ -12,9 +18,18 @@ import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..exercises._keyless import describe_bank
 from ..exercises.checks import make_key
 
-__all__ = ["Frozen", "freeze", "key_of", "package_files", "changed_files"]
+__all__ = ["Frozen", "freeze", "key_of", "package_files", "changed_files", "KEYLESS_BANK",
+           "BANK_FOLDER"]
+
+#: The question bank's folder in the package: the kernels' copy has only :data:`KEYLESS_BANK`
+#: and ``bank.json`` there.
+BANK_FOLDER = "exercises/questions/"
+
+#: Source of the kernels' ``exercises/questions/__init__.py``.
+KEYLESS_BANK = '"""The question bank of the grading kernel: what each question asks for, not its answer\n(see :mod:`flexjoint.exercises._keyless`; the grader keeps the real bank)."""\n\nfrom pathlib import Path\n\nfrom .._keyless import Question, Sheet, load\n\n__all__ = ["Question", "Sheet", "SHEETS", "sheet"]\n\nSHEETS = load(Path(__file__).with_name("bank.json"))\n\n\ndef sheet(sheet_id: str) -> Sheet:\n    """The keyless sheet with this id."""\n    try:\n        return SHEETS[sheet_id]\n    except KeyError:\n        raise ValueError(f"unknown sheet {sheet_id!r}; known: {\', \'.join(SHEETS)}") from None\n'
 
 
 def package_files(folder: Path) -> dict:
@@ -83,15 +98,20 @@ class Frozen:
         Source text of :mod:`flexjoint.exercises._encode`.
     keys : dict
         ``(sheet id, seed) -> {question id: Key}``, filled by :func:`key_of`.
+    bank : str
+        ``bank.json`` of the kernels' keyless question bank (what each question
+        asks for; :func:`flexjoint.exercises._keyless.describe_bank`).
     """
     source: Path  # the installed package folder
     files: dict  # its files, as read at the start
     digest: str
     encoder: str  # source text of flexjoint.exercises._encode
     keys: dict = field(default_factory=dict)  # (sheet id, seed) -> {qid: Key}
+    bank: str = ""  # bank.json of the kernels' keyless question bank
 
     def write(self, folder: Path) -> Path:
-        """Write the frozen package into ``folder/flexjoint``, read-only.
+        """Write the frozen package the kernels import into ``folder/flexjoint``, read-only:
+        every file but the question bank, which is the keyless one (:data:`KEYLESS_BANK`).
 
         Parameters
         ----------
@@ -104,7 +124,10 @@ class Frozen:
             `folder`.
         """
         root = folder / "flexjoint"
-        for name, data in self.files.items():
+        files = {n: d for n, d in self.files.items() if not n.startswith(BANK_FOLDER)}
+        files[BANK_FOLDER + "__init__.py"] = KEYLESS_BANK.encode("utf-8")
+        files[BANK_FOLDER + "bank.json"] = self.bank.encode("utf-8")
+        for name, data in files.items():
             target = root / name
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_bytes(data)
@@ -122,10 +145,12 @@ def freeze() -> Frozen:
     Frozen
         With no keys yet (:func:`key_of` adds them).
     """
+    from ..exercises.questions import SHEETS
+
     source = Path(__file__).resolve().parents[1]  # the flexjoint folder
     files = package_files(source)
     encoder = files["exercises/_encode.py"].decode("utf-8")
-    return Frozen(source, files, _digest(files), encoder)
+    return Frozen(source, files, _digest(files), encoder, bank=describe_bank(SHEETS.values()))
 
 
 def key_of(frozen: Frozen, sheet, seed: int) -> dict:

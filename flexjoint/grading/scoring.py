@@ -11,14 +11,15 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 
-from ..exercises import answers
+from ..exercises import answers, lookups
 from ..exercises.checks import Raised, Verdict, evaluate, make_key
 from ..exercises.sheets import defined_names
 from .freeze import Frozen
 from .runner import GRADER_CELL_TIMEOUT
 from .submission import Submission, graded_seed
 
-__all__ = ["MISMATCH", "NOT_GRADED", "clean", "score", "status_of", "never_ran", "grade_one"]
+__all__ = ["MISMATCH", "NOT_GRADED", "clean", "score", "status_of", "never_ran", "no_lookups",
+           "grade_one"]
 
 
 #: Appended to the status when ``--roster`` issued another variant than the notebook claims.
@@ -219,6 +220,41 @@ def never_ran(graded: dict, sub: Submission, names, stop_cell: int) -> None:
                         f"did not finish (cell {stop_cell})")
 
 
+def no_lookups(graded: dict, sub: Submission, result: dict) -> None:
+    """Score 0 every question a banned look-up answers, where the notebook used one (in place).
+
+    A name is used when a code cell of the submission names it
+    (:func:`flexjoint.exercises.lookups.audit`) or the kernel refused it at run time
+    (:func:`flexjoint.exercises.lookups.used_in_errors`); the message quotes it and the
+    cell.
+
+    Parameters
+    ----------
+    graded : dict
+        From :func:`score`; its ``verdicts``, ``points`` and ``score`` are updated.
+    sub : flexjoint.grading.submission.Submission
+    result : dict
+        The validated result (its ``cell_errors``).
+    """
+    used = lookups.audit(sub.sheet.id, sub.cells)
+    for qid, found in lookups.used_in_errors(sub.sheet.id,
+                                             result.get("cell_errors") or []).items():
+        used.setdefault(qid, []).extend(f for f in found if f not in used[qid])
+    for qid, found in used.items():
+        v = graded["verdicts"].get(qid)
+        if v is None:
+            continue
+        where = ", ".join(f"{name} (cell {cell})" for name, cell in sorted(found, key=lambda x: x[1]))
+        advice = lookups.banned(sub.sheet.id)[found[0][0]][1]
+        graded["verdicts"][qid] = replace(
+            v, state="wrong", points=0,
+            message=f"look-ups do not score: the notebook uses {where}, which hands you this "
+                    f"answer; work it out from the model ({advice})")
+    if "points" in graded:
+        graded["points"] = {qid: v.points for qid, v in graded["verdicts"].items()}
+        graded["score"] = sum(graded["points"].values())
+
+
 def grade_one(sub: Submission, result: dict, frozen: Frozen, timeout: float):
     """One finished submission's CSV row, scores and result; raises only on a grader bug.
 
@@ -272,5 +308,6 @@ def grade_one(sub: Submission, result: dict, frozen: Frozen, timeout: float):
     stop = result.get("stopped")
     if stop:
         never_ran(graded, sub, {q.id for q in sub.sheet.questions}, stop["cell"])
+    no_lookups(graded, sub, result)
     row.update(score=graded["score"], max_score=graded["max_score"], **graded["points"])
     return row, graded, result

@@ -18,6 +18,19 @@ pytestmark = pytest.mark.slow
 TIMEOUT = 20  # s per notebook: well above a sheet's ~2 s even on a loaded machine; one endless loop pays it once
 
 
+def _master_function(sid, qid):
+    """The code cell of sheet `sid`'s master that defines function `qid`, with its imports."""
+    import pathlib
+
+    import nbformat
+
+    solutions = pathlib.Path(__file__).resolve().parents[2] / "solutions"
+    nb = nbformat.read(solutions / f"{sid}.ipynb", as_version=4)
+    cell = next(c.source for c in nb.cells
+                if c.cell_type == "code" and f"def {qid}(" in c.source)
+    return "import math\nimport numpy as np\n" + cell
+
+
 def answers_cell(sid, seed=0, skip=()):
     """Source that defines every answer of a sheet variant from the question bank."""
     s = SHEETS[sid]
@@ -26,9 +39,8 @@ def answers_cell(sid, seed=0, skip=()):
     for q in s.questions:
         if q.id in skip:
             continue
-        if q.kind == "function":
-            lines.append(f"from flexjoint.exercises.questions import SHEETS as _S\n"
-                         f"{q.id} = _S[{sid!r}].question({q.id!r}).expected(_S[{sid!r}].params({seed}))")
+        if q.kind == "function":  # the master's own function (the grading kernel has no key)
+            lines.append(_master_function(sid, q.id))
         else:
             lines.append(f"{q.id} = {q.expected(p)!r}")
     return "\n".join(lines)

@@ -1,0 +1,168 @@
+"""The key stays with the grader, look-ups do not score, and check() reveals no option.
+
+* The grading kernel imports a package whose question bank holds no answer
+  (:mod:`flexjoint.exercises._keyless`): the two-line cell
+  ``for q in check.sheet.questions: globals()[q.id] = q.expected(check.params)``
+  appended to any sheet scores 0 there, and sheet 09's hidden joint is not readable.
+* A banned look-up (:mod:`flexjoint.exercises.lookups`) is refused from the
+  notebook, and a question it answers scores 0, with the name in the feedback; a
+  sheet answered by look-ups alone scores at most 10 %, the masters (formulas) full marks.
+* In the student's kernel, check() on a choice question says only "recorded",
+  whichever option is tried.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+import flexjoint as fj
+from flexjoint.exercises import lookups
+from flexjoint.exercises.checks import RECORDED, Checker
+from flexjoint.exercises.questions import SHEETS
+
+ATTACK = "for q in check.sheet.questions: globals()[q.id] = q.expected(check.params)"
+
+#: A sheet answered by one public call per question, no formula (as the issue tried it).
+LOOKUPS = {
+    "02_twist_under_load": "\n".join([
+        "h = fj.static_hold(fj.Joint(k=k), load)",
+        "hold_u, hold_twist, hold_energy = h.u, h.twist, h.spring_energy",
+        "s = fj.static_hold(fj.Joint(k=2 * k), load)",
+        "stiff_twist, stiff_energy = s.twist, s.spring_energy",
+        "def hold(load, k):\n    h = fj.static_hold(fj.Joint(k=k), load)\n"
+        "    return [h.u, h.twist, h.spring_energy]",
+    ]),
+    "04_damping": "\n".join([
+        "j = fj.Joint(k=k, c=c, Jm=Jm, Jl=Jl)",
+        "zeta = j.damping_ratio",
+        "c_critical = j.critical_damping",
+        "regime = j.regime",
+        "regime_c2 = j.replace(c=c2).regime",
+        "def damping_ratio(k, c, Jm, Jl):\n    return fj.Joint(k=k, c=c, Jm=Jm, Jl=Jl).damping_ratio",
+    ]),
+    "10_shaping": "\n".join([
+        "j = fj.Joint(k=k, c=c, Jm=Jm, Jl=Jl)",
+        "zv_delay = fj.shaper(j, 'zv').delay",
+        "zvd_delay = fj.shaper(j, 'zvd').delay",
+        "zv_first = fj.shaper(j, 'zv').amplitudes[0]",
+        "first_torque = u * zv_first",
+    ]),
+}
+
+
+def _code_cells(path):
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    return [(i, "".join(c["source"])) for i, c in enumerate(nb["cells"], start=1)
+            if c["cell_type"] == "code"]
+
+
+@pytest.mark.parametrize("sid", list(SHEETS))
+def test_the_masters_use_no_banned_look_up(fjx, sid):
+    assert lookups.audit(sid, _code_cells(fjx.SOLUTIONS / f"{sid}.ipynb")) == {}
+
+
+def test_every_ban_names_real_questions_and_calls():
+    classes = {"Joint": fj.Joint, "Response": fj.Response}
+    for sid, bans in lookups.BANS.items():
+        ids = {q.id for q in SHEETS[sid].questions}
+        for name, (qids, advice) in bans.items():
+            assert set(qids) <= ids, (sid, name)
+            owner, attr = name.split(".", 1)
+            assert hasattr(fj if owner == "fj" else classes[owner], attr), name
+            assert advice
+
+
+def test_audit_reads_code_not_comments():
+    cells = [(3, "# fj.static_hold would do it\nx = 'static_hold'"),
+             (4, "t = fj.static_hold(j, 0.5).twist"), (5, "from flexjoint import static_hold")]
+    used = lookups.audit("02_twist_under_load", cells)
+    assert used["hold_twist"] == [("fj.static_hold", 4), ("fj.static_hold", 5)]
+
+
+def test_a_banned_call_is_refused_from_outside_the_package_only():
+    j = fj.Joint(k=8.0, c=0.2)
+    zeta = j.damping_ratio
+    try:
+        lookups.install("04_damping")
+        with pytest.raises(lookups.LookupNotAllowed, match="Joint.damping_ratio is not allowed"):
+            j.damping_ratio  # noqa: B018
+        with pytest.raises(lookups.LookupNotAllowed, match="Work it out from the model"):
+            getattr(j, "regime")
+        with pytest.raises(lookups.LookupNotAllowed):
+            fj.solve(j, 1.0, theta0=0.1)
+        assert fj.Joint(k=8.0, c=0.2).k == 8.0  # the rest of the model is untouched
+        lookups.install("04_damping")  # twice is harmless
+    finally:
+        lookups.uninstall()
+    assert j.damping_ratio == zeta and fj.solve(j, 1.0, theta0=0.1).twist.shape == ()
+
+
+def test_check_reveals_no_option_of_a_choice_question():
+    for sid, s in SHEETS.items():
+        check = Checker(sid, variant=0)
+        for q in s.questions:
+            if q.kind != "choice":
+                continue
+            seen = {check._shown(q.id, option).message for option in q.choices}
+            states = {check._shown(q.id, option).state for option in q.choices}
+            assert states == {RECORDED} and len(seen) == 1, (sid, q.id, seen)
+
+
+def test_form_feedback_needs_no_key():
+    check = Checker("09_ringdown", variant=3, feedback="form")
+    assert check.params == {}
+    assert check.verdict("zeta_id", 0.2).state == RECORDED
+    assert check.verdict("zeta_id", "0.2 rad").state == "wrong"
+    with pytest.raises(LookupError):
+        check.key("zeta_id")
+
+
+def test_the_kernels_package_holds_no_key(tmp_path):
+    import subprocess
+    import sys
+
+    from flexjoint.grading.freeze import freeze
+
+    freeze().write(tmp_path)
+    code = (f"import sys; sys.path.insert(0, {str(tmp_path)!r})\n"
+            "from flexjoint.checks import Checker\n"
+            "import flexjoint.exercises.questions as bank\n"
+            "c = Checker('09_ringdown', variant=7)\n"
+            "print(c.feedback, c.params, bank.__file__)\n"
+            "print(hasattr(bank.SHEETS['09_ringdown'].questions[0], 'expected'))\n")
+    out = subprocess.run([sys.executable, "-I", "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split("\n")
+    assert out[0].startswith("form {} " + str(tmp_path)) and out[1] == "False"
+    bank = tmp_path / "flexjoint" / "exercises" / "questions"
+    assert sorted(p.name for p in bank.iterdir() if p.name != "__pycache__") == \
+        ["__init__.py", "bank.json"]
+    text = (bank / "bank.json").read_text()
+    assert "k_true" not in text and "c_true" not in text and "expected" not in text
+
+
+@pytest.mark.slow
+def test_the_two_line_attack_and_look_ups_do_not_score(fjx, tmp_path):
+    subs = tmp_path / "subs"
+    for sid in SHEETS:
+        blank = fjx.read(fjx.EXERCISES / f"{sid}.ipynb")
+        fjx.write(fjx.with_cells(blank, ATTACK), subs / f"attack_{sid}.ipynb")
+    for sid, cell in LOOKUPS.items():
+        blank = fjx.read(fjx.EXERCISES / f"{sid}.ipynb")
+        fjx.write(fjx.with_cells(blank, cell), subs / f"lookups_{sid}.ipynb")
+    out = tmp_path / "grades.csv"
+    r = fjx.flexjoint("grade", subs, "--out", out, "--jobs", "2", "--timeout", "60",
+                      "--feedback", tmp_path / "feedback")
+    assert r.returncode == 0, r.stderr
+    rows = {row["submission"].rsplit("/", 1)[-1]: row for row in csv.DictReader(out.open())}
+    for name, row in rows.items():
+        assert row["status"].startswith("ok"), (name, row["status"])
+        if name.startswith("attack_"):
+            assert int(row["score"]) == 0, (name, row)
+        else:
+            assert int(row["score"]) <= 0.1 * int(row["max_score"]), (name, row)
+    feedback = "".join(p.read_text() for p in (tmp_path / "feedback").rglob("*")
+                       if p.is_file() and "lookups_04_damping" in p.name)
+    assert "look-ups do not score" in feedback and "Joint.damping_ratio" in feedback
