@@ -8,11 +8,12 @@ the issue states for the course joint (k = 8 N m/rad, c = 0.2 N m s/rad) -- neve
 with the chart code under test.
 """
 
+import json
 import math
 
 import numpy as np
 import pytest
-from chart_checks import convention_problems, curve, sent
+from chart_checks import convention_problems, curve, drawn_spec
 
 import flexjoint as fj
 from flexjoint.lessons import encoder, ringdown, shaping
@@ -128,20 +129,17 @@ def test_encoder_panel_reads_out_the_course_figures_and_follows_its_sliders():
     assert got["Damping ratio ζ"] == "0.279508"
     assert got["Motor inertia Jm (kg m²)"] == "0.020000"
     assert got["Load per motor motion |q/θ| at ωa"] == "4.123"
-    data = p.widget.data
     p.set(k=16.0, ratio=1.0)                          # Jm = Jl = 0.08: mu = 0.04
     got = p.readout_values()
     assert got["Antiresonance ωa = √(k/Jl) (rad/s)"] == fj.fmt(math.sqrt(16 / 0.08))
     assert got["Resonance ωn = √(k/μ) (rad/s)"] == "20.000000"
     assert got["ωn/ωa = √(1 + Jl/Jm)"] == fj.fmt(math.sqrt(2), 4)
-    assert p.widget.data != data
     joint = fj.Joint(k=16.0, c=0.2, Jm=0.08, Jl=0.08)
     w, y = curve(p.current.plots, "theta_mag")
     np.testing.assert_array_equal(y, fj.frequency_response(joint, w).magnitude_db("theta"))
-    w32, y32 = sent(p, "q_phase")                    # what the browser draws
-    np.testing.assert_allclose(y32, fj.frequency_response(joint, w32.astype(float)).phase_deg("q"),
-                               rtol=1e-5, atol=1e-3)
-    assert "14.142 rad/s" in p.widget.frame["description"]
+    w, y = curve(p.current.plots, "q_phase")
+    np.testing.assert_array_equal(y, fj.frequency_response(joint, w).phase_deg("q"))
+    assert "14.142 rad/s" in p.current.description
 
 
 def test_servo_move_follows_its_path_and_the_load_equation():
@@ -210,13 +208,61 @@ def test_ringdown_panel_reads_out_the_fit_of_identify_ringdown():
     assert got["Stiffness k, fit (N m/rad)"] == fj.fmt(None) == "—"
     assert p.current.note.startswith("The fit refused the trace: found")
     assert curve(p.current.plots, "fit")[0].size == 0
-    assert sent(p, "fit")[0].size == 0 and sent(p, "measured")[0].size == 1001
+    assert curve(p.current.plots, "measured")[0].size == 1001
     with pytest.raises(ValueError, match="turning point"):
         fj.identify_ringdown(*_tap_trace(0.005), Jm=0.02, Jl=0.08)
     p.set(noise=0.0, duration=2.0, c=0.05)
     got = p.readout_values()
     assert got["Stiffness k, fit (N m/rad)"] == "8.0000"
     assert got["Damping c, fit (N m s/rad)"] == "0.0500"
+
+
+def test_ringdown_panel_table_holds_identify_ringdowns_fits():
+    """What the browser looks up: the fits of the tap test written out here, field by field."""
+    table = ringdown.panel_table()
+    sizes = [len(table[name]) for name in ("noise", "duration", "c")]
+    assert table["k"] == 8.0 and len(table["fits"]) == math.prod(sizes) == 11 * 9 * 8
+
+    def entry(noise, duration, c):
+        i = ((table["noise"].index(noise) * sizes[1] + table["duration"].index(duration))
+             * sizes[2] + table["c"].index(c))
+        return table["fits"][i]
+
+    for noise, duration, c in [(0.5, 1.0, 0.2), (0.0, 2.0, 0.05), (2.0, 1.5, 0.02),
+                               (0.1, 0.4, 0.3), (5.0, 0.75, 0.1)]:
+        t, twist = _tap_trace(1e-3 * noise, duration, JOINT.replace(c=c))
+        fit = fj.identify_ringdown(t, twist, Jm=0.02, Jl=0.08)
+        got = dict(zip(table["fields"], entry(noise, duration, c)["fit"]))
+        assert got == {"k": fit.k, "c": fit.c, "zeta": fit.zeta,
+                       "natural_frequency": fit.natural_frequency,
+                       "damped_frequency": fit.damped_frequency,
+                       "log_decrement": fit.log_decrement,
+                       "log_decrement_initial": fit.log_decrement_initial,
+                       "damped_frequency_initial": fit.damped_frequency_initial,
+                       "offset": fit.offset, "amplitude": fit.amplitude, "phase": fit.phase,
+                       "t0": 0.0}
+        assert entry(noise, duration, c)["peaks"] == fit.peaks.tolist()
+    for noise, duration, c in [(5.0, 1.0, 0.2), (0.0, 0.35, 0.2), (0.0, 1.0, 0.5),
+                               (0.0, 2.0, 0.6)]:
+        with pytest.raises(ValueError) as refusal:
+            fj.identify_ringdown(*_tap_trace(1e-3 * noise, duration, JOINT.replace(c=c)),
+                                 Jm=0.02, Jl=0.08)
+        assert table["reasons"][entry(noise, duration, c)["refused"]] == str(refusal.value)
+    # the noise the browser scales: numpy's (2, n) draw is the first 2 n numbers, row by row
+    normal = np.array(table["normal"])
+    for duration in table["duration"]:
+        n = int(round(duration * 1000)) + 1
+        np.testing.assert_array_equal(normal[:2 * n].reshape(2, n),
+                                      np.random.default_rng(9).standard_normal((2, n)))
+    text = json.dumps(table, allow_nan=False)
+    assert len(text) < 250_000 and json.loads(text) == table     # small, and exact in JSON
+    p = ringdown.panel()
+    assert p.widget.spec["table"] == table and p.widget.spec["view"] == "ringdown"
+    assert [[v for _, v in p.sliders[name].options] for name in ("noise", "duration", "c")] \
+        == [table["noise"], table["duration"], table["c"]]
+    assert p.values == {"noise": 0.5, "duration": 1.0, "c": 0.2}
+    with pytest.raises(ValueError, match="must be one of"):
+        p.set(noise=0.7)
 
 
 def test_decrement_estimate_inverts_the_log_decrement():
@@ -309,7 +355,7 @@ def test_shaping_panel_reads_out_the_course_shaper_and_follows_its_sliders():
     assert got["R relative to the plain step (%)"] == fj.fmt(100 * v * v, 2)
     p.set(kind=0.0)
     assert p.readout_values()["R relative to the plain step (%)"] == "100.00"
-    assert p.widget.spec["plots"][0]["series"][1]["label"] == "plain step (no shaper)"
+    assert drawn_spec(p)["series"][1]["label"] == "plain step (no shaper)"
     with pytest.raises(ValueError, match=r"shaper slider value must be one of"):
         p.set(kind=0.5)
     with pytest.raises(ValueError, match="kind must be one of"):

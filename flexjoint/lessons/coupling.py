@@ -11,8 +11,10 @@ import numpy as np
 from ..core.exact import solve
 from ..core.model import Joint, motor_torque, reflect_rotor_inertia, rotor_angle
 from ..core.readouts import fmt
+from ..core.validate import real
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
+from .browser import live_panel
 from .common import angle_plot, time_grid, torque_plot, twist_plot
 
 __all__ = ["release_chart", "torque_split_chart", "GEAR_ROTOR_INERTIA", "panel_view", "panel"]
@@ -103,6 +105,9 @@ def panel_view(N: float = 10.0, *, J_rotor: float = GEAR_ROTOR_INERTIA, u: float
         Top: reflected inertia ``N**2 * J_rotor`` against N, with the load
         inertia for comparison. Bottom: the free release with that ``Jm``.
     """
+    u = real(u, "u", "N m")
+    theta_dot = real(theta_dot, "theta_dot", "rad/s")
+    twist = real(twist, "twist", "rad")
     Jm = reflect_rotor_inertia(J_rotor, N)
     joint = Joint(k=k, Jm=Jm)
     ratios = np.linspace(1.0, 40.0, 157)
@@ -133,5 +138,5 @@ def panel_view(N: float = 10.0, *, J_rotor: float = GEAR_ROTOR_INERTIA, u: float
 
 def panel() -> LivePanel:
     """Lesson 1's panel: a gear-ratio slider."""
-    return LivePanel(panel_view, {"N": slider("N", 10.0, 1.0, 40.0, 0.5, "gear ratio")},
-                     title="Gear reflection: the rotor behind an ideal gear of ratio N")
+    return live_panel(panel_view, {"N": slider("N", 10.0, 1.0, 40.0, 0.5, "gear ratio")},
+                      title="Gear reflection: the rotor behind an ideal gear of ratio N")

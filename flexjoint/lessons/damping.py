@@ -10,9 +10,11 @@ from __future__ import annotations
 from ..core.exact import solve
 from ..core.model import Joint
 from ..core.readouts import fmt, status
+from ..core.validate import real
 from ..view.chart import Chart, Curve, Plot, chart
 from ..view.panel import LivePanel, View, slider
 from ..view.style import REGIME_LINESTYLES
+from .browser import live_panel
 from .common import LESSON_TIMES, short
 
 __all__ = ["damping_cases", "damping_regimes_figure", "common_rotation_figure",
@@ -170,6 +172,7 @@ def panel_view(k=8.0, c=0.2, twist=0.1) -> View:
         dotted in the undamped colour behind it; readouts of zeta, the critical damping, the natural frequency and
         the twist at 0.1 s; the note is :func:`flexjoint.status`.
     """
+    twist = real(twist, "twist", "rad")
     joint = Joint(k=k, c=c)
     t = LESSON_TIMES
     r = solve(joint, t, theta0=twist)
@@ -214,4 +217,4 @@ def panel(k=8.0, c=0.2) -> LivePanel:
     """
     controls = {"k": slider("k", k, 1.0, 32.0, 0.5, "N m/rad"),
                 "c": slider("c", c, 0.0, 3.0, 0.01, "N m s/rad")}
-    return LivePanel(panel_view, controls, title="Damping regimes of the released twist")
+    return live_panel(panel_view, controls, title="Damping regimes of the released twist")

@@ -9,8 +9,10 @@ from __future__ import annotations
 from ..core.exact import solve
 from ..core.model import Joint
 from ..core.readouts import fmt
+from ..core.validate import real
 from ..view.chart import Plot
 from ..view.panel import LivePanel, View, slider
+from .browser import live_panel
 from .common import angle_plot, over_time, time_grid
 
 __all__ = ["modal_plots", "panel_view", "panel"]
@@ -64,6 +66,7 @@ def panel_view(k: float = 8.0, u: float = 0.0, load: float = 0.0, *,
         and its centre delta_eq on their own axis, so a shift of delta_eq shows.
         Readouts of the modal quantities.
     """
+    twist = real(twist, "twist", "rad")
     joint = Joint(k=k)
     r = solve(joint, time_grid(), theta0=twist, u=u, load=load)
     half = r(joint.period / 2)
@@ -86,7 +89,7 @@ def panel_view(k: float = 8.0, u: float = 0.0, load: float = 0.0, *,
 
 def panel() -> LivePanel:
     """Lesson 3's panel: sliders for k, u and the load torque."""
-    return LivePanel(panel_view, {
+    return live_panel(panel_view, {
         "k": slider("k", 8.0, 2.0, 32.0, 0.5, "N m/rad"),
         "u": slider("u", 0.0, -1.0, 1.0, 0.05, "N m"),
         "load": slider("load τl", 0.0, -1.0, 1.0, 0.05, "N m")},

@@ -6,7 +6,9 @@ from __future__ import annotations
 from ..core.exact import solve
 from ..core.model import Joint
 from ..core.readouts import fmt
+from ..core.validate import real
 from ..view.panel import LivePanel, View, slider
+from .browser import live_panel
 from .common import angle_plot, time_grid, twist_plot
 
 __all__ = ["panel_view", "panel"]
@@ -28,6 +30,8 @@ def panel_view(twist: float = 0.1, time: float = 0.1, k: float = 8.0) -> View:
     View
         Twist and angle plots over one second; readouts at `time`.
     """
+    twist = real(twist, "twist", "rad")
+    time = real(time, "time", "s")
     r = solve(Joint(k=k), time_grid(), theta0=twist)
     at = r(time)
     return View(
@@ -42,7 +46,7 @@ def panel_view(twist: float = 0.1, time: float = 0.1, k: float = 8.0) -> View:
 
 def panel() -> LivePanel:
     """Lesson 0's panel: sliders for the initial twist and the readout time."""
-    return LivePanel(panel_view, {
+    return live_panel(panel_view, {
         "twist": slider("initial twist", 0.1, -0.2, 0.2, 0.01, "rad"),
         "time": slider("readout time", 0.1, 0.0, 1.0, 0.01, "s")},
         title="Free release: move the sliders and watch the readouts follow")

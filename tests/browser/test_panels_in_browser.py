@@ -6,7 +6,8 @@ each, with a visible focus ring; a key press changes readouts and chart; the
 static copy saved for GitHub is hidden. Lesson 06's choice slider reads out its
 option ("0.005 s"). axe-core finds no serious or critical violation inside the
 notebook outputs of a lesson and of the lab, in JupyterLab and on the Voila page,
-and the Voila page shows no notebook-only text.
+and the Voila page shows no notebook-only text. Lesson 01's figures carry their
+descriptions as alt text in JupyterLab (axe's image-alt passes on them).
 """
 
 from __future__ import annotations
@@ -145,6 +146,34 @@ def test_axe_finds_no_serious_violation_in_lesson_and_lab_outputs(notebook):
     assert _axe_problems(page, ".jp-OutputArea") == []
 
 
+def _wait_for_figures(page, timeout=60_000, count=2):
+    """Wait until the lesson's figures are shown in its outputs (JupyterLab renders them as HTML)."""
+    page.wait_for_function(
+        "(n) => document.querySelectorAll('.jp-OutputArea-output img').length >= n",
+        arg=count, timeout=timeout)
+
+
+def test_axe_finds_no_figure_without_alt_text_in_a_lesson(notebook):
+    # Lesson 01's figures are Charts: JupyterLab shows their text/html, an <img> whose alt is
+    # the description (it ignores the alt in the output's metadata, which gave 20 images
+    # without one across the lessons).
+    page = notebook("01_two_coordinates.ipynb", wait=_wait_for_figures, viewport=VIEWPORT)
+    figures = page.evaluate("""() => [...document.querySelectorAll('.jp-OutputArea-output img')]
+        .map(i => ({alt: (i.getAttribute('alt') || '').trim(), drawn: i.naturalWidth > 0}))""")
+    assert len(figures) >= 2, figures
+    assert all(len(f["alt"]) > 40 and f["drawn"] for f in figures), figures   # src kept too
+    results = _axe(page, ".jp-OutputArea")
+    assert [v["id"] for v in results["violations"] if v["id"] == "image-alt"] == []
+    assert "image-alt" in {rule["id"] for rule in results["passes"]}
+    assert _axe_problems(page, ".jp-OutputArea") == []
+
+
+def _axe(page, context) -> dict:
+    from axe_playwright_python.sync_playwright import Axe
+
+    return Axe().run(page, context=context).response
+
+
 def test_voila_lab_page_reads_stand_alone_and_passes_axe(voila_server, browser, page):
     page.set_viewport_size(VIEWPORT)
     page.goto(f"{voila_server.url}?token={voila_server.token}")
@@ -156,3 +185,81 @@ def test_voila_lab_page_reads_stand_alone_and_passes_axe(voila_server, browser, 
         .filter(a => a.offsetParent !== null).map(a => a.getAttribute('href'))""")
     assert not [h for h in visible_links if ".ipynb" in h], visible_links
     assert _axe_problems(page, "body") == []
+
+
+def _readouts_in_sight(page, root) -> list:
+    """Each slider of the view under `root`, scrolled to the middle of the screen: where its
+    readouts are then (they must be on the screen and beside the charts, not under them)."""
+    return page.evaluate("""(root) => [...document.querySelectorAll(root + ' input[type=range]')]
+        .map((input) => {
+            input.scrollIntoView({block: 'center'});
+            const view = input.closest('.fj-live');
+            const box = view.querySelector('.fj-readout-box').getBoundingClientRect();
+            const charts = view.querySelector('.fj-charts').getBoundingClientRect();
+            return {slider: input.id, top: Math.round(box.top), bottom: Math.round(box.bottom),
+                    left: Math.round(box.left), chartsRight: Math.round(charts.right),
+                    height: window.innerHeight, width: window.innerWidth};
+        })""", root)
+
+
+@pytest.mark.parametrize("viewport", [{"width": 1280, "height": 720}, VIEWPORT],
+                         ids=["1280x720", "1400x900"])
+def test_the_readouts_stay_beside_the_figure_in_sight_of_every_slider(notebook, viewport):
+    # JupyterLab's default layout (the file browser open): an 848 px notebook column at
+    # 1280x720. Wherever a student moves a slider, the readouts are on the screen too.
+    for name, root in ((LESSON, ".fj-panel"), ("07_lab.ipynb", ".fj-lab")):
+        page = notebook(name, wait=wait_for_panel if root == ".fj-panel" else wait_for_lab)
+        page.set_viewport_size(viewport)
+        page.wait_for_timeout(300)                 # JupyterLab lays itself out again
+        for where in _readouts_in_sight(page, root):
+            visible = min(where["bottom"], where["height"]) - max(where["top"], 0)
+            assert visible >= 120, (name, where)   # the top rows at least: in sight
+            assert where["left"] >= where["chartsRight"], (name, where)   # beside, not under
+    page.set_viewport_size(VIEWPORT)
+
+
+def _kernel_of(server, name) -> str:
+    import json
+    import urllib.request
+
+    with urllib.request.urlopen(f"{server.url}api/sessions?token={server.token}") as reply:
+        sessions = json.load(reply)
+    return next(s["kernel"]["id"] for s in sessions if s["path"].endswith(name))
+
+
+def _run_cell(page, code) -> str:
+    """Add a code cell at the end of the open notebook, run it, return what it printed."""
+    page.keyboard.press("Escape")
+    page.locator(".jp-Notebook .jp-Cell").last.locator(".jp-InputPrompt").click()
+    page.keyboard.press("b")                           # a new cell below, command mode
+    page.keyboard.press("Enter")                       # edit it
+    page.keyboard.type(code)
+    page.keyboard.press("Control+Enter")                # run it and stay on it (Shift+Enter adds a cell)
+    out = page.locator(".jp-Notebook .jp-CodeCell").last.locator(".jp-OutputArea-output")
+    out.first.wait_for(timeout=30_000)
+    return out.first.inner_text()
+
+
+def test_a_panel_answers_after_its_kernel_is_shut_down(jupyterlab, notebook):
+    # The kernel learns a slider move; then the kernel goes (a culled hub server, a crash,
+    # Kernel > Shut Down) and the panel keeps computing in the browser, as Python would.
+    import urllib.request
+
+    page = _open_lesson(notebook, "02_twist_under_load.ipynb")
+    page.locator(".fj-panel .fj-slider-k input").focus()
+    page.keyboard.press("ArrowRight")
+    settle_panel(page)
+    assert "'k': 8.5" in _run_cell(page, "print(panel.values)")  # the kernel has learnt it
+    kernel = _kernel_of(jupyterlab, "02_twist_under_load.ipynb")
+    page.locator(".lm-MenuBar-itemLabel", has_text="Kernel").click()
+    page.get_by_role("menuitem", name="Shut Down Kernel").click()
+    page.locator("#jp-main-statusbar").get_by_text("No Kernel").wait_for(timeout=30_000)
+    with urllib.request.urlopen(f"{jupyterlab.url}api/kernels?token={jupyterlab.token}") as r:
+        assert kernel not in r.read().decode(), "the server still runs the lesson's kernel"
+    page.locator(".fj-panel").first.scroll_into_view_if_needed()
+    seen = readouts_during_key_press(page, ".fj-panel", "k")
+    from flexjoint.lessons import twist
+    want = dict(twist.panel_view(k=9.0, load=0.5).readouts)
+    assert seen["during"] != seen["before"]
+    for label, value in want.items():
+        assert value in seen["during"], (label, value)
