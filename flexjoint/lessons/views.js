@@ -3,10 +3,12 @@
 // panel whose spec says {"view": "modal"} is computed by lessons/modal.js's panelView.
 
 import { mount as liveMount, mountAll as liveMountAll, register, render as liveRender } from "../view/live.js";
+import { panelView as control } from "./control.js";
 import { panelView as coupling } from "./coupling.js";
 import { panelView as damping } from "./damping.js";
 import { panelView as encoder } from "./encoder.js";
 import { panelView as energy } from "./energy.js";
+import { panelView as feedforward } from "./feedforward.js";
 import { panelView as lab } from "./lab.js";
 import { panelView as modal } from "./modal.js";
 import { panelView as numerical } from "./numerical.js";
@@ -15,10 +17,12 @@ import { panelView as shaping } from "./shaping.js";
 import { panelView as start } from "./start.js";
 import { panelView as twist } from "./twist.js";
 
+register("control", control);
 register("coupling", coupling);
 register("damping", damping);
 register("encoder", encoder);
 register("energy", energy);
+register("feedforward", feedforward);
 register("lab", lab);
 register("modal", modal);
 register("numerical", numerical);
