@@ -251,6 +251,9 @@ def answers_11(s, expm_state):
         "where_poles_go": "at the roots of Jl s² + c s + k",
         "load_loop_high": "unstable" if unstable(s.wb_high) else "stable",
         "critical_bw": hi,
+    }
+
+
 def answers_12(s, expm_state):
     path = [0, 0, 0, 0, 0, 126, -420, 540, -315, 70]  # the lesson's s(tau), lowest power first
     P = np.polynomial.polynomial
