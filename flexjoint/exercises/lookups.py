@@ -17,7 +17,10 @@ Two things enforce it:
   ``flexjoint`` folder is refused. In the student's kernel nobody is surprised
   at hand-in; in the grading kernel it counts.
 * :func:`audit` reads the student's cells (as Python, so comments and strings do not
-  count) for the banned names, and the grader
+  count) for the banned names *reached from the package* -- ``fj.static_hold``,
+  ``from flexjoint import static_hold``, ``j.damping_ratio`` where ``j`` came from
+  ``fj.Joint`` (:func:`flexjoint.exercises._reach.reached`); a student's own object
+  with an attribute of the same name is never flagged -- and the grader
   (:mod:`flexjoint.grading.scoring`) scores every question a used name answers 0,
   quoting the name and the cell -- whatever the notebook undid at run time.
 
@@ -27,11 +30,12 @@ a sheet's checker runs in a kernel, and then only for calls from the notebook.
 
 from __future__ import annotations
 
-import ast
 import functools
 import os
 import re
 import sys
+
+from ._reach import reached
 
 __all__ = ["BANS", "LookupNotAllowed", "banned", "install", "uninstall", "audit", "used_in_errors"]
 
@@ -39,6 +43,13 @@ __all__ = ["BANS", "LookupNotAllowed", "banned", "install", "uninstall", "audit"
 _PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 _ODE = "it solves the motion for you; write the formula from the model"
+
+#: The questions of sheet 11 that the closed loop's object answers (all of them).
+_LOOP = ("Kp", "Kd", "loop_polynomial", "held_frequency", "held_damping", "motor_loop_high",
+         "where_poles_go", "load_loop_high", "critical_bw")
+#: The questions of sheet 12 that a planned move answers (all of them).
+_PLAN = ("load_lead", "twist_quarter", "torque_quarter", "rigid_peak", "better_plan",
+         "residual_ratio", "flat_torque")
 
 #: sheet id -> {banned name: (question ids it answers, what to do instead)}.
 #: ``fj.name`` is a function of the ``flexjoint`` namespace; ``Joint.name`` and
@@ -153,9 +164,35 @@ BANS: dict[str, dict[str, tuple[tuple[str, ...], str]]] = {
         "fj.shaper": (("zv_delay", "zv_first", "first_torque", "zvd_delay", "zv_shaper"),
                       "build the impulses from ζ and ωd: K = exp(−ζπ/√(1 − ζ²)), delay π/ωd"),
         "fj.shaped_step": (("zv_first", "first_torque"), "build the impulses from ζ and ωd"),
+        "fj.shaper_sensitivity": (("wrong_stiffness",),
+                                  "add up the rings the impulses leave on the true joint's mode"),
         "Joint.damping_ratio": (("zv_first", "first_torque", "zv_shaper"), "ζ = c / (2√(k μ))"),
         "Joint.damped_frequency": (("zv_delay", "zvd_delay", "zv_shaper"),
                                    "ωd = ωn √(1 − ζ²), ωn = √(k/μ)"),
+    },
+    "11_close_the_loop": {
+        "fj.pd_gains": (("Kp", "Kd"), "tune as for one rigid body: Kp = J ωb², Kd = 2 ζc J ωb"),
+        "fj.pd_loop": (_LOOP, "write the loop's polynomial s² D + (Kd s + Kp) N_y and study its "
+                              "roots"),
+        "fj.PDLoop": (_LOOP, "write the loop's polynomial s² D + (Kd s + Kp) N_y and study its "
+                             "roots"),
+        "fj.held_load": (("held_frequency", "held_damping", "where_poles_go"),
+                         "the held load is the oscillator Jl s² + c s + k"),
+        "Joint.antiresonance": (("held_frequency",), "the held load swings at √(k/Jl)"),
+        "fj.critical_bandwidth": (("motor_loop_high", "load_loop_high", "critical_bw"),
+                                  "find where a root of the loop's polynomial crosses into the "
+                                  "right half-plane"),
+        "fj.root_locus": (("motor_loop_high", "where_poles_go", "load_loop_high", "critical_bw"),
+                          "find the roots of the loop's polynomial yourself"),
+        "fj.characteristic_polynomial": (("loop_polynomial",),
+                                         "multiply out s² D + (Kd s + Kp) N_y"),
+    },
+    "12_plan_the_move": {
+        "fj.flat_feedforward": (_PLAN, "follow the flat output: q = y + (c/k) ẏ, δ = (Jl/k) ÿ, "
+                                       "and the torque from the two equations of motion"),
+        "fj.rigid_feedforward": (_PLAN, "the rigid plan is u = J ÿ; follow the flat output for "
+                                        "the rest"),
+        "fj.Feedforward": (_PLAN, "follow the flat output: q = y + (c/k) ẏ, δ = (Jl/k) ÿ"),
     },
 }
 
@@ -244,6 +281,14 @@ def install(sheet_id: str) -> list[str]:
             original = _INSTALLED.get((flexjoint, attr), getattr(flexjoint, attr, None))
             if original is None:
                 continue
+            if isinstance(original, type):  # a class: refuse making one (its methods answer)
+                init = _INSTALLED.get((original, "__init__"), original.__dict__.get("__init__"))
+                if init is None:
+                    continue
+                _INSTALLED.setdefault((original, "__init__"), init)
+                original.__init__ = _refusing(init, message)
+                done.append(name)
+                continue
             wrapper = _refusing(original, message)
             module = sys.modules.get(getattr(original, "__module__", None) or "")
             for where in (flexjoint, module):
@@ -280,23 +325,6 @@ def uninstall() -> None:
     _INSTALLED.clear()
 
 
-def _names_in(source: str) -> set[str]:
-    """Attribute names, imported names and called names in a cell's code."""
-    try:
-        tree = ast.parse(source)
-    except (SyntaxError, ValueError):
-        # a magic or a broken cell: every dotted or imported word counts
-        return set(re.findall(r"\.\s*([A-Za-z_]\w*)", source)) | \
-            set(re.findall(r"import\s+([A-Za-z_]\w*)", source))
-    out = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Attribute):
-            out.add(node.attr)
-        elif isinstance(node, ast.ImportFrom):
-            out.update(a.name for a in node.names)
-    return out
-
-
 def audit(sheet_id: str, cells) -> dict:
     """Which banned names a notebook's cells use, per question they answer.
 
@@ -313,10 +341,10 @@ def audit(sheet_id: str, cells) -> dict:
     """
     bans = banned(sheet_id)
     out: dict = {}
-    for number, source in cells:
-        found = _names_in(source)
+    for kind, attr, number in sorted(reached(cells), key=lambda r: (r[2], r[1], r[0])):
         for name, (qids, _) in bans.items():
-            if name.split(".", 1)[1] in found:
+            owner, banned_attr = name.split(".", 1)
+            if banned_attr == attr and (kind == "fj") == (owner == "fj"):
                 for qid in qids:
                     if (name, number) not in out.setdefault(qid, []):
                         out[qid].append((name, number))

@@ -244,11 +244,14 @@ def no_lookups(graded: dict, sub: Submission, result: dict) -> None:
         v = graded["verdicts"].get(qid)
         if v is None:
             continue
-        where = ", ".join(f"{name} (cell {cell})" for name, cell in sorted(found, key=lambda x: x[1]))
+        found = sorted(found, key=lambda x: x[1])
+        where = [f"{name} (cell {cell})" for name, cell in found]
+        where = where[0] if len(where) == 1 else ", ".join(where[:-1]) + " and " + where[-1]
+        hand = "hands" if len({name for name, _ in found}) == 1 else "each hand"
         advice = lookups.banned(sub.sheet.id)[found[0][0]][1]
         graded["verdicts"][qid] = replace(
             v, state="wrong", points=0,
-            message=f"look-ups do not score: the notebook uses {where}, which hands you this "
+            message=f"look-ups do not score: the notebook uses {where}, which {hand} you this "
                     f"answer; work it out from the model ({advice})")
     if "points" in graded:
         graded["points"] = {qid: v.points for qid, v in graded["verdicts"].items()}

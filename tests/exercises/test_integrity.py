@@ -66,6 +66,7 @@ def test_the_masters_use_no_banned_look_up(fjx, sid):
 
 def test_every_ban_names_real_questions_and_calls():
     classes = {"Joint": fj.Joint, "Response": fj.Response}
+    assert set(lookups.BANS) == set(SHEETS)  # every sheet, 11 and 12 too, names its look-ups
     for sid, bans in lookups.BANS.items():
         ids = {q.id for q in SHEETS[sid].questions}
         for name, (qids, advice) in bans.items():
@@ -76,10 +77,64 @@ def test_every_ban_names_real_questions_and_calls():
 
 
 def test_audit_reads_code_not_comments():
-    cells = [(3, "# fj.static_hold would do it\nx = 'static_hold'"),
+    cells = [(1, "import flexjoint as fj"), (3, "# fj.static_hold would do it\nx = 'static_hold'"),
              (4, "t = fj.static_hold(j, 0.5).twist"), (5, "from flexjoint import static_hold")]
     used = lookups.audit("02_twist_under_load", cells)
     assert used["hold_twist"] == [("fj.static_hold", 4), ("fj.static_hold", 5)]
+
+
+#: A correct answer through the student's own objects, whose attributes share a banned name.
+OWN_CLASS = {
+    "03_modal": ("class Oscillator:\n    def __init__(self, period):\n        self.period = period\n"
+                 "    @property\n    def natural_frequency(self):\n"
+                 "        return 2 * math.pi / self.period\n"
+                 "mine = Oscillator(period)\nperiod = mine.period\n"
+                 "omega_n = mine.natural_frequency\n"
+                 "x = np.linalg.solve([[2.0]], [1.0])"),
+    "04_damping": ("class Damper:\n    def __init__(self, zeta):\n        self.damping_ratio = zeta\n"
+                   "        self.regime = 'whatever'\n"
+                   "zeta = Damper(zeta).damping_ratio"),
+}
+
+
+def test_the_audit_follows_the_package_not_the_students_own_objects():
+    setup = (1, "import flexjoint as fj\nfrom flexjoint.checks import Checker\n"
+                "check = Checker('03_modal')")
+    own = (2, "import math\nimport numpy as np\n" + OWN_CLASS["03_modal"])
+    assert lookups.audit("03_modal", [setup, own]) == {}
+    assert lookups.audit("04_damping", [setup, (2, OWN_CLASS["04_damping"])]) == {}
+    reached = [
+        (3, "j = fj.Joint(k=8.0)\nT = j.period"),
+        (4, "for x in [j, j.replace(k=2.0)]:\n    w = x.natural_frequency"),
+        (5, "from flexjoint.core import model as m\nmu = getattr(m.Joint(k=1.0), 'reduced_inertia')"),
+        (6, "%time y = 3\nfrom flexjoint import solve as integrate"),
+        (7, "def mine(j):\n    return j.period\nT2 = mine(4.0)"),  # its own argument: not followed
+    ]
+    used = lookups.audit("03_modal", [setup] + reached)
+    assert used["period"] == [("Joint.period", 3), ("Joint.natural_frequency", 4),
+                              ("Joint.reduced_inertia", 5)]
+    assert used["half_theta"] == [("fj.solve", 6)]
+
+
+def test_the_feedback_names_every_look_up_in_good_grammar():
+    from types import SimpleNamespace
+
+    from flexjoint.exercises.checks import Verdict
+    from flexjoint.grading.scoring import no_lookups
+
+    sheet = SHEETS["04_damping"]
+    for cells, text in [
+        ([(2, "import flexjoint as fj\nzeta = fj.Joint(k=1.0).damping_ratio")],
+         "uses Joint.damping_ratio (cell 2), which hands you this answer"),
+        ([(2, "import flexjoint as fj\nj = fj.Joint(k=1.0)\nz = j.damping_ratio"),
+          (3, "r = j.regime")],
+         "uses Joint.damping_ratio (cell 2) and Joint.regime (cell 3), which each hand you"),
+    ]:
+        graded = {"verdicts": {q.id: Verdict("correct", q.points, q.points, "", "x")
+                               for q in sheet.questions}, "points": {}}
+        no_lookups(graded, SimpleNamespace(sheet=sheet, cells=cells), {"cell_errors": []})
+        assert text in graded["verdicts"]["regime"].message
+        assert graded["points"]["regime"] == 0 and graded["points"]["slow_rate"] > 0
 
 
 def test_a_banned_call_is_refused_from_outside_the_package_only():

@@ -10,26 +10,6 @@ from ...core.model import Joint
 from ...core.stability import critical_bandwidth, held_load
 from .base import Hint, Question, Sheet
 
-#: The public calls that answer a question of this sheet directly, by question id: a sheet
-#: that forbids look-ups per question bans these on the question they answer.
-BANNED = {
-    "Kp": ("flexjoint.pd_gains", "flexjoint.pd_loop", "flexjoint.PDLoop"),
-    "Kd": ("flexjoint.pd_gains", "flexjoint.pd_loop", "flexjoint.PDLoop"),
-    "held_frequency": ("flexjoint.held_load", "flexjoint.Joint.antiresonance",
-                       "flexjoint.pd_loop", "flexjoint.PDLoop"),
-    "held_damping": ("flexjoint.held_load", "flexjoint.pd_loop", "flexjoint.PDLoop"),
-    "motor_loop_high": ("flexjoint.pd_loop", "flexjoint.PDLoop", "flexjoint.critical_bandwidth",
-                        "flexjoint.root_locus"),
-    "where_poles_go": ("flexjoint.pd_loop", "flexjoint.PDLoop", "flexjoint.root_locus",
-                       "flexjoint.held_load"),
-    "load_loop_high": ("flexjoint.pd_loop", "flexjoint.PDLoop", "flexjoint.critical_bandwidth",
-                       "flexjoint.root_locus"),
-    "critical_bw": ("flexjoint.critical_bandwidth", "flexjoint.pd_loop", "flexjoint.PDLoop",
-                    "flexjoint.root_locus"),
-    "loop_polynomial": ("flexjoint.characteristic_polynomial", "flexjoint.pd_loop",
-                        "flexjoint.PDLoop"),
-}
-
 
 def _joint(p):
     return Joint(k=p["k"], c=p["c"], Jm=p["Jm"], Jl=p["Jl"])

@@ -10,13 +10,6 @@ from .base import Hint, Question, Sheet
 
 _P = np.polynomial.polynomial
 
-#: The public functions that answer a question of this sheet directly, per question id: the
-#: sheet's integrity rule (a look-up is not an answer) forbids them on it.
-_PLANS = ["flat_feedforward", "rigid_feedforward", "Feedforward"]
-BANNED = {"load_lead": _PLANS, "twist_quarter": _PLANS, "torque_quarter": _PLANS,
-          "rigid_peak": _PLANS, "better_plan": _PLANS + ["MoveOutcome"],
-          "residual_ratio": _PLANS + ["MoveOutcome"], "flat_torque": _PLANS}
-
 
 def _joint(p, k=None):
     return Joint(k=p["k"] if k is None else k, c=p["c"], Jm=p["Jm"], Jl=p["Jl"])
