@@ -16,7 +16,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["FIELDS", "describe_bank", "Question", "Sheet", "load"]
+__all__ = ["FIELDS", "describe_bank", "Question", "Sheet", "keyless", "load"]
 
 #: What a keyless question keeps of a :class:`flexjoint.exercises.questions.Question`.
 FIELDS = ("id", "kind", "points", "unit", "choices", "synonyms", "signature", "returns",
@@ -77,6 +77,8 @@ class Sheet:
         """Nothing: the grader alone knows a variant's numbers beyond those the sheet shows."""
         return {}
 
+    public = params
+
 
 def load(path) -> dict:
     """The keyless sheets of a ``bank.json``, by id."""
@@ -87,3 +89,18 @@ def load(path) -> dict:
                    for q in s["questions"])
         out[s["id"]] = Sheet(s["id"], s["title"], qs)
     return out
+
+
+def keyless(sheet) -> Sheet:
+    """A sheet of the bank without its answers or parameters (a ``--feedback form`` checker's).
+
+    Parameters
+    ----------
+    sheet : flexjoint.exercises.questions.Sheet
+
+    Returns
+    -------
+    Sheet
+    """
+    return Sheet(sheet.id, sheet.title,
+                 tuple(Question(**{f: getattr(q, f) for f in FIELDS}) for q in sheet.questions))

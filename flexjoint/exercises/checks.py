@@ -500,7 +500,13 @@ class Checker:
         self.variant = variant if seed is None else seed
         self.keyless = bool(getattr(self.sheet, "keyless", False))
         self.feedback = "form" if self.keyless else feedback
-        self.params = {} if self.feedback == "form" else self.sheet.params(self.variant)
+        if self.feedback == "form" and not self.keyless:
+            # an assessed sheet: the checker keeps what each question asks for, not its answer
+            from ._keyless import keyless
+
+            self.sheet, self.keyless = keyless(self.sheet), True
+        # the setup cell's numbers only: a variant's hidden draws stay with the grader
+        self.params = {} if self.feedback == "form" else self.sheet.public(self.variant)
         self.call_limit = call_limit
         self._keys = {}
         self._slow = weakref.WeakSet()  # functions that ran out of time: not called again
@@ -620,7 +626,8 @@ class Checker:
                 _show(v.line(q.id), f"?/{q.points}  ")
             else:
                 _show(v.line(q.id), f"{v.points}/{q.points}  ")
-        rest = f" (and {later} points graded at hand-in)" if later else ""
+        rest = (f" (and {later} point{'' if later == 1 else 's'} graded at hand-in)"
+                if later else "")
         print(f"Score so far: {total}/{self.sheet.max_score}{rest}")
 
 

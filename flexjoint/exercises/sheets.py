@@ -24,6 +24,9 @@ Commands::
     python -m flexjoint build-exercises --check         # exit 1 if exercises/ is stale
     python -m flexjoint build-exercises --roster roster.csv --out DIR
                                                         # DIR/<student>/<sheet>.ipynb
+    python -m flexjoint build-exercises --feedback form --roster roster.csv --out DIR
+                                                        # assessed: check() says only
+                                                        # whether an answer is well formed
 """
 
 from __future__ import annotations
@@ -38,8 +41,8 @@ from ..core.validate import UsageError
 from .questions import SHEETS, Question, Sheet, seed_for
 from .questions import sheet as _sheet
 
-__all__ = ["BEGIN", "END", "setup_source", "placeholder", "strip_solution", "defined_names",
-           "read_roster", "light_imports", "make_variant", "build_exercise", "add_arguments", "run"]
+__all__ = ["BEGIN", "END", "HOW", "how_it_works", "setup_source", "placeholder", "strip_solution",
+           "defined_names", "read_roster", "light_imports", "make_variant", "build_exercise", "add_arguments", "run"]
 
 def light_imports():
     """Skip jsonschema's IRI format checker (1.5-2.5 s to import here, never used
@@ -52,16 +55,19 @@ END = "### END SOLUTION"
 _STUDENT_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._@-]{0,99}$")
 
 
-def setup_source(sheet: Sheet, seed: int = 0, student: str | None = None) -> str:
+def setup_source(sheet: Sheet, seed: int = 0, student: str | None = None,
+                 feedback: str = "full") -> str:
     """Source of a sheet's setup cell for a variant.
 
     Parameters
     ----------
     sheet : Sheet
     seed : int, default 0
-        Variant seed (0: the standard numbers).
+        Variant (0: the standard numbers).
     student : str, optional
         Student id, only quoted in a comment.
+    feedback : {"full", "form"}, default "full"
+        What the sheet's ``check()`` says (:class:`flexjoint.checks.Checker`).
 
     Returns
     -------
@@ -76,7 +82,8 @@ def setup_source(sheet: Sheet, seed: int = 0, student: str | None = None) -> str
              "import flexjoint as fj",
              "from flexjoint.checks import Checker",
              "",
-             f"check = Checker({sheet.id!r}, variant={seed})"]
+             f"check = Checker({sheet.id!r}, variant={seed}"
+             + (f", feedback={feedback!r})" if feedback != "full" else ")")]
     for name, (unit, text) in sheet.info.items():
         unit = f"{unit}: " if unit else ""
         value = params[name]
@@ -100,6 +107,79 @@ def _wrapped(name: str, values, width: int = 96) -> list[str]:
         line += piece + " "
     lines.append(line.rstrip() if items else f"{name} = []")
     return lines
+
+
+#: How the paragraph that explains the sheet starts (in the master's first Markdown cell).
+HOW = "**How this sheet works.**"
+
+
+def _code_list(names) -> str:
+    names = [f"`{n}`" for n in names]
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+
+
+def how_it_works(sheet: Sheet, feedback: str = "full") -> str:
+    """The paragraph that tells a student how the sheet works and what ``check()`` prints.
+
+    Generated for every sheet (the masters hold it too; ``build-exercises
+    --update-solutions`` writes it), so it always says what the checker does and
+    which package calls the sheet refuses (:mod:`flexjoint.exercises.lookups`).
+
+    Parameters
+    ----------
+    sheet : Sheet
+    feedback : {"full", "form"}, default "full"
+
+    Returns
+    -------
+    str
+        Markdown, one paragraph.
+    """
+    from .calls import CALL_LIMIT
+    from .lookups import banned
+
+    out = [HOW, "Run the first code cell: it defines your numbers. Under each question, replace "
+                "the `...` with your answer (a number in SI units, an option in quotes, or a "
+                "function body) and run the check cell below it."]
+    if feedback == "form":
+        out.append("The check says only whether an answer is well formed — *recorded* for a "
+                   "number, one of the options or a function taking the right arguments, "
+                   "*not answered yet*, or what is wrong with its form — never whether it is "
+                   "right: every answer is marked when you hand the sheet in.")
+    else:
+        out.append("For a number or a function it prints *correct*, *not yet* with a hint, or "
+                   "*not answered yet*. For a choice (an option in quotes) it prints only "
+                   "*recorded*: the option is one of the list, and it is marked when you hand "
+                   "the sheet in, so trying the options one by one tells you nothing.")
+    out.append("Keep the answer names as they are: the grader reads your answers by name, so "
+               "you may add cells or reorder your working freely.")
+    if feedback == "form":
+        out.append("Each number question says how precisely it is marked — most to 4 "
+                   "significant figures (within 0.1 %) — so store the value you computed "
+                   "rather than a rounded copy.")
+    else:
+        out.append("Each number question says how precisely it is checked — most to 4 "
+                   "significant figures (within 0.1 %) — so store the value you computed "
+                   "rather than a rounded copy; an answer that is near but outside that "
+                   "precision gets *close — give more digits*.")
+    out.append("Questions marked *Predict* ask for your expectation before the computation: "
+               "write it down first, then check it.")
+    if feedback != "form":
+        out.append(f"Each call of a function you write may take {CALL_LIMIT:g} s in a check.")
+    names = list(banned(sheet.id))
+    if names:
+        they = "they raise" if len(names) > 1 else "it raises"
+        out.append(f"Work from the lesson's formulas: {_code_list(names)} would hand you "
+                   f"answers, so on this sheet {they} an error that says what to compute "
+                   "instead, and a question one answers scores 0.")
+    return " ".join(out)
+
+
+def _with_how(text: str, sheet: Sheet, feedback: str) -> str:
+    """`text` with its :data:`HOW` paragraph replaced by :func:`how_it_works`."""
+    start = text.index(HOW)
+    end = text.find("\n\n", start)
+    return text[:start] + how_it_works(sheet, feedback) + ("" if end < 0 else text[end:])
 
 
 def _question_markdown(sheet: Sheet, q: Question, params: dict) -> str:
@@ -208,7 +288,7 @@ def _role(cell) -> dict:
     return cell.get("metadata", {}).get("flexjoint", {})
 
 
-def make_variant(nb, seed: int = 0, student: str | None = None):
+def make_variant(nb, seed: int = 0, student: str | None = None, feedback: str = "full"):
     """A copy of a sheet notebook with the setup and question cells for a variant.
 
     Parameters
@@ -217,6 +297,8 @@ def make_variant(nb, seed: int = 0, student: str | None = None):
         A solution (or student) notebook with ``metadata.flexjoint.sheet``.
     seed : int
     student : str, optional
+    feedback : {"full", "form"}, default "full"
+        What its ``check()`` says; the paragraph that explains the sheet says it too.
 
     Returns
     -------
@@ -230,16 +312,21 @@ def make_variant(nb, seed: int = 0, student: str | None = None):
     for cell in new.cells:
         role = _role(cell)
         if role.get("role") == "setup":
-            cell.source = setup_source(sheet, seed, student)
+            cell.source = setup_source(sheet, seed, student, feedback)
         elif role.get("role") == "question":
             cell.source = _question_markdown(sheet, sheet.question(role["question"]), params)
+        elif cell.cell_type == "markdown" and HOW in cell.source:
+            cell.source = _with_how(cell.source, sheet, feedback)
     shown = {k: v for k, v in params.items() if k in sheet.info and not isinstance(v, tuple)}
     new.metadata["flexjoint"] = {"sheet": sheet.id, "seed": int(seed), "student": student,
                                  "params": {k: float(v) for k, v in shown.items()}}
+    if feedback != "full":
+        new.metadata["flexjoint"]["feedback"] = feedback
     return new
 
 
-def build_exercise(solution, seed: int = 0, student: str | None = None, name: str = "sheet"):
+def build_exercise(solution, seed: int = 0, student: str | None = None, name: str = "sheet",
+                   feedback: str = "full"):
     """The student copy of a solution notebook.
 
     Parameters
@@ -249,6 +336,9 @@ def build_exercise(solution, seed: int = 0, student: str | None = None, name: st
     student : str, optional
     name : str
         For error messages.
+    feedback : {"full", "form"}, default "full"
+        ``"form"``: a sheet for assessed work, whose ``check()`` says only whether an
+        answer is well formed (``build-exercises --feedback form``).
 
     Returns
     -------
@@ -256,7 +346,7 @@ def build_exercise(solution, seed: int = 0, student: str | None = None, name: st
         Solutions replaced by placeholders, every output and execution count
         removed, setup/question cells rendered for the variant.
     """
-    nb = make_variant(solution, seed, student)
+    nb = make_variant(solution, seed, student, feedback)
     sheet = _sheet(nb.metadata["flexjoint"]["sheet"])
     for i, cell in enumerate(nb.cells):
         if cell.cell_type != "code":
@@ -377,7 +467,7 @@ def add_arguments(parser):
     ----------
     parser : argparse.ArgumentParser
         The ``build-exercises`` subparser; gets ``--solutions``, ``--out``,
-        ``--check``, ``--roster`` and ``--update-solutions``.
+        ``--check``, ``--roster``, ``--feedback`` and ``--update-solutions``.
     """
     parser.add_argument("--solutions", default="solutions", metavar="DIR",
                         help="folder of solution notebooks (default solutions)")
@@ -388,6 +478,11 @@ def add_arguments(parser):
     parser.add_argument("--roster", default=None, metavar="CSV",
                         help="CSV with a 'student' column (optional 'seed'): one variant per student, "
                              "written to OUT/<student>/")
+    parser.add_argument("--feedback", choices=("full", "form"), default="full",
+                        help="what the sheets' check() says: 'full' (default, for practice: a "
+                             "verdict with hints; choice questions only 'recorded') or 'form' "
+                             "(for assessed work: only whether each answer is well formed; the "
+                             "checker holds no key and no parameter)")
     parser.add_argument("--update-solutions", action="store_true",
                         help="first render the solutions' setup and question cells from the question "
                              "bank (after you add or change a question); outputs are kept")
@@ -435,7 +530,8 @@ def run(args) -> int:
     for folder, seed, student in jobs:
         for path, nb in sols:
             try:
-                text = _dumps(build_exercise(nb, seed, student, name=str(path)))
+                text = _dumps(build_exercise(nb, seed, student, name=str(path),
+                                             feedback=getattr(args, "feedback", "full")))
             except ValueError as exc:
                 raise UsageError(str(exc)) from None
             target = folder / path.name

@@ -221,3 +221,58 @@ def test_the_two_line_attack_and_look_ups_do_not_score(fjx, tmp_path):
     feedback = "".join(p.read_text() for p in (tmp_path / "feedback").rglob("*")
                        if p.is_file() and "lookups_04_damping" in p.name)
     assert "look-ups do not score" in feedback and "Joint.damping_ratio" in feedback
+
+
+#: Variants to try on every sheet (the standard one and a few drawn ones).
+SOME = (0, 1, 7, 123456789)
+
+
+@pytest.mark.parametrize("sid", list(SHEETS))
+def test_the_students_checker_holds_only_what_the_setup_cell_shows(sid):
+    """Practice feedback needs the key, not the hidden joint: check.params holds the setup
+    cell's numbers and data and what follows from them, and every key is the same from them."""
+    from flexjoint.exercises.checks import make_key
+
+    s = SHEETS[sid]
+    for variant in SOME:
+        full, check = s.params(variant), Checker(sid, variant=variant)
+        hidden = set(full) - set(check.params)
+        assert set(check.params) <= set(full)
+        assert all(check.params[n] == full[n] for n in check.params)
+        assert hidden <= set(full) - set(s.info), (sid, hidden)
+        for q in s.questions:
+            assert make_key(q, check.params) == make_key(q, full), (sid, variant, q.id)
+            assert q.render(check.params) == q.render(full)
+    if sid == "09_ringdown":
+        assert {"k_true", "c_true"} <= set(s.params(7)) - set(Checker(sid, variant=7).params)
+
+
+def test_build_exercises_feedback_form_issues_sheets_that_only_record(fjx, tmp_path):
+    import nbformat
+
+    out = tmp_path / "exam"
+    r = fjx.flexjoint("build-exercises", "--feedback", "form", "--out", out)
+    assert r.returncode == 0, r.stderr
+    r = fjx.flexjoint("build-exercises", "--feedback", "form", "--out", out, "--check")
+    assert r.returncode == 0, r.stderr
+    for sid in SHEETS:
+        nb = nbformat.read(out / f"{sid}.ipynb", as_version=4)
+        assert nb.metadata["flexjoint"]["feedback"] == "form"
+        setup = next(c.source for c in nb.cells if c.metadata.get("flexjoint", {}).get("role")
+                     == "setup")
+        assert f"check = Checker({sid!r}, variant=0, feedback='form')" in setup
+        intro = nb.cells[0].source
+        assert "never whether it is right" in intro and "*correct*" not in intro
+        practice = nbformat.read(fjx.EXERCISES / f"{sid}.ipynb", as_version=4).cells[0].source
+        assert "*recorded*" in practice and "*correct*" in practice
+    # what that setup cell makes: no key, no parameter, no expected answer to call
+    check = Checker("09_ringdown", variant=0, feedback="form")
+    assert check.params == {} and check.keyless
+    assert not hasattr(check.sheet.questions[0], "expected")
+    with pytest.raises(AttributeError):
+        exec(ATTACK, {"check": check})
+    assert check.verdict("k_id", 8.1).state == RECORDED
+    assert check.verdict("log_decrement_of", lambda peaks: 0.1).state == RECORDED
+    assert check.verdict("log_decrement_of", lambda: 0.1).state == "wrong"
+    assert check.verdict("which_signal", "θ is noisier").state == RECORDED
+    assert check.verdict("which_signal", "maybe").state == "wrong"

@@ -318,6 +318,28 @@ class Sheet:
                       for name, values in self.data(dict(p), rng).items()})
         return p
 
+    def public(self, seed: int = 0) -> dict:
+        """The parameters a student's own kernel may hold: what the setup cell shows.
+
+        The numbers and measured data of :attr:`info`, and what :attr:`derived`
+        makes of them; not a variant's hidden draws (sheet 09's joint, whose trace
+        the setup cell shows). Every question computes its answer, hints and text
+        from these alone (``tests/exercises/test_integrity.py``), so a practice
+        :class:`~flexjoint.exercises.checks.Checker` needs nothing else.
+
+        Parameters
+        ----------
+        seed : int, default 0
+            The variant.
+
+        Returns
+        -------
+        dict
+        """
+        p = self.shown(seed)
+        p.update(self.derived(dict(p)))
+        return p
+
     def shown(self, seed: int = 0) -> dict:
         """The numbers the setup cell shows for a variant (the :attr:`info` entries).
 
