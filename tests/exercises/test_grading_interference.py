@@ -121,16 +121,15 @@ def test_a_kernel_another_program_drove_is_not_graded_and_is_listed_for_a_regrad
 
 
 def test_a_correct_batch_graded_under_cpu_load_gets_full_marks(fjx, tmp_path):
-    """Two busy processes per core while the two sheets of the report are graded, each three
-    times over (three copies in one batch): every row ok with full marks.
+    """Two busy processes per core while every sheet's master is graded (the report's two
+    sheets, 03 and 04, among them): every row ok with full marks, none "could not read the answers" (the
+    masters work from the formulas, so the look-up rule takes nothing from them either).
 
     The busy processes stay in this test's session, so under the kernel's per-session
     scheduling (autogroup) they load the grader without starving the rest of the machine
     (another test worker runs beside this one)."""
-    sheets = ["03_modal", "04_damping"]
-    subs = [fjx.write(fjx.read(fjx.SOLUTIONS / f"{sid}.ipynb"),
-                      tmp_path / "subs" / f"{sid}_{n}.ipynb")
-            for sid in sheets for n in range(3)]
+    subs = [fjx.write(fjx.read(fjx.SOLUTIONS / f"{sid}.ipynb"), tmp_path / "subs" / f"{sid}.ipynb")
+            for sid in SHEETS]
     cores = len(os.sched_getaffinity(0))
     busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"], stdin=subprocess.DEVNULL)
             for _ in range(min(2 * cores, 16))]
@@ -144,7 +143,8 @@ def test_a_correct_batch_graded_under_cpu_load_gets_full_marks(fjx, tmp_path):
             p.wait()
     assert r.returncode == 0, r.stderr
     rows = _rows(out)
-    assert len(rows) == 6, rows
+    assert len(rows) == len(subs), rows
+    assert not [n for n, row in rows.items() if "could not read" in row["status"]], rows
     wrong = {n: (row["status"], row["score"]) for n, row in rows.items()
              if (row["status"], row["score"]) != ("ok", str(SHEETS[row["sheet"]].max_score))}
     assert not wrong, wrong
