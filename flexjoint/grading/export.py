@@ -11,7 +11,10 @@ sheet id. ``--format canvas`` writes a Canvas gradebook import file
 ``--format plain`` writes ``student``, the sheets and ``total``. A cell is
 blank where the student handed nothing in for that sheet; an ``error:`` row
 counts as its score (0), since something was handed in. Two rows of one
-student and sheet give the higher score and one warning line.
+student and sheet give the higher score and one warning line. One bad row
+never stops the export: a row of a student the roster lacks, with a score
+that is not a number or a sheet the bank does not know is left out with a
+warning line (its cell stays blank), and the rest of the class goes through.
 """
 
 from __future__ import annotations
@@ -128,7 +131,7 @@ def _number(text: str):
     return x if math.isfinite(x) else None
 
 
-def read_grades(path) -> list[Grade]:
+def read_grades(path, warn=None) -> list[Grade]:
     """The rows of a grades CSV written by ``python -m flexjoint grade``.
 
     Parameters
@@ -136,19 +139,24 @@ def read_grades(path) -> list[Grade]:
     path : str or Path
         The CSV; it needs the columns :data:`GRADES_COLUMNS` (``seed``,
         ``max_score`` and ``submission`` are read when present).
+    warn : callable, optional
+        Called with one line per row left out: a score that is not a number,
+        a sheet the question bank does not know. One bad row never stops the
+        export; the rest of the class goes through.
 
     Returns
     -------
     list of Grade
-        In file order. A row whose status starts with ``error`` and whose
-        score is blank scores 0.
+        In file order, without the rows left out. A row whose status starts
+        with ``error`` and whose score is blank scores 0.
 
     Raises
     ------
     flexjoint.core.validate.UsageError
-        An unreadable file, missing columns, a score that is not a number, a
-        sheet the question bank does not know (the message names ``GRADES``).
+        An unreadable file, missing columns, a file that is not valid CSV (the
+        message names ``GRADES``).
     """
+    warn = warn or (lambda line: None)
     text = read_text(path, "GRADES", bom=True)
     reader = csv.DictReader(io.StringIO(text))
     try:
@@ -165,12 +173,16 @@ def read_grades(path) -> list[Grade]:
             score = _number(score_text)
             if score is None and not score_text and status.startswith("error"):
                 score = 0.0
+            who = f"{student or 'no student'}, {sheet or 'no sheet'}"
             if score is None:
-                raise UsageError(f"GRADES: {path} line {n}: score must be a number, "
-                                 f"got {score_text!r}")
+                warn(f"warning: GRADES line {n} ({who}): score must be a number, got "
+                     f"{score_text[:40]!r}; the row is left out, so its cell is blank (a blank "
+                     "over a grade already in Canvas removes it)")
+                continue
             if sheet and sheet not in SHEETS:
-                raise UsageError(f"GRADES: {path} line {n}: sheet {sheet!r} is not in the question "
-                                 f"bank; known sheets: {', '.join(SHEETS)}")
+                warn(f"warning: GRADES line {n} ({who}): sheet {sheet[:40]!r} is not in the "
+                     f"question bank (known sheets: {', '.join(SHEETS)}); the row is left out")
+                continue
             seed = (row.get("seed") or "").strip()
             out.append(Grade(n, row.get("submission") or "", student, sheet, status, score,
                              int(seed) if seed.isdigit() else None,
@@ -192,27 +204,28 @@ def gradebook(grades, students, sheets, warn=None) -> dict:
     sheets : list of str
         The sheet ids wanted; rows of other sheets are left out.
     warn : callable, optional
-        Called with one line per warning: a student who handed in a sheet more
-        than once (the higher score counts), a row graded as another variant
-        than the roster issued, a ``max_score`` that differs from the question
-        bank's, rows that name no student or no sheet.
+        Called with one line per warning: rows of students the roster lacks
+        (left out), a student who handed in a sheet more than once (the
+        higher score counts), a row graded as another variant than the roster
+        issued, a ``max_score`` that differs from the question bank's, rows
+        that name no student or no sheet.
 
     Returns
     -------
     dict
         student -> {sheet: score}; a sheet the student handed nothing in for
         is absent.
-
-    Raises
-    ------
-    ValueError
-        Students in the grades that are not in the roster (all named).
     """
     warn = warn or (lambda line: None)
     issued = {s["student"]: s["seed"] for s in students}
-    strangers = list(dict.fromkeys(g.student for g in grades if g.student and g.student not in issued))
+    strangers = [g for g in grades if g.student and g.student not in issued]
     if strangers:
-        raise ValueError(f"student(s) not in the roster: {', '.join(strangers)}")
+        names = list(dict.fromkeys(g.student[:40] for g in strangers))
+        warn(f"warning: {len(strangers)} row(s) name students not in the roster ("
+             + ", ".join(map(repr, names[:10])) + (", ..." if len(names) > 10 else "")
+             + f"; first at line {strangers[0].line}); they are left out: check who handed "
+               "them in")
+    grades = [g for g in grades if not (g.student and g.student not in issued)]
     orphans = [g for g in grades if not (g.student and g.sheet)]
     if orphans:
         warn(f"warning: {len(orphans)} row(s) name no student or no sheet (line {orphans[0].line}: "
@@ -342,13 +355,10 @@ def run(args) -> int:
     chosen = sheet_ids(args.sheet) if args.sheet else None
     out = distinct_output(args.out, **{"--roster": args.roster, "GRADES": args.grades})
     students = read_class(args.roster)
-    grades = read_grades(args.grades)
+    warn = lambda line: print(line, file=sys.stderr, flush=True)  # noqa: E731
+    grades = read_grades(args.grades, warn)
     sheets = chosen or [s for s in SHEETS if any(g.sheet == s for g in grades)]
-    try:
-        book = gradebook(grades, students, sheets,
-                         warn=lambda line: print(line, file=sys.stderr, flush=True))
-    except ValueError as exc:
-        raise UsageError(f"GRADES: {args.grades}: {exc} (--roster {args.roster})") from None
+    book = gradebook(grades, students, sheets, warn)
     write_csv(out, gradebook_table(book, students, sheets, args.format))
     print(f"wrote the {args.format} gradebook of {len(students)} students and {len(sheets)} "
           f"sheet(s) to {out}")

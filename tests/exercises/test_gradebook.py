@@ -285,20 +285,33 @@ def test_unknown_roster_columns_are_named_with_the_known_ones(fjx, grades, tmp_p
     assert not out.exists()
 
 
-def test_a_student_missing_from_the_roster_is_named(fjx, canvas_roster, tmp_path):
+def test_one_bad_row_never_blocks_the_class(fjx, canvas_roster, tmp_path):
+    """A student the roster lacks, a score that is no number, a sheet the bank lacks: each row is
+    left out with a warning naming its line; everyone else is exported."""
     g = grades_file(tmp_path / "g.csv", [row("ada", "01_coupling", 3), row("zoe", "01_coupling", 1),
+                                         row("bob", "01_coupling", "lots"),
+                                         {**row("cy", "01_coupling", 1), "sheet": "99_nope"},
+                                         row("cy", "01_coupling", 4),
                                          row("yan", "03_modal", 1)])
     out = tmp_path / "c.csv"
-    one_line_error(fjx.flexjoint("export", g, "--roster", canvas_roster, "--out", out),
-                   "zoe", "yan", "not in the roster")
-    assert not out.exists()
+    r = fjx.flexjoint("export", g, "--roster", canvas_roster, "--out", out)
+    assert r.returncode == 0, r.stderr
+    table = read_csv(out)
+    assert table[0][5:] == ["01_coupling", "03_modal"]
+    assert [x[5:] for x in table[2:]] == [["4", ""], ["3", ""], ["", ""]]  # bob: blank
+    warnings = r.stderr.strip().splitlines()
+    assert all(x.startswith("warning: ") for x in warnings), warnings
+    assert len(warnings) == 3, warnings
+    strangers = next(x for x in warnings if "not in the roster" in x)
+    assert "zoe" in strangers and "yan" in strangers and "line 3" in strangers
+    bad = next(x for x in warnings if "'lots'" in x)
+    assert "line 4" in bad and "bob" in bad and "blank" in bad
+    assert any("line 5" in x and "'99_nope'" in x for x in warnings)
 
 
 @pytest.mark.parametrize("content, words", [
     ("submission,sheet,student\nx.ipynb,01_coupling,ada\n", ["GRADES", "status", "score"]),
     ("", ["GRADES", "student, sheet, status, score"]),
-    ("student,sheet,status,score\nada,01_coupling,ok,lots\n", ["GRADES", "line 2", "'lots'"]),
-    ("student,sheet,status,score\nada,99_nope,ok,1\n", ["GRADES", "'99_nope'"]),
 ])
 def test_a_grades_file_it_cannot_use(fjx, canvas_roster, tmp_path, content, words):
     g = tmp_path / "g.csv"
