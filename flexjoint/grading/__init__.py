@@ -7,7 +7,9 @@ worker ``_worker.py`` and the sandbox :mod:`.sandbox`), scoring
 (:mod:`.scoring`), the grades CSV (:mod:`.results`), feedback reports
 (:mod:`.feedback`) and the batch that ties them together (:mod:`.batch`);
 then the instructor's answer key (:mod:`.key`), the gradebook export
-(:mod:`.export`) and the files they share (:mod:`.files`).
+(:mod:`.export`) and the files they share (:mod:`.files`); under them all,
+student text made safe for feedback, the terminal and CSV cells
+(:mod:`.escape`).
 
 May import: :mod:`flexjoint.core` and :mod:`flexjoint.exercises` -- not the
 lessons or the views. :mod:`._worker` imports nothing of ``flexjoint``: the

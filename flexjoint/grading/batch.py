@@ -54,7 +54,6 @@ from __future__ import annotations
 
 import math
 import queue
-import shlex
 import sys
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
@@ -62,6 +61,7 @@ from pathlib import Path
 from ..core.validate import UsageError
 from ..exercises.sheets import light_imports, read_roster
 from . import sandbox
+from .escape import shell_word, terminal_text
 from .feedback import write_feedback
 from .freeze import changed_files, freeze, key_of
 from .results import columns, not_graded, read_rows, write_rows
@@ -307,36 +307,40 @@ def run(args) -> int:
     try:
         rows = grade_files(paths, out, timeout=timeout, jobs=jobs,
                            feedback=Path(args.feedback) if args.feedback else None,
-                           regrade=args.regrade, log=lambda line: print(line, flush=True),
-                           roster=roster, sandbox_mode=args.sandbox, memory_mb=memory,
-                           warn=lambda line: print(line, file=sys.stderr, flush=True))
+                           regrade=args.regrade, log=_say, roster=roster,
+                           sandbox_mode=args.sandbox, memory_mb=memory,
+                           warn=lambda line: _say(line, sys.stderr))
     except sandbox.SandboxError as exc:
         raise UsageError(str(exc)) from None
     except GradingStopped as exc:
-        print(f"python -m flexjoint grade: {exc}", file=sys.stderr)
+        _say(f"python -m flexjoint grade: {exc}", sys.stderr)
         return 3
     ok = sum(1 for p in paths if rows.get(str(p), {}).get("status") == "ok")
     again = [p for p in paths if not_graded(rows.get(str(p), {}))]
-    print(f"{len(paths)} submissions, {ok} ok" + (f", {len(again)} not graded" if again else "")
-          + f"; grades in {out}")
+    _say(f"{len(paths)} submissions, {ok} ok" + (f", {len(again)} not graded" if again else "")
+         + f"; grades in {out}")
     if again:
-        print("not graded (the grader could not read their answers; their score is blank, not 0): "
-              + ", ".join(str(p) for p in again))
-        print("grade them again: " + " ".join(shlex.quote(str(x)) for x in _regrade_command(
-            args, again)))
+        _say("not graded (the grader could not read their answers; their score is blank, not 0): "
+             + ", ".join(str(p) for p in again))
+        _say("grade them again: " + " ".join(_regrade_command(args, again)))
     return 0
 
 
+def _say(line: str, stream=None) -> None:
+    """Print one line for the instructor, control characters (a file name's too) escaped."""
+    print(terminal_text(line), file=stream or sys.stdout, flush=True)
+
+
 def _regrade_command(args, paths) -> list[str]:
-    """The ``grade`` command line that grades `paths` again with this run's options."""
-    cmd = ["python", "-m", "flexjoint", "grade", *map(str, paths), "--out", str(args.out),
-           "--regrade"]
+    """The ``grade`` command line that grades `paths` again with this run's options, quoted."""
+    cmd = ["python", "-m", "flexjoint", "grade", *map(shell_word, paths), "--out",
+           shell_word(args.out), "--regrade"]
     if float(args.timeout) != 60:
-        cmd += ["--timeout", str(args.timeout)]
+        cmd += ["--timeout", shell_word(str(args.timeout))]
     for option, value, default in (("--roster", args.roster, None),
                                    ("--feedback", args.feedback, None),
                                    ("--sandbox", args.sandbox, "auto"),
                                    ("--memory", str(args.memory), str(sandbox.Limits.memory_mb))):
         if value is not None and value != default:
-            cmd += [option, str(value)]
+            cmd += [option, shell_word(value)]
     return cmd

@@ -29,6 +29,7 @@ from pathlib import Path
 from ..core.validate import UsageError
 from ..exercises.questions import SHEETS
 from ..exercises.sheets import read_roster
+from .escape import csv_value, terminal_text
 from .files import distinct_output, max_score, read_text, sheet_ids, write_csv
 
 __all__ = ["CANVAS_COLUMNS", "ROSTER_COLUMNS", "GRADES_COLUMNS", "FORMATS", "POINTS_POSSIBLE",
@@ -166,8 +167,9 @@ def read_grades(path, warn=None) -> list[Grade]:
             raise UsageError(f"GRADES: {path} has no column(s) {', '.join(missing)}; a grades file "
                              f"of python -m flexjoint grade has {', '.join(GRADES_COLUMNS)}")
         out = []
-        for row in reader:
+        for raw in reader:
             n = reader.line_num
+            row = {k: csv_value(v) if isinstance(v, str) else v for k, v in raw.items()}
             student, sheet = (row.get("student") or "").strip(), (row.get("sheet") or "").strip()
             status, score_text = row.get("status") or "", (row.get("score") or "").strip()
             score = _number(score_text)
@@ -355,11 +357,14 @@ def run(args) -> int:
     chosen = sheet_ids(args.sheet) if args.sheet else None
     out = distinct_output(args.out, **{"--roster": args.roster, "GRADES": args.grades})
     students = read_class(args.roster)
-    warn = lambda line: print(line, file=sys.stderr, flush=True)  # noqa: E731
+
+    def warn(line):
+        print(terminal_text(line), file=sys.stderr, flush=True)
+
     grades = read_grades(args.grades, warn)
     sheets = chosen or [s for s in SHEETS if any(g.sheet == s for g in grades)]
     book = gradebook(grades, students, sheets, warn)
     write_csv(out, gradebook_table(book, students, sheets, args.format))
-    print(f"wrote the {args.format} gradebook of {len(students)} students and {len(sheets)} "
-          f"sheet(s) to {out}")
+    print(terminal_text(f"wrote the {args.format} gradebook of {len(students)} students and "
+                        f"{len(sheets)} sheet(s) to {out}"))
     return 0

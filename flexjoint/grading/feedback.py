@@ -3,6 +3,12 @@
 Per question: the points, the student's value and the reason or hint; above
 them, how the run went (a kernel that died, a cell that did not finish, cells
 that raised).
+
+Every text the student controls -- the file name, the student id, an
+exception message, a value's ``repr``, a line of source, a status that quotes
+them -- goes in through :func:`flexjoint.grading.escape.markdown_text`: it
+shows as written and is never read as Markdown, HTML or math, so a notebook
+cannot forge a heading, a score or a script in its own feedback.
 """
 
 from __future__ import annotations
@@ -11,6 +17,7 @@ import os
 import re
 from pathlib import Path
 
+from .escape import markdown_text as md
 from .submission import Submission, graded_seed
 
 __all__ = ["OUTPUT_NOTE", "write_feedback"]
@@ -46,13 +53,13 @@ def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
     if sheet is None:
         head = ["- sheet: unknown"]
     else:
-        who = f", student {sub.student}" if sub.student else ""
+        who = f", student {md(sub.student)}" if sub.student else ""
         head = [f"- sheet: {sheet.id} (variant {seed if seed is not None else 'unknown'}{who})"]
     if sub.issued is not None:
         head.append(f"- variant: graded as issued by the roster (seed {sub.issued}); the "
                     f"notebook's metadata says seed {sub.seed}")
     max_score = graded.get("max_score")
-    head += [f"- status: {graded['status']}",
+    head += [f"- status: {md(graded['status'])}",
              "- score: none, not graded (the grader could not read the answers; the notebook will "
              "be graded again)" if graded.get("score") is None else
              f"- score: {graded['score']}" + (f" / {max_score}" if max_score else "")]
@@ -61,7 +68,7 @@ def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
         head.append(f"- output: the notebook printed {printed / (1 << 20):.1f} MB; the grader "
                     f"kept none of it beyond {OUTPUT_NOTE >> 20} MB (output was truncated; "
                     "answers are read by name, not from the output)")
-    lines = [f"# Feedback: {path_text}", ""] + head + [""]
+    lines = [f"# Feedback: {md(path_text)}", ""] + head + [""]
     deaths = result.get("deaths") or []
     cells = sorted((d[1], d[2]) for d in deaths if d[0] == "cell" and isinstance(d[1], int))
     if cells:
@@ -76,14 +83,14 @@ def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
         what = "did not finish within" if stop["started"] else "was not reached within"
         later = (f"cells {stop['cell'] + 1}–{stop['of']} never ran"
                  if stop["cell"] < stop["of"] else "no cells came after it")
-        src = f" (`{stop['source']}`)" if stop["source"] else ""
+        src = f" ({md(stop['source'])})" if stop["source"] else ""
         lines += [f"**The run stopped at cell {stop['cell']} of {stop['of']}**{src}: it {what} "
                   f"the time budget (--timeout), so {later}; answers defined there were not "
                   "graded.", ""]
     cell_errors = result.get("cell_errors") or []
     if cell_errors:
         lines.append("Cells that raised an error (later cells still ran and were graded):")
-        lines += [f"- cell {e['cell']}: {e['error']}" for e in cell_errors[:50]] + [""]
+        lines += [f"- cell {e['cell']}: {md(e['error'])}" for e in cell_errors[:50]] + [""]
     if sheet is not None and graded.get("verdicts"):
         lines += ["| question | points | your value | reason |", "|---|---|---|---|"]
         for q in sheet.questions:
@@ -91,9 +98,8 @@ def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
             reason = "correct" if v.state == "correct" else (
                 ("not answered: " if v.state == "unanswered" and not
                  v.message.startswith("never ran") else "") + v.message)
-            cells_ = [f"`{q.id}`", f"{v.points} / {v.max_points}", v.shown, reason]
-            lines.append("| " + " | ".join(c.replace("|", "\\|").replace("\n", " ")
-                                           for c in cells_) + " |")
+            lines.append(f"| `{q.id}` | {v.points} / {v.max_points} | {md(v.shown)} | "
+                         f"{md(reason)} |")
     text = "\n".join(lines) + "\n"
     target = folder / f"{name}.md"
     tmp = target.with_suffix(".md.tmp")

@@ -17,6 +17,7 @@ from pathlib import Path
 from ..core.validate import UsageError
 from ..exercises.questions import SHEETS
 from ..exercises.sheets import read_roster
+from .escape import csv_cell, terminal_text
 
 __all__ = ["sheet_ids", "max_score", "read_text", "roster_pairs", "distinct_output", "write_csv"]
 
@@ -86,7 +87,7 @@ def read_text(path, option: str, bom: bool = False) -> str:
     try:
         data = Path(path).read_bytes()
     except OSError as exc:
-        raise UsageError(f"{option}: cannot read {path}: {exc.strerror}") from None
+        raise UsageError(f"{option}: cannot read {terminal_text(path)}: {exc.strerror}") from None
     try:
         text = data.decode("utf-8-sig" if bom else "utf-8")
     except UnicodeDecodeError:
@@ -143,7 +144,9 @@ def write_csv(path, rows) -> None:
     """Write rows to a CSV file atomically (a temporary file, then :func:`os.replace`).
 
     Parent folders are created; the file is UTF-8, quoted by the :mod:`csv`
-    module where a cell needs it (commas, quotes, line breaks).
+    module where a cell needs it (commas, quotes, line breaks), and a text a
+    spreadsheet would evaluate as a formula gets a leading ``'``
+    (:func:`flexjoint.grading.escape.csv_cell`; numbers stay numbers).
 
     Parameters
     ----------
@@ -164,7 +167,7 @@ def write_csv(path, rows) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
         with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
-            csv.writer(fh).writerows(rows)
+            csv.writer(fh).writerows([csv_cell(c) for c in row] for row in rows)
         os.replace(tmp, path)
         tmp = None
     except OSError as exc:

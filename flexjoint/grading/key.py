@@ -26,6 +26,7 @@ from ..core.validate import UsageError
 from ..exercises.answers import number_text
 from ..exercises.checks import Key, make_key
 from ..exercises.questions import SHEETS
+from .escape import terminal_text
 from .files import distinct_output, max_score, roster_pairs, sheet_ids, write_csv
 
 __all__ = ["KEY_COLUMNS", "KeyEntry", "answer_key", "key_row", "key_table", "add_arguments",
@@ -252,6 +253,6 @@ def run(args) -> int:
         return 0
     write_csv(out, [KEY_COLUMNS] + [key_row(e) for e in entries])
     per = sum(len(SHEETS[s].questions) for s in sheets)
-    print(f"wrote {len(entries)} rows ({len(students)} student{'s' if len(students) != 1 else ''}"
-          f" x {per} questions) to {out}")
+    print(terminal_text(f"wrote {len(entries)} rows ({len(students)} "
+                        f"student{'s' if len(students) != 1 else ''} x {per} questions) to {out}"))
     return 0

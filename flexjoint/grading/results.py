@@ -1,4 +1,8 @@
 """The grades CSV: its columns, reading it back on a rerun, and writing it atomically.
+
+Every cell goes through :func:`flexjoint.grading.escape.csv_cell` (a text a
+spreadsheet would evaluate gets a leading ``'``) and is read back through
+:func:`~flexjoint.grading.escape.csv_value`, so a rerun finds its rows again.
 """
 
 from __future__ import annotations
@@ -11,6 +15,7 @@ from pathlib import Path
 
 from ..core.validate import UsageError
 from ..exercises.questions import SHEETS
+from .escape import csv_cell, csv_value
 
 __all__ = ["BASE_COLUMNS", "not_graded", "read_rows", "mark_duplicates", "write_rows", "columns"]
 
@@ -33,8 +38,9 @@ def not_graded(row: dict) -> bool:
     -------
     bool
     """
+    score = row.get("score")
     return (str(row.get("status") or "").startswith("error")
-            and str(row.get("score") or "").strip() == "" and bool(row.get("sheet")))
+            and (score is None or str(score).strip() == "") and bool(row.get("sheet")))
 
 
 def read_rows(path: Path) -> dict:
@@ -58,7 +64,9 @@ def read_rows(path: Path) -> dict:
         return {}
     try:
         with open(path, newline="", encoding="utf-8") as fh:
-            return {r["submission"]: r for r in csv.DictReader(fh) if r.get("submission")}
+            rows = [{k: csv_value(v) if isinstance(v, str) else v for k, v in r.items()}
+                    for r in csv.DictReader(fh)]
+        return {r["submission"]: r for r in rows if r.get("submission")}
     except (OSError, UnicodeDecodeError, csv.Error) as exc:
         raise UsageError(f"--out: cannot read the existing grades file {path} ({exc})") from None
 
@@ -106,7 +114,7 @@ def write_rows(path: Path, rows: dict, columns: list[str]) -> None:
         w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore", restval="")
         w.writeheader()
         for key in sorted(rows):
-            w.writerow(rows[key])
+            w.writerow({k: csv_cell(v) for k, v in rows[key].items()})
     os.replace(tmp, path)
 
 

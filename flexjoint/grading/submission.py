@@ -14,6 +14,7 @@ from pathlib import Path
 
 from ..core.validate import UsageError
 from ..exercises.questions import SHEETS
+from .escape import terminal_text
 
 __all__ = ["NOTEBOOK_SUFFIX", "MAX_FILE", "Submission", "prepare", "against_roster",
            "graded_seed", "expand"]
@@ -190,5 +191,5 @@ def expand(items) -> list[Path]:
         elif p.exists() or p.suffix.lower() == NOTEBOOK_SUFFIX:
             out.append(p)
         else:
-            raise UsageError(f"SUBMISSIONS: {item} is neither a file nor a folder")
+            raise UsageError(f"SUBMISSIONS: {terminal_text(item)} is neither a file nor a folder")
     return list(dict.fromkeys(out))
