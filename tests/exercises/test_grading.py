@@ -182,7 +182,7 @@ def test_endless_loop_times_out_without_stopping_the_batch(fjx, graded):
                              "later cells never ran")
     assert row["hold_u"] == "1" and row["hold_twist"] == "0"  # answers before the loop count
     text = feedback(d, "loop.")
-    assert f"The run stopped at cell {cell} of {len(nb.cells)}** (`while True:`)" in text
+    assert f"The run stopped at cell {cell} of {len(nb.cells)}** (while True:)" in text
     assert (f"| `hold_twist` | 0 / 1 | never ran | never ran: cell {cell + 1}, which defines it, "
             f"comes after the cell that did not finish (cell {cell}) |") in text
 
