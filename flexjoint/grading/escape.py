@@ -65,8 +65,10 @@ _NUMBER = re.compile(r"[+-]?(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?")
 _MARKDOWN = {"&": "&amp;", "<": "&lt;", ">": "&gt;", "\\": "\uff3c", "$": "\uff04",
              **{c: "\\" + c for c in "*_`[]~|"}}
 _MARKDOWN_TABLE = str.maketrans(_MARKDOWN)
-#: What may start a Markdown block (a heading, list, quote, rule, setext underline, table).
-_BLOCK_START = re.compile(r" *([#+=-]|\d{1,9}[.)])")
+#: What would start a Markdown block at the start of a line: a heading, a list item, a rule or
+#: a setext underline (``>``, ``*``, ``_``, ``|`` and ``` ` ``` are escaped everywhere). The group
+#: is the character to escape; ``-0.5`` starts no block and stays as it is.
+_BLOCK_START = re.compile(r" *(?:(#)#{0,5}(?: |$)|([-+])(?: |$)|\d{1,9}([.)])(?: |$)|([-=])[-= ]*$)")
 
 
 def _named(ch: str) -> str:
@@ -114,7 +116,8 @@ def markdown_text(value, limit: int = FIELD_LIMIT) -> str:
     text = UNSAFE.sub(lambda m: _named(m.group()), text).translate(_MARKDOWN_TABLE)
     start = _BLOCK_START.match(text)
     if start:  # escape the character that would make it a block (the "." of "1.")
-        text = f"{text[:start.end() - 1]}\\{text[start.end() - 1:]}"
+        i = next(start.start(g) for g in range(1, 5) if start.group(g))
+        text = f"{text[:i]}\\{text[i:]}"
     if cut > 0:
         text += f" … (cut: {cut} more character{'s' if cut != 1 else ''})"
     return text

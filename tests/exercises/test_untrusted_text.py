@@ -138,6 +138,7 @@ def test_a_long_field_is_cut_with_a_note():
     assert text == "x" * 300 + " … (cut: 700 more characters)"
     assert markdown_text("# 1. heading") == "\\# 1. heading"
     assert markdown_text("12. item") == "12\\. item" and markdown_text("- item") == "\\- item"
+    assert markdown_text("---") == "\\---" and markdown_text("-0.5 N m") == "-0.5 N m"
 
 
 def test_feedback_in_a_browser_runs_no_script(tmp_path):
