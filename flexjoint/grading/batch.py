@@ -61,13 +61,20 @@ from pathlib import Path
 from ..core.validate import UsageError
 from ..exercises.sheets import light_imports, read_roster
 from . import sandbox
-from .escape import shell_word, terminal_text
+from .escape import path_text, shell_word, terminal_text
 from .feedback import write_feedback
 from .freeze import changed_files, freeze, key_of
 from .results import columns, not_graded, read_rows, write_rows
 from .runner import GRADER_CELL_TIMEOUT, STARTUP_ALLOWANCE, Runner, new_rundir, remove
 from .scoring import NOT_GRADED, grade_one
-from .submission import Submission, against_roster, expand, graded_seed, prepare
+from .submission import (
+    Submission,
+    against_roster,
+    expand,
+    graded_seed,
+    prepare,
+    same_files,
+)
 
 __all__ = ["GradingStopped", "grade_files", "add_arguments", "run", "MIN_MEMORY_MB"]
 
@@ -79,7 +86,7 @@ class GradingStopped(Exception):
 def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                 feedback: Path | None = None, regrade: bool = False, log=None,
                 roster: dict | None = None, sandbox_mode: str = "auto",
-                memory_mb: int = sandbox.Limits.memory_mb, warn=None) -> dict:
+                memory_mb: int = sandbox.Limits.memory_mb, warn=None, roots=None) -> dict:
     """Grade submissions and keep `out` (CSV) up to date after each one.
 
     Parameters
@@ -107,11 +114,15 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
         Address-space limit of each kernel, MiB.
     warn : callable, optional
         Called with the sandbox's one warning line, if any.
+    roots : list of Path, optional
+        The submitted folders (and named files' folders): a link to a file
+        outside them is not followed (:func:`~flexjoint.grading.submission.same_files`).
 
     Returns
     -------
     dict
-        submission -> CSV row (all rows, old and new).
+        submission (:func:`~flexjoint.grading.escape.path_text` of its path) -> CSV
+        row (all rows, old and new).
 
     Raises
     ------
@@ -124,12 +135,13 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     import nbformat  # noqa: F401  (imported now, before any student code runs)
 
     rows = read_rows(out)
-    todo = [p for p in paths if regrade or str(p) not in rows]
+    todo = [p for p in paths if regrade or path_text(p) not in rows]
+    twice = same_files(paths, roots)  # over the whole batch: a link to a row graded before too
     frozen = freeze()
     rundir = new_rundir()
     box = None
     try:
-        subs = [prepare(p) for p in todo]
+        subs = [Submission(p, problem=twice[p]) if p in twice else prepare(p) for p in todo]
         for sub in subs:
             if roster is not None:
                 against_roster(sub, roster)
@@ -176,7 +188,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                         row, graded, result = grade_one(sub, result, frozen, timeout)
                     except Exception as exc:
                         sheet = sub.sheet.id if sub.sheet and not sub.problem else ""
-                        row = {"submission": str(sub.path), "sheet": sheet,
+                        row = {"submission": path_text(sub.path), "sheet": sheet,
                                "score": "" if sheet else 0, "max_score": "",
                                "student": sub.student or "",
                                "status": f"error: the grader failed on this submission "
@@ -185,6 +197,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                         graded, result = {"status": row["status"],
                                           "score": None if sheet else 0,
                                           "max_score": None, "verdicts": {}}, {}
+                    row["submission"] = key = path_text(sub.path)
                     ran = str(sub.path)
                     suspects = sorted({ran} | running)
                     running.discard(ran)
@@ -201,7 +214,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                             f"{' or '.join(suspects)} ran ({', '.join(changed[:3])}); restore "
                             f"it (e.g. git checkout -- {frozen.source.name}) and grade again "
                             "with --sandbox bwrap; rows graded before are kept in the CSV")
-                    rows[str(sub.path)] = row
+                    rows[key] = row
                     write_rows(out, rows, columns(rows))
                     if feedback is not None:
                         try:
@@ -304,19 +317,20 @@ def run(args) -> int:
         raise UsageError("SUBMISSIONS: no files found")
     roster = dict(read_roster(Path(args.roster))) if args.roster else None
     out = Path(args.out)
+    roots = [Path(x) if Path(x).is_dir() else Path(x).parent for x in args.submissions]
     try:
         rows = grade_files(paths, out, timeout=timeout, jobs=jobs,
                            feedback=Path(args.feedback) if args.feedback else None,
                            regrade=args.regrade, log=_say, roster=roster,
                            sandbox_mode=args.sandbox, memory_mb=memory,
-                           warn=lambda line: _say(line, sys.stderr))
+                           warn=lambda line: _say(line, sys.stderr), roots=roots)
     except sandbox.SandboxError as exc:
         raise UsageError(str(exc)) from None
     except GradingStopped as exc:
         _say(f"python -m flexjoint grade: {exc}", sys.stderr)
         return 3
-    ok = sum(1 for p in paths if rows.get(str(p), {}).get("status") == "ok")
-    again = [p for p in paths if not_graded(rows.get(str(p), {}))]
+    ok = sum(1 for p in paths if rows.get(path_text(p), {}).get("status") == "ok")
+    again = [p for p in paths if not_graded(rows.get(path_text(p), {}))]
     _say(f"{len(paths)} submissions, {ok} ok" + (f", {len(again)} not graded" if again else "")
          + f"; grades in {out}")
     if again:

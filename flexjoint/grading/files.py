@@ -166,7 +166,7 @@ def write_csv(path, rows) -> None:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-        with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
+        with os.fdopen(fd, "w", newline="", encoding="utf-8", errors="backslashreplace") as fh:
             csv.writer(fh).writerows([csv_cell(c) for c in row] for row in rows)
         os.replace(tmp, path)
         tmp = None

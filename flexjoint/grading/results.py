@@ -110,7 +110,7 @@ def write_rows(path: Path, rows: dict, columns: list[str]) -> None:
     mark_duplicates(rows)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    with os.fdopen(fd, "w", newline="", encoding="utf-8") as fh:
+    with os.fdopen(fd, "w", newline="", encoding="utf-8", errors="backslashreplace") as fh:
         w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore", restval="")
         w.writeheader()
         for key in sorted(rows):

@@ -5,23 +5,35 @@
 :class:`Submission` -- its sheet, variant, student and code cells -- or the
 problem that makes it an ``error:`` row; :func:`against_roster` grades it as
 the variant the roster issued.
+
+No file stops, hangs or doubles the batch: folders are walked without
+recursion (a folder deeper than :data:`MAX_DEPTH` is a row of its own, links
+to folders are not followed), only regular files are opened (never blocking:
+a FIFO, a device or a file of ``/proc`` or ``/sys`` is an ``error:`` row), and
+:func:`same_files` finds a second name for a file already in the batch (a
+link to another student's submission, a hard link) and a link that leads out
+of the submitted folders, so neither is graded.
 """
 
 from __future__ import annotations
 
+import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..core.validate import UsageError
 from ..exercises.questions import SHEETS
-from .escape import terminal_text
+from .escape import path_text, terminal_text
 
-__all__ = ["NOTEBOOK_SUFFIX", "MAX_FILE", "Submission", "prepare", "against_roster",
-           "graded_seed", "expand"]
+__all__ = ["NOTEBOOK_SUFFIX", "MAX_FILE", "MAX_DEPTH", "Submission", "prepare", "against_roster",
+           "graded_seed", "expand", "same_files"]
 
 
 #: Largest submitted file read, bytes.
 MAX_FILE = 20 << 20
+#: Deepest folder searched inside a submitted folder; one deeper is a row of its own.
+MAX_DEPTH = 64
 #: Suffixes read as notebooks (case does not matter).
 NOTEBOOK_SUFFIX = ".ipynb"
 
@@ -69,24 +81,16 @@ def prepare(path: Path) -> Submission:
     Returns
     -------
     Submission
-        With ``problem`` set when the file cannot be graded (not a notebook,
-        too large, broken JSON, unknown sheet, bad seed).
+        With ``problem`` set when the file cannot be graded (not a regular
+        file, a folder :func:`expand` did not search, not a notebook, too
+        large, broken JSON, unknown sheet, bad seed). Only a regular file is
+        ever opened, and opening it never blocks.
     """
     import nbformat
 
     sub = Submission(path)
-    if path.suffix.lower() != NOTEBOOK_SUFFIX:
-        what = f"a {path.suffix} file" if path.suffix else "a file without a suffix"
-        sub.problem = f"error: not a notebook ({what}; hand in the sheet's .ipynb file)"
-        return sub
-    try:
-        with open(path, "rb") as fh:
-            data = fh.read(MAX_FILE + 1)
-    except OSError as exc:
-        sub.problem = f"error: cannot read the file ({exc.strerror})"
-        return sub
-    if len(data) > MAX_FILE:
-        sub.problem = f"error: the file is larger than {MAX_FILE >> 20} MB"
+    data = _read(path, sub)
+    if data is None:
         return sub
     try:
         nb = nbformat.reads(data.decode("utf-8"), as_version=4)
@@ -129,6 +133,112 @@ def prepare(path: Path) -> Submission:
     return sub
 
 
+#: What a file that is not a regular one is, by its type.
+_KINDS = {stat.S_IFIFO: "a FIFO", stat.S_IFCHR: "a device", stat.S_IFBLK: "a device",
+          stat.S_IFSOCK: "a socket", stat.S_IFDIR: "a folder"}
+#: Filesystems whose files are the system's, not anyone's submission (they look like empty
+#: regular files, and reading one can block: /proc/kmsg).
+_SYSTEM_FS = {"proc", "sysfs", "debugfs", "tracefs", "securityfs", "cgroup", "cgroup2",
+              "configfs", "pstore", "bpf", "efivarfs", "fusectl", "binfmt_misc", "devpts",
+              "mqueue", "hugetlbfs", "autofs", "rpc_pipefs", "nsfs"}
+
+
+def _system_devices() -> set[int]:
+    """Device numbers of the system's pseudo filesystems (/proc, /sys, ...) mounted here."""
+    found = set()
+    try:
+        with open("/proc/self/mounts", encoding="utf-8", errors="replace") as fh:
+            mounts = [line.split() for line in fh]
+    except OSError:
+        mounts = [["proc", "/proc", "proc"], ["sysfs", "/sys", "sysfs"]]
+    for fields in mounts:
+        if len(fields) >= 3 and fields[2] in _SYSTEM_FS:
+            try:
+                found.add(os.stat(fields[1].replace("\\040", " ")).st_dev)
+            except OSError:
+                continue
+    return found
+
+
+_SYSTEM = None
+
+
+def _not_regular(path: Path, st) -> str:
+    """The ``error:`` status of a file that is not a regular one (or a system file), else ''."""
+    global _SYSTEM
+    kind = stat.S_IFMT(st.st_mode)
+    if kind == stat.S_IFDIR:
+        if path.is_symlink():
+            return "error: a link to a folder (links to folders are not followed)"
+        try:
+            os.scandir(path).close()
+        except OSError as exc:
+            return f"error: cannot read the folder ({exc.strerror}); its files were not searched"
+        return (f"error: a folder nested more than {MAX_DEPTH} levels deep; its files were not "
+                "searched")
+    if kind != stat.S_IFREG:
+        return (f"error: not a regular file ({_KINDS.get(kind, 'a special file')}); only "
+                "regular files are read")
+    if _SYSTEM is None:
+        _SYSTEM = _system_devices()
+    if st.st_dev in _SYSTEM:
+        return "error: a file of the system (/proc or /sys), not a submission; not read"
+    return ""
+
+
+def _read(path: Path, sub: Submission):
+    """The bytes of a regular notebook file (at most :data:`MAX_FILE`), or None with ``sub.problem``.
+
+    The file is looked at before it is opened and opened without blocking
+    (``O_NONBLOCK``), then checked again: a FIFO, a device or a file of /proc
+    never holds up the batch.
+    """
+    try:
+        st = os.stat(path)
+    except OSError as exc:
+        sub.problem = f"error: cannot read the file ({exc.strerror})"
+        return None
+    sub.problem = _not_regular(path, st) or None
+    if sub.problem:
+        return None
+    if path.suffix.lower() != NOTEBOOK_SUFFIX:
+        what = f"a {path.suffix} file" if path.suffix else "a file without a suffix"
+        sub.problem = f"error: not a notebook ({what}; hand in the sheet's .ipynb file)"
+        return None
+    if st.st_size == 0:
+        sub.problem = "error: not a notebook (an empty file)"
+        return None
+    if st.st_size > MAX_FILE:
+        sub.problem = f"error: the file is larger than {MAX_FILE >> 20} MB"
+        return None
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOCTTY | os.O_CLOEXEC)
+    except OSError as exc:
+        sub.problem = f"error: cannot read the file ({exc.strerror})"
+        return None
+    chunks, size = [], 0
+    try:
+        now = os.fstat(fd)
+        if (now.st_dev, now.st_ino) != (st.st_dev, st.st_ino) or not stat.S_ISREG(now.st_mode):
+            sub.problem = "error: the file changed while it was read; not graded"
+            return None
+        while size <= MAX_FILE:
+            chunk = os.read(fd, min(1 << 20, MAX_FILE + 1 - size))
+            if not chunk:
+                break
+            chunks.append(chunk)
+            size += len(chunk)
+    except OSError as exc:
+        sub.problem = f"error: cannot read the file ({exc.strerror})"
+        return None
+    finally:
+        os.close(fd)
+    if size > MAX_FILE:
+        sub.problem = f"error: the file is larger than {MAX_FILE >> 20} MB"
+        return None
+    return b"".join(chunks)
+
+
 def against_roster(sub: Submission, roster: dict) -> None:
     """Grade as issued: set ``sub.issued`` (when it differs) or ``sub.problem``.
 
@@ -166,6 +276,12 @@ def graded_seed(sub: Submission):
 def expand(items) -> list[Path]:
     """Submitted files: each file named, and every file (not hidden) in each folder named.
 
+    Folders are walked with a stack, not recursion; a folder more than
+    :data:`MAX_DEPTH` levels below a named one is listed itself (its row says
+    it was not searched), and a link to a folder is listed, not followed.
+    FIFOs, devices and other special files are listed too: every file gets a
+    row (:func:`prepare` opens only regular files).
+
     Parameters
     ----------
     items : list of str or Path
@@ -174,7 +290,7 @@ def expand(items) -> list[Path]:
     Returns
     -------
     list of Path
-        Without repeats, in order.
+        Without repeats; each folder's files sorted, in the order of `items`.
 
     Raises
     ------
@@ -186,10 +302,83 @@ def expand(items) -> list[Path]:
     for item in items:
         p = Path(item)
         if p.is_dir():
-            out += sorted(x for x in p.rglob("*") if x.is_file() and not any(
-                part.startswith(".") for part in x.relative_to(p).parts))
-        elif p.exists() or p.suffix.lower() == NOTEBOOK_SUFFIX:
+            out += sorted(_walk(p))
+        elif p.exists() or p.is_symlink() or p.suffix.lower() == NOTEBOOK_SUFFIX:
             out.append(p)
         else:
             raise UsageError(f"SUBMISSIONS: {terminal_text(item)} is neither a file nor a folder")
     return list(dict.fromkeys(out))
+
+
+def _walk(top: Path) -> list[Path]:
+    """Every entry (not hidden, not a folder) under `top`, and each folder too deep to search."""
+    found, stack = [], [(top, 0)]
+    while stack:
+        folder, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            found.append(folder)  # a row of its own: not searched
+            continue
+        try:
+            entries = list(os.scandir(folder))
+        except OSError:
+            found.append(folder)  # unreadable: its row says so
+            continue
+        for e in entries:
+            if e.name.startswith("."):
+                continue
+            try:
+                is_dir = e.is_dir(follow_symlinks=False)
+            except OSError:
+                is_dir = False
+            if is_dir:
+                stack.append((Path(e.path), depth + 1))
+            else:
+                found.append(Path(e.path))
+    return found
+
+
+def same_files(paths, roots=None) -> dict:
+    """Files that must not be graded as they are: second names and links out of the submissions.
+
+    A second name for a file already in the batch -- a link to another
+    student's submission, a hard link -- is reported, not graded again (the
+    file is graded once, under a name that is not a link, else the first). A
+    link whose target is not in the batch and lies outside every submitted
+    folder (`roots`) is not followed: it could be anyone's file (a sheet's
+    solutions, say).
+
+    Parameters
+    ----------
+    paths : list of Path
+        The batch's files, as :func:`expand` lists them.
+    roots : list of Path, optional
+        The submitted folders (and each named file's own folder); by default
+        each file's folder.
+
+    Returns
+    -------
+    dict of Path to str
+        The ``error:`` status of each such file.
+    """
+    if roots is None:
+        roots = {Path(p).parent for p in paths}
+    real = [os.path.realpath(r).rstrip(os.sep) + os.sep for r in roots]
+    seen, out = {}, {}
+    for p in sorted(paths, key=lambda p: Path(p).is_symlink()):  # a file's own name first
+        try:
+            st = os.stat(p)
+        except OSError:
+            continue  # missing, or a dangling link: prepare() says so
+        if not stat.S_ISREG(st.st_mode):
+            continue
+        key = (st.st_dev, st.st_ino)
+        if key in seen:
+            out[p] = (f"error: the same file as {path_text(seen[key])}, graded once, as that "
+                      "submission")
+            continue
+        seen[key] = p
+        if Path(p).is_symlink() and not (os.path.realpath(p) + os.sep).startswith(tuple(real)):
+            out[p] = (f"error: a link to a file outside the submissions "
+                      f"({path_text(os.path.realpath(p))[:120]}); not graded (copy the file in "
+                      "if it is the student's)")
+    return out
