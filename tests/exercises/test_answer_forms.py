@@ -54,8 +54,12 @@ def _slots(check):
 
 
 def _same(text):
-    """Text as compared: Markdown's escaped bars undone, memory addresses blanked."""
-    return re.sub(r"0x[0-9a-f]+", "0x…", text.replace("\\|", "|"))
+    """Text as compared: the feedback's Markdown escapes undone, memory addresses blanked."""
+    text = re.sub(r"\\([*_`\[\]~|#+=.)-])", r"\1", text)
+    for escaped, plain in (("&lt;", "<"), ("&gt;", ">"), ("\uff04", "$"), ("\uff3c", "\\"),
+                           ("&amp;", "&")):
+        text = text.replace(escaped, plain)
+    return re.sub(r"0x[0-9a-f]+", "0x…", text)
 
 
 def _reason(v):
