@@ -13,24 +13,61 @@ cannot forge a heading, a score or a script in its own feedback.
 
 from __future__ import annotations
 
+import hashlib
 import os
 import re
+import unicodedata
 from pathlib import Path
 
 from .escape import markdown_text as md
+from .escape import path_text
 from .submission import Submission, graded_seed
 
-__all__ = ["OUTPUT_NOTE", "write_feedback"]
+__all__ = ["NAME_BYTES", "OUTPUT_NOTE", "feedback_name", "write_feedback"]
 
 
 #: Output a notebook may print before the feedback says it was cut (the grader keeps none).
 OUTPUT_NOTE = 4 << 20
 
 
+#: Most bytes of the readable part of a feedback file's name.
+NAME_BYTES = 150
+
+
+def feedback_name(path) -> str:
+    """The feedback file of a submission: its name's last parts, made safe, and a digest.
+
+    ``ada/02.ipynb`` gives ``ada_02.ipynb-1f3a….md``: letters of any script,
+    digits, ``.``, ``_`` and ``-`` are kept (in Unicode NFC), anything else
+    becomes ``_``, and no name starts with ``.`` or ``-`` (never hidden, never
+    an option), whatever ``..`` the path holds. The digest of the exact name
+    (its row in the CSV) keeps apart names that read alike -- ``ada/02.ipynb``
+    and ``ada_02.ipynb``, ``zoë`` typed as one character or two -- so no
+    student's feedback overwrites another's, and the same submission graded
+    again writes the same file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Returns
+    -------
+    str
+    """
+    key = path_text(path)
+    digest = hashlib.sha256(key.encode("utf-8")).hexdigest()[:12]
+    parts = [x for x in unicodedata.normalize("NFC", key).split("/") if x not in ("", ".", "..")]
+    slug = re.sub(r"[^\w.-]+", "_", "_".join(parts[-3:])).strip("._-")
+    while len(slug.encode("utf-8")) > NAME_BYTES:
+        slug = slug[1:]
+    slug = slug.lstrip("._-") or "submission"
+    return f"{slug}-{digest}.md"
+
+
 def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
     """Write one submission's Markdown feedback report into `folder`.
 
-    The file is named after the submission's path and written atomically.
+    The file is named by :func:`feedback_name` and written atomically.
 
     Parameters
     ----------
@@ -45,9 +82,7 @@ def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
     folder : Path
         The ``--feedback`` folder; created if needed.
     """
-    path_text = str(sub.path)
     folder.mkdir(parents=True, exist_ok=True)
-    name = re.sub(r"[^A-Za-z0-9._-]+", "_", path_text).strip("_") or "submission"
     sheet = sub.sheet
     seed = graded_seed(sub)
     if sheet is None:
@@ -68,7 +103,7 @@ def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
         head.append(f"- output: the notebook printed {printed / (1 << 20):.1f} MB; the grader "
                     f"kept none of it beyond {OUTPUT_NOTE >> 20} MB (output was truncated; "
                     "answers are read by name, not from the output)")
-    lines = [f"# Feedback: {md(path_text)}", ""] + head + [""]
+    lines = [f"# Feedback: {md(str(sub.path))}", ""] + head + [""]
     deaths = result.get("deaths") or []
     cells = sorted((d[1], d[2]) for d in deaths if d[0] == "cell" and isinstance(d[1], int))
     if cells:
@@ -101,7 +136,7 @@ def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
             lines.append(f"| `{q.id}` | {v.points} / {v.max_points} | {md(v.shown)} | "
                          f"{md(reason)} |")
     text = "\n".join(lines) + "\n"
-    target = folder / f"{name}.md"
+    target = folder / feedback_name(sub.path)
     tmp = target.with_suffix(".md.tmp")
     tmp.write_text(text, encoding="utf-8")
     os.replace(tmp, target)

@@ -86,7 +86,7 @@ def graded(fjx, tmp_path_factory):
         rows = {r["submission"].rsplit("/", 1)[-1]: r for r in csv.DictReader(fh)}
     feedback = {}
     for n in sorted({s[0] for s in slots}):
-        text = next((d / "fb").glob(f"*forms{n}.ipynb.md")).read_text()
+        text = next((d / "fb").glob(f"*forms{n}.ipynb-*.md")).read_text()
         for line in text.splitlines():
             if line.startswith("| `"):
                 cells = [c.strip() for c in line.strip("|").split(" | ")]

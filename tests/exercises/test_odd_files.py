@@ -13,11 +13,13 @@ from __future__ import annotations
 import csv
 import os
 import threading
+import unicodedata
 from pathlib import Path
 
 import pytest
 
-from flexjoint.grading.submission import MAX_DEPTH, expand, prepare
+from flexjoint.grading.feedback import write_feedback
+from flexjoint.grading.submission import MAX_DEPTH, Submission, expand, prepare
 
 GRADE_LIMIT = 120  # s for one grade run of files that never reach a kernel
 
@@ -183,3 +185,25 @@ def test_every_file_of_a_folder_gets_a_row_special_ones_too(tmp_path):
     (tmp_path / "sub" / "b.txt").write_text("x")
     assert expand([tmp_path]) == [tmp_path / "a.ipynb", tmp_path / "pipe",
                                   tmp_path / "sub" / "b.txt"]
+
+
+# -- feedback file names -----------------------------------------------------------------------
+NAMES = ["ada/02.ipynb", "ada_02.ipynb", unicodedata.normalize("NFC", "zoë.ipynb"),
+         unicodedata.normalize("NFD", "zoë.ipynb"), "zoé.ipynb", "zoe.ipynb", "../subs/x.ipynb",
+         "subs/x.ipynb", ".hidden/x.ipynb", "-rf.ipynb", "a" * 300 + ".ipynb"]
+
+
+def test_feedback_file_names_are_unique_normalised_and_never_hidden(tmp_path):
+    folder = tmp_path / "fb"
+    for name in NAMES:
+        write_feedback(Submission(Path(name), problem="error: x"), {"status": "error: x",
+                       "score": 0, "max_score": None, "verdicts": {}}, {}, folder)
+    files = sorted(p.name for p in folder.iterdir())
+    assert len(files) == len(NAMES), files
+    assert not [f for f in files if f.startswith((".", "-"))], files
+    assert all(f == unicodedata.normalize("NFC", f) and len(f.encode()) <= 200 for f in files)
+    assert all(f.endswith(".md") for f in files)
+    # graded again, a submission writes the same file (no new one)
+    write_feedback(Submission(Path(NAMES[0]), problem="error: y"), {"status": "error: y",
+                   "score": 0, "max_score": None, "verdicts": {}}, {}, folder)
+    assert sorted(p.name for p in folder.iterdir()) == files
