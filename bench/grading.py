@@ -3,6 +3,20 @@
 Run from the repository root::
 
     .venv/bin/python bench/grading.py [--n 100] [--jobs 2] [--rounds 2] [--peer 10]
+    .venv/bin/python bench/grading.py --bookkeeping [--sizes 100 5000]
+
+``--bookkeeping`` measures the grader's own cost per submission -- everything
+but the kernel's run: reading and checking the files and links, scoring, the
+journal and the CSV, feedback, the log lines -- with a runner that returns
+the right answers at once instead of starting a worker and a kernel. The
+class is the blank sheets in turn, each student with a variant of their own.
+Computing each variant's answer keys (a model solve per variant, what the
+sheet costs, not the grader) is timed apart and printed beside it. Each class
+size is graded ``--rounds`` times in the same run, alternating (the best is
+kept); the peer, measured in the same run, is reading and parsing the same
+notebooks with nbformat and nothing else. It prints the cost per submission
+at each size, the ratio largest/smallest (flat means about 1) and PASS/FAIL
+against 20 ms each (keys apart) and a ratio of at most 1.5.
 
 The class is made from the real sheets (solutions and blank copies, in
 turn). It is graded with ``--sandbox bwrap`` and with ``--sandbox none``,
@@ -28,6 +42,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_S = 180.0
 TARGET_RATIO = 1.3
+#: The grader's own cost per submission (s), at every class size, and how much it may grow.
+TARGET_BOOKKEEPING_S = 0.020
+TARGET_FLAT = 1.5
 
 
 def make_class(folder: Path, n: int) -> list[Path]:
@@ -69,13 +86,133 @@ def peer(paths) -> float:
     return (time.perf_counter() - start) / len(paths)
 
 
+def make_variants(folder: Path, n: int) -> list[Path]:
+    """`n` blank sheets (in turn), each a student's own variant: one file per student folder."""
+    import nbformat
+
+    sources = sorted((ROOT / "exercises").glob("*.ipynb"))
+    blanks = [nbformat.read(p, as_version=4) for p in sources]
+    out = []
+    for i in range(n):
+        nb = blanks[i % len(blanks)]
+        nb.metadata["flexjoint"]["student"] = f"s{i:05d}"
+        nb.metadata["flexjoint"]["seed"] = i % 997  # many variants, as a class has
+        dst = folder / f"s{i:05d}" / sources[i % len(sources)].name
+        dst.parent.mkdir(parents=True)
+        nbformat.write(nb, dst)
+        out.append(dst)
+    return out
+
+
+class _Box:
+    """Stands for the sandbox: nothing to isolate, nothing to check after a job."""
+    mode, warning = "bwrap", None
+
+    def release(self):
+        pass
+
+
+class _FakeRunner:
+    """Returns each question's expected answer at once, encoded as a kernel sends it."""
+
+    def __init__(self, frozen, *args):
+        self.frozen = frozen
+
+    def job(self, sub, slot):
+        from flexjoint.exercises._encode import encode
+        from flexjoint.grading.submission import graded_seed
+
+        keys = self.frozen.keys[(sub.sheet.id, graded_seed(sub))]
+        values, calls = {}, {}
+        for q in sub.sheet.questions:
+            key = keys[q.id]
+            if q.kind == "function":
+                values[q.id] = {"t": "function", "name": q.id}
+                calls[q.id] = [{"ok": encode(e)} for e in key.expected]
+            else:
+                values[q.id] = encode(key.expected)
+        return {"status": "ok", "values": values, "calls": calls, "cell_errors": [],
+                "deaths": [], "output_bytes": 0}
+
+    def stop(self):
+        pass
+
+
+def bookkeeping(sizes, rounds: int) -> int:
+    """The grader's own cost per submission at each class size; see the module docstring."""
+    from flexjoint.exercises.sheets import light_imports
+
+    light_imports()  # as the grader does, before nbformat
+    import nbformat
+
+    from flexjoint.grading import batch
+
+    batch.Runner = _FakeRunner
+    batch.sandbox.resolve = lambda *a, **k: _Box()
+    spent = [0.0]
+    key_of = batch.key_of
+
+    def timed_key_of(*args):
+        start = time.perf_counter()
+        try:
+            return key_of(*args)
+        finally:
+            spent[0] += time.perf_counter() - start
+
+    batch.key_of = timed_key_of
+    best, peers, full, keys = {}, {}, {}, {}
+    with tempfile.TemporaryDirectory(prefix="fj-bench-") as tmp:
+        tmp = Path(tmp)
+        classes = {n: make_variants(tmp / f"class{n}", n) for n in sizes}
+        for r in range(rounds):
+            for n in sizes:
+                out = tmp / f"grades{n}.csv"
+                out.unlink(missing_ok=True)
+                shutil.rmtree(tmp / f"fb{n}", ignore_errors=True)
+                spent[0] = 0.0
+                start = time.perf_counter()
+                rows = batch.grade_files(classes[n], out, jobs=2, feedback=tmp / f"fb{n}",
+                                         log=lambda line: None)
+                per_keys = spent[0] / n
+                per = (time.perf_counter() - start) / n - per_keys
+                full[n] = sum(row["status"] == "ok" and row["score"] == row["max_score"]
+                              for row in rows.values())
+                start = time.perf_counter()
+                for p in classes[n]:
+                    nbformat.reads(p.read_text(encoding="utf-8"), as_version=4)
+                peer_per = (time.perf_counter() - start) / n
+                if per < best.get(n, float("inf")):
+                    best[n], keys[n] = per, per_keys
+                peers[n] = min(peers.get(n, peer_per), peer_per)
+                print(f"round {r + 1}: {n} submissions ({full[n]} full marks): "
+                      f"{per * 1e3:.2f} ms each (+ {per_keys * 1e3:.2f} ms computing keys); "
+                      f"peer (nbformat reads only) {peer_per * 1e3:.2f} ms each", flush=True)
+    for n in sizes:
+        print(f"{n:>6} submissions: grader's own cost {best[n] * 1e3:.2f} ms per submission "
+              f"(+ {keys[n] * 1e3:.2f} ms computing the variant's keys); peer "
+              f"{peers[n] * 1e3:.2f} ms; grader/peer = {best[n] / peers[n]:.1f}")
+    flat = best[max(sizes)] / best[min(sizes)]
+    worst = max(best.values())
+    passed = worst <= TARGET_BOOKKEEPING_S and flat <= TARGET_FLAT and all(
+        full[n] == n for n in sizes)
+    print(f"{'PASS' if passed else 'FAIL'}: at most {worst * 1e3:.2f} ms per submission (target "
+          f"<= {TARGET_BOOKKEEPING_S * 1e3:.0f} ms); {max(sizes)} vs {min(sizes)} submissions: "
+          f"{flat:.2f}x per submission (target <= {TARGET_FLAT}x, flat)")
+    return 0 if passed else 1
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bookkeeping", action="store_true",
+                    help="the grader's own cost per submission (no kernels), at --sizes")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[100, 5000])
     ap.add_argument("--n", type=int, default=100)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--rounds", type=int, default=2, help="runs of each mode (best is kept)")
     ap.add_argument("--peer", type=int, default=10, help="notebooks in the peer measurement")
     args = ap.parse_args()
+    if args.bookkeeping:
+        return bookkeeping(sorted(args.sizes), args.rounds)
     if shutil.which("bwrap") is None:
         print("bwrap is not installed (apt-get install bubblewrap)", file=sys.stderr)
         return 1

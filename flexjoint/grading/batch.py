@@ -39,9 +39,12 @@ status is ``error: <reason>`` + :data:`flexjoint.grading.scoring.NOT_GRADED`,
 its ``score`` and question columns are blank (never a 0 that looks like the
 student's), and the batch's last lines list it with the command that grades
 it again. Every file of a submitted folder gets a row; two submissions of one
-student and sheet get a ``note``. The CSV is rewritten atomically after each
-finished submission, and rows already in ``--out`` are kept on a restart (not
-graded again unless ``--regrade``).
+student and sheet get a ``note``. Each finished submission's row is appended
+(and flushed) to ``--out``'s journal, ``grades.csv.partial``; the CSV is
+written once, atomically, when the batch ends (the cost per submission does
+not grow with the class). Rows already in ``--out``, or in the journal of a
+batch that was killed, are kept on a restart (not graded again unless
+``--regrade``).
 
 Variants: without ``--roster`` the seed stored in the notebook's metadata is
 trusted. With ``--roster roster.csv`` each submission is graded as the
@@ -64,7 +67,7 @@ from . import sandbox
 from .escape import path_text, shell_word, terminal_text
 from .feedback import write_feedback
 from .freeze import changed_files, freeze, key_of
-from .results import columns, not_graded, read_rows, write_rows
+from .results import Journal, not_graded, read_rows
 from .runner import GRADER_CELL_TIMEOUT, STARTUP_ALLOWANCE, Runner, new_rundir, remove
 from .scoring import NOT_GRADED, grade_one
 from .submission import (
@@ -87,15 +90,18 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                 feedback: Path | None = None, regrade: bool = False, log=None,
                 roster: dict | None = None, sandbox_mode: str = "auto",
                 memory_mb: int = sandbox.Limits.memory_mb, warn=None, roots=None) -> dict:
-    """Grade submissions and keep `out` (CSV) up to date after each one.
+    """Grade submissions: a row per submission in `out` (CSV), kept as each one finishes.
 
     Parameters
     ----------
     paths : list of Path
         Submitted files (every one gets a row; only notebooks are run).
     out : Path
-        The CSV; existing rows are kept, and their submissions skipped unless
-        `regrade`.
+        The CSV; existing rows are kept (also those of a batch that was killed,
+        from its journal), and their submissions skipped unless `regrade`. Each
+        finished row is appended to the journal
+        (:class:`~flexjoint.grading.results.Journal`); the CSV is written once,
+        atomically, at the end.
     timeout : float, default 60
         Seconds for the student's cells of one notebook.
     jobs : int, default 1
@@ -140,6 +146,8 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     frozen = freeze()
     rundir = new_rundir()
     box = None
+    journal = Journal(out)
+    finished = False
     try:
         subs = [Submission(p, problem=twice[p]) if p in twice else prepare(p) for p in todo]
         for sub in subs:
@@ -215,7 +223,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                             f"it (e.g. git checkout -- {frozen.source.name}) and grade again "
                             "with --sandbox bwrap; rows graded before are kept in the CSV")
                     rows[key] = row
-                    write_rows(out, rows, columns(rows))
+                    journal.add(row)
                     if feedback is not None:
                         try:
                             write_feedback(sub, graded, result, feedback)
@@ -229,11 +237,13 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
             except GradingStopped:
                 runner.stop()
                 raise
+        finished = True
     finally:
         if box is not None:
             box.release()  # the user ids, for other batches
         remove(rundir)
-    write_rows(out, rows, columns(rows))
+        # the CSV, once, atomically (also when the batch stopped after some rows)
+        journal.finish(out, rows, write=finished)
     return rows
 
 

@@ -1,5 +1,12 @@
 """The grades CSV: its columns, reading it back on a rerun, and writing it atomically.
 
+While a batch runs, each finished submission's row is appended to a journal
+next to the CSV (:class:`Journal`, ``grades.csv.partial``: one JSON line per
+row, flushed), so the bookkeeping costs the same per submission for 10 or
+10,000 of them; the CSV itself is written once, atomically, when the batch
+ends (also when it stops), and the journal is removed. A batch killed before
+that leaves the journal: :func:`read_rows` reads it too, so a rerun resumes.
+
 Every cell goes through :func:`flexjoint.grading.escape.csv_cell` (a text a
 spreadsheet would evaluate gets a leading ``'``) and is read back through
 :func:`~flexjoint.grading.escape.csv_value`, so a rerun finds its rows again.
@@ -8,6 +15,7 @@ spreadsheet would evaluate gets a leading ``'``) and is read back through
 from __future__ import annotations
 
 import csv
+import json
 import os
 import re
 import tempfile
@@ -17,7 +25,8 @@ from ..core.validate import UsageError
 from ..exercises.questions import SHEETS
 from .escape import csv_cell, csv_value
 
-__all__ = ["BASE_COLUMNS", "not_graded", "read_rows", "mark_duplicates", "write_rows", "columns"]
+__all__ = ["BASE_COLUMNS", "Journal", "columns", "journal_path", "mark_duplicates", "not_graded",
+           "read_rows", "write_rows"]
 
 
 #: The CSV's first columns; one column per question follows. ``student`` is the id in
@@ -49,7 +58,8 @@ def read_rows(path: Path) -> dict:
     Parameters
     ----------
     path : Path
-        The ``--out`` file.
+        The ``--out`` file. The rows a batch killed before it finished
+        appended to its journal (:func:`journal_path`) are read too, and win.
 
     Returns
     -------
@@ -60,15 +70,105 @@ def read_rows(path: Path) -> dict:
     UsageError
         The file exists but cannot be read as a CSV.
     """
-    if not path.exists():
-        return {}
+    rows = {}
+    if path.exists():
+        try:
+            with open(path, newline="", encoding="utf-8") as fh:
+                found = [{k: csv_value(v) if isinstance(v, str) else v for k, v in r.items()}
+                         for r in csv.DictReader(fh)]
+        except (OSError, UnicodeDecodeError, csv.Error) as exc:
+            raise UsageError(f"--out: cannot read the existing grades file {path} "
+                             f"({exc})") from None
+        rows = {r["submission"]: r for r in found if r.get("submission")}
+    rows.update(_journal_rows(journal_path(path)))
+    return rows
+
+
+def journal_path(path: Path) -> Path:
+    """The journal of the grades CSV `path`: ``grades.csv`` -> ``grades.csv.partial``.
+
+    Parameters
+    ----------
+    path : Path
+
+    Returns
+    -------
+    Path
+    """
+    return path.with_name(path.name + ".partial")
+
+
+def _journal_rows(path: Path) -> dict:
+    """The rows a batch that did not finish appended (a cut last line is skipped)."""
+    rows = {}
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = [{k: csv_value(v) if isinstance(v, str) else v for k, v in r.items()}
-                    for r in csv.DictReader(fh)]
-        return {r["submission"]: r for r in rows if r.get("submission")}
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise UsageError(f"--out: cannot read the existing grades file {path} ({exc})") from None
+        with open(path, encoding="utf-8", errors="replace") as fh:
+            lines = fh.readlines()
+    except FileNotFoundError:
+        return rows
+    except OSError as exc:
+        raise UsageError(f"--out: cannot read the unfinished batch's rows {path} "
+                         f"({exc})") from None
+    for line in lines:
+        try:
+            row = json.loads(line)
+        except ValueError:
+            continue  # the line being written when the batch was killed
+        if isinstance(row, dict) and isinstance(row.get("submission"), str):
+            rows[row["submission"]] = {str(k): "" if v is None else str(v)
+                                       for k, v in row.items()}
+    return rows
+
+
+class Journal:
+    """Finished rows of a running batch, appended one JSON line each and flushed.
+
+    Parameters
+    ----------
+    out : Path
+        The grades CSV; the journal is :func:`journal_path` of it.
+    """
+
+    def __init__(self, out: Path):
+        self.path = journal_path(out)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._fh = open(self.path, "a", encoding="utf-8")  # noqa: SIM115 (closed by finish)
+        #: Rows appended by this batch.
+        self.count = 0
+
+    def add(self, row: dict) -> None:
+        """Append one row, flushed to the operating system before this returns.
+
+        Parameters
+        ----------
+        row : dict
+            A CSV row; values are kept as text (as the CSV reads back).
+        """
+        self._fh.write(json.dumps({k: "" if v is None else str(v) for k, v in row.items()},
+                                  ensure_ascii=True) + "\n")
+        self._fh.flush()
+        self.count += 1
+
+    def finish(self, out: Path, rows: dict, write: bool = True) -> None:
+        """Write the CSV once, atomically, with every row; then remove the journal.
+
+        Parameters
+        ----------
+        out : Path
+            The grades CSV.
+        rows : dict of str to dict
+            Every row (old and new).
+        write : bool, default True
+            False when the batch failed before it graded anything: then the
+            CSV is written only if this batch appended rows, and a journal left
+            by an earlier batch is kept.
+        """
+        self._fh.close()
+        if write or self.count:
+            write_rows(out, rows, columns(rows))
+        elif self.path.stat().st_size:
+            return
+        self.path.unlink(missing_ok=True)
 
 
 def mark_duplicates(rows: dict) -> None:
