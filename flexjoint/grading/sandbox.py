@@ -18,7 +18,13 @@ is then started with :meth:`Sandbox.kernel_command`.
   namespace; when run by root, its own unprivileged user id per job slot;
 * a minimal environment (an allow-list, never the grader's ``os.environ``);
 * limits: address space (``--memory``, default 2 GiB), processes, file
-  size, CPU time and open files.
+  size, CPU time and open files, per process; and, when the grader runs as
+  root on a machine with control groups (v1 memory and cpu, or v2), one
+  control group per job slot (:class:`JobGroups`): ``--memory`` is also the
+  cap on **all** of a job's processes together, kernel memory included (so
+  the files a job makes in its private ``/tmp`` and ``/scratch`` count
+  against it, however many and however small), and the job gets at most
+  :data:`JOB_CPUS` CPU at a time.
 
 ``none`` applies only the limits (``setrlimit``) and the minimal environment;
 ``auto`` is ``bwrap`` when it is on the PATH and works here, else ``none``
@@ -35,16 +41,18 @@ import fcntl
 import json
 import os
 import pwd
+import secrets
 import shutil
 import site
 import stat
 import subprocess
 import sys
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 __all__ = ["MODES", "Limits", "Sandbox", "resolve", "SandboxError", "LIMIT_SHIM", "UidClaim",
-           "claim_uids", "uid_claimed", "busy_uids"]
+           "claim_uids", "uid_claimed", "busy_uids", "JobGroups", "job_groups", "JOB_CPUS"]
 
 #: The values of ``--sandbox``.
 MODES = ("auto", "bwrap", "none")
@@ -60,13 +68,24 @@ UID_SPAN = 1000
 #: ``/run`` is root's own tmpfs; a machine without it falls back to a root-only /tmp folder.
 UID_LOCKS = ("/run/flexjoint-grader-uids", "/tmp/.flexjoint-grader-uids")
 
-#: Sets resource limits, then becomes the given command (runs with ``python -I -S``).
+#: Joins the job's control groups (the ``cgroup.procs`` files listed), sets resource limits,
+#: then becomes the given command (runs with ``python -I -S``, as the grader's user).
 LIMIT_SHIM = (
     "import json, os, resource, sys\n"
-    "for name, (soft, hard) in json.loads(sys.argv[1]).items():\n"
+    "spec = json.loads(sys.argv[1])\n"
+    "for path in spec.pop('cgroup.procs', []):\n"
+    "    with open(path, 'w') as fh:\n"
+    "        fh.write(str(os.getpid()))\n"
+    "for name, (soft, hard) in spec.items():\n"
     "    resource.setrlimit(getattr(resource, name), (soft, hard))\n"
     "os.execv(sys.argv[2], sys.argv[2:])\n"
 )
+
+#: Where the control-group filesystems are mounted.
+CGROUP_FS = Path("/sys/fs/cgroup")
+#: CPUs one job may use at once (its control group's CPU quota).
+JOB_CPUS = 1
+_PERIOD_US = 100_000
 
 
 class SandboxError(Exception):
@@ -80,7 +99,9 @@ class Limits:
     Attributes
     ----------
     memory_mb : int
-        Address space, MiB (``RLIMIT_AS``; ``--memory``).
+        Address space of each process, MiB (``RLIMIT_AS``; ``--memory``), and,
+        with control groups (:func:`job_groups`), the memory of all of a job's
+        processes together.
     processes : int
         Processes and threads of the job's user (``RLIMIT_NPROC``).
     file_size_mb : int
@@ -284,6 +305,166 @@ def uid_claimed(uid: int) -> bool:
     return False
 
 
+@dataclass
+class JobGroups:
+    """One control group per job slot, made for one batch (see :func:`job_groups`).
+
+    Attributes
+    ----------
+    version : {1, 2}
+        cgroup v1 (separate ``memory`` and ``cpu`` hierarchies) or v2.
+    folders : list of Path
+        The batch's own folders, one per hierarchy, each holding ``slot0``,
+        ``slot1``, ...; removed by :meth:`release`.
+    slots : list of list of Path
+        Per job slot, the ``cgroup.procs`` files its kernel joins.
+    """
+
+    version: int
+    folders: list
+    slots: list
+
+    def procs(self, slot: int) -> list[str]:
+        """The ``cgroup.procs`` files of job slot `slot` (for :data:`LIMIT_SHIM`)."""
+        return [str(p) for p in self.slots[slot % len(self.slots)]]
+
+    def release(self, wait: float = 2.0) -> None:
+        """Remove the batch's groups, waiting up to `wait` s for their last processes to go.
+
+        A process the memory cap killed may linger a moment (a sandbox's
+        inner process, handed to PID 1 to be reaped); a group still busy
+        after `wait` stays, and :func:`job_groups` removes it later.
+        """
+        deadline = time.monotonic() + wait
+        for folder in self.folders:
+            for slot in [*sorted(folder.glob("slot*")), folder]:
+                while True:
+                    try:
+                        slot.rmdir()
+                        break
+                    except FileNotFoundError:
+                        break
+                    except OSError:
+                        if time.monotonic() > deadline:
+                            break
+                        time.sleep(0.05)
+        self.folders = []
+
+
+def _own_cgroups() -> dict:
+    """This process's control group per v1 controller (``""``: its v2 group)."""
+    out = {}
+    try:
+        lines = Path("/proc/self/cgroup").read_text().splitlines()
+    except OSError:
+        return out
+    for line in lines:
+        parts = line.split(":", 2)
+        if len(parts) != 3:
+            continue
+        if parts[1] == "":
+            out[""] = parts[2]
+        for name in parts[1].split(","):
+            if name:
+                out[name.removeprefix("name=")] = parts[2]
+    return out
+
+
+def _sweep(own: dict) -> None:
+    """Remove the empty groups of batches that are gone (their grader's process id is not alive)."""
+    for hierarchy in {CGROUP_FS / c / own[c].lstrip("/") for c in ("memory", "cpu") if c in own} | (
+            {CGROUP_FS / own[""].lstrip("/")} if "" in own else set()):
+        for folder in hierarchy.glob("flexjoint-*-*"):
+            try:
+                pid = int(folder.name.split("-")[1])
+            except ValueError:
+                continue
+            if pid == os.getpid() or Path(f"/proc/{pid}").exists():
+                continue
+            JobGroups(1, [folder], []).release(wait=0)
+
+
+def _write(path: Path, text: str) -> None:
+    with open(path, "w") as fh:
+        fh.write(text)
+
+
+def job_groups(slots: int, limits: Limits) -> JobGroups | None:
+    """Make one control group per job slot, inside this process's own groups.
+
+    Each caps the memory of all its processes together at
+    ``limits.memory_mb`` (v1: ``memory.limit_in_bytes`` and, with swap
+    accounting, ``memory.memsw.limit_in_bytes``; v2: ``memory.max`` and
+    ``memory.swap.max = 0``) -- kernel memory included, so files in a job's
+    tmpfs count -- and gives it :data:`JOB_CPUS` CPU at most (v1
+    ``cpu.cfs_quota_us``, v2 ``cpu.max``). The groups are made inside the
+    grader's own, so they stay within whatever bounds the grader.
+
+    Parameters
+    ----------
+    slots : int
+        Job slots (``--jobs``).
+    limits : Limits
+
+    Returns
+    -------
+    JobGroups or None
+        None when this is not root or the machine has no writable memory and
+        cpu controllers (the per-process limits still hold).
+    """
+    if os.geteuid() != 0:
+        return None
+    own = _own_cgroups()
+    _sweep(own)
+    name = f"flexjoint-{os.getpid()}-{secrets.token_hex(4)}"
+    cap = limits.memory_mb << 20
+    groups = JobGroups(1, [], [[] for _ in range(slots)])
+    try:
+        memory, cpu = CGROUP_FS / "memory", CGROUP_FS / "cpu"
+        if ((memory / "memory.limit_in_bytes").exists() and (cpu / "cpu.cfs_quota_us").exists()
+                and "memory" in own and "cpu" in own):
+            for hierarchy, files in (
+                    (memory / own["memory"].lstrip("/"), {"memory.limit_in_bytes": cap,
+                                                          "memory.memsw.limit_in_bytes": cap}),
+                    (cpu / own["cpu"].lstrip("/"), {"cpu.cfs_period_us": _PERIOD_US,
+                                                    "cpu.cfs_quota_us": JOB_CPUS * _PERIOD_US})):
+                folder = hierarchy / name
+                folder.mkdir()
+                groups.folders.append(folder)
+                for i in range(slots):
+                    slot = folder / f"slot{i}"
+                    slot.mkdir()
+                    for key, value in files.items():
+                        if key == "memory.memsw.limit_in_bytes" and not (slot / key).exists():
+                            continue  # no swap accounting: nothing to swap past the cap
+                        _write(slot / key, str(value))
+                    groups.slots[i].append(slot / "cgroup.procs")
+            return groups
+        unified = CGROUP_FS / own.get("", "/").lstrip("/")
+        wanted = {"memory", "cpu"}
+        if "" not in own or not wanted <= set((CGROUP_FS / "cgroup.controllers").read_text()
+                                              .split()):
+            return None
+        if not wanted <= set((unified / "cgroup.subtree_control").read_text().split()):
+            return None  # not delegated here (a group with processes cannot enable them)
+        folder = unified / name
+        folder.mkdir()
+        groups.version, groups.folders = 2, [folder]
+        _write(folder / "cgroup.subtree_control", "+memory +cpu")
+        for i in range(slots):
+            slot = folder / f"slot{i}"
+            slot.mkdir()
+            _write(slot / "memory.max", str(cap))
+            if (slot / "memory.swap.max").exists():
+                _write(slot / "memory.swap.max", "0")
+            _write(slot / "cpu.max", f"{JOB_CPUS * _PERIOD_US} {_PERIOD_US}")
+            groups.slots[i].append(slot / "cgroup.procs")
+        return groups
+    except OSError:
+        groups.release()
+        return None
+
+
 def _python_dirs() -> list[str]:
     """Folders the kernel's Python needs: installation, virtual environment, site-packages."""
     dirs = [sys.base_prefix, sys.prefix, sys.exec_prefix,
@@ -321,6 +502,8 @@ class Sandbox:
         for this batch alone (:func:`claim_uids`).
     claim : UidClaim or None
         The claim that holds `uids` (released by :meth:`release`).
+    groups : JobGroups or None
+        The batch's control groups, one per job slot (root with cgroups), else None.
     """
 
     mode: str
@@ -329,11 +512,14 @@ class Sandbox:
     warning: str | None = None
     uids: list = field(default_factory=list)
     claim: UidClaim | None = field(default=None, repr=False)
+    groups: JobGroups | None = field(default=None, repr=False)
 
     def release(self) -> None:
-        """Give back the batch's user ids (:func:`claim_uids`); a no-op without them."""
+        """Give back the batch's user ids (:func:`claim_uids`) and remove its control groups."""
         if self.claim is not None:
             self.claim.release()
+        if self.groups is not None:
+            self.groups.release()
 
     def environment(self, snapshot: Path, home: str, tmp: str) -> dict:
         """The kernel's whole environment: an allow-list, nothing taken from ``os.environ``.
@@ -389,7 +575,7 @@ class Sandbox:
         if self.mode == "none":
             scratch = job / "scratch"
             env = self.environment(snapshot, str(scratch), str(job / "tmp"))
-            rl = self.limits.rlimits(_user_tasks(os.getuid()) + self.limits.processes)
+            rl = self._shim(slot, _user_tasks(os.getuid()) + self.limits.processes)
             return ([python, "-I", "-S", "-c", LIMIT_SHIM, json.dumps(rl), *kernel],
                     env, str(scratch))
         mib = 1 << 20
@@ -427,9 +613,16 @@ class Sandbox:
         else:
             args += ["--"]
             nproc = _user_tasks(os.getuid()) + self.limits.processes
-        rl = self.limits.rlimits(nproc)
+        rl = self._shim(slot, nproc)
         argv = [python, "-I", "-S", "-c", LIMIT_SHIM, json.dumps(rl), *args, *kernel]
         return argv, self.environment(snapshot, "/tmp", "/tmp"), str(job)
+
+    def _shim(self, slot: int, nproc: int | None) -> dict:
+        """What :data:`LIMIT_SHIM` applies: the job slot's control groups and the limits."""
+        spec = self.limits.rlimits(nproc)
+        if self.groups is not None:
+            spec["cgroup.procs"] = self.groups.procs(slot)
+        return spec
 
     def prepare_job(self, job: Path, slot: int = 0) -> int | None:
         """Make a job's folders on the grader's side.
@@ -523,7 +716,7 @@ def resolve(mode: str, limits: Limits, rundir: Path, snapshot: Path, jobs: int =
             root = os.geteuid() == 0 and shutil.which("setpriv") is not None
             claim = claim_uids(jobs) if root else None
             box = Sandbox("bwrap", limits, bwrap=path, uids=claim.uids if claim else [],
-                          claim=claim)
+                          claim=claim, groups=job_groups(jobs, limits))
             problem = _probe(box, rundir, snapshot)
             if problem is None:
                 return box
@@ -537,7 +730,9 @@ def resolve(mode: str, limits: Limits, rundir: Path, snapshot: Path, jobs: int =
         box = Sandbox("none", limits, warning=(
             f"warning: --sandbox none: {not_isolated}; only memory, process, file-size and "
             "CPU limits apply"))
+    box.groups = job_groups(jobs, limits)
     problem = _probe(box, rundir, snapshot)
     if problem is not None:
+        box.release()
         raise SandboxError(f"cannot start a kernel with the limits ({problem[:160]})")
     return box
