@@ -325,7 +325,17 @@ class JobGroups:
     slots: list
 
     def procs(self, slot: int) -> list[str]:
-        """The ``cgroup.procs`` files of job slot `slot` (for :data:`LIMIT_SHIM`)."""
+        """The ``cgroup.procs`` files of a job slot (for :data:`LIMIT_SHIM`).
+
+        Parameters
+        ----------
+        slot : int
+            The job slot (0 … jobs-1).
+
+        Returns
+        -------
+        list of str
+        """
         return [str(p) for p in self.slots[slot % len(self.slots)]]
 
     def release(self, wait: float = 2.0) -> None:
@@ -334,6 +344,11 @@ class JobGroups:
         A process the memory cap killed may linger a moment (a sandbox's
         inner process, handed to PID 1 to be reaped); a group still busy
         after `wait` stays, and :func:`job_groups` removes it later.
+
+        Parameters
+        ----------
+        wait : float, default 2.0
+            Seconds to wait for busy groups.
         """
         deadline = time.monotonic() + wait
         for folder in self.folders:
