@@ -39,9 +39,12 @@ status is ``error: <reason>`` + :data:`flexjoint.grading.scoring.NOT_GRADED`,
 its ``score`` and question columns are blank (never a 0 that looks like the
 student's), and the batch's last lines list it with the command that grades
 it again. Every file of a submitted folder gets a row; two submissions of one
-student and sheet get a ``note``. The CSV is rewritten atomically after each
-finished submission, and rows already in ``--out`` are kept on a restart (not
-graded again unless ``--regrade``).
+student and sheet get a ``note``. Each finished submission's row is appended
+(and flushed) to ``--out``'s journal, ``grades.csv.partial``; the CSV is
+written once, atomically, when the batch ends (the cost per submission does
+not grow with the class). Rows already in ``--out``, or in the journal of a
+batch that was killed, are kept on a restart (not graded again unless
+``--regrade``).
 
 Variants: without ``--roster`` the seed stored in the notebook's metadata is
 trusted. With ``--roster roster.csv`` each submission is graded as the
@@ -54,7 +57,6 @@ from __future__ import annotations
 
 import math
 import queue
-import shlex
 import sys
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
@@ -62,12 +64,20 @@ from pathlib import Path
 from ..core.validate import UsageError
 from ..exercises.sheets import light_imports, read_roster
 from . import sandbox
+from .escape import path_text, shell_word, terminal_text
 from .feedback import write_feedback
 from .freeze import changed_files, freeze, key_of
-from .results import columns, not_graded, read_rows, write_rows
+from .results import Journal, not_graded, read_rows
 from .runner import GRADER_CELL_TIMEOUT, STARTUP_ALLOWANCE, Runner, new_rundir, remove
 from .scoring import NOT_GRADED, grade_one
-from .submission import Submission, against_roster, expand, graded_seed, prepare
+from .submission import (
+    Submission,
+    against_roster,
+    expand,
+    graded_seed,
+    prepare,
+    same_files,
+)
 
 __all__ = ["GradingStopped", "grade_files", "add_arguments", "run", "MIN_MEMORY_MB"]
 
@@ -79,16 +89,19 @@ class GradingStopped(Exception):
 def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                 feedback: Path | None = None, regrade: bool = False, log=None,
                 roster: dict | None = None, sandbox_mode: str = "auto",
-                memory_mb: int = sandbox.Limits.memory_mb, warn=None) -> dict:
-    """Grade submissions and keep `out` (CSV) up to date after each one.
+                memory_mb: int = sandbox.Limits.memory_mb, warn=None, roots=None) -> dict:
+    """Grade submissions: a row per submission in `out` (CSV), kept as each one finishes.
 
     Parameters
     ----------
     paths : list of Path
         Submitted files (every one gets a row; only notebooks are run).
     out : Path
-        The CSV; existing rows are kept, and their submissions skipped unless
-        `regrade`.
+        The CSV; existing rows are kept (also those of a batch that was killed,
+        from its journal), and their submissions skipped unless `regrade`. Each
+        finished row is appended to the journal
+        (:class:`~flexjoint.grading.results.Journal`); the CSV is written once,
+        atomically, at the end.
     timeout : float, default 60
         Seconds for the student's cells of one notebook.
     jobs : int, default 1
@@ -107,11 +120,15 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
         Address-space limit of each kernel, MiB.
     warn : callable, optional
         Called with the sandbox's one warning line, if any.
+    roots : list of Path, optional
+        The submitted folders (and named files' folders): a link to a file
+        outside them is not followed (:func:`~flexjoint.grading.submission.same_files`).
 
     Returns
     -------
     dict
-        submission -> CSV row (all rows, old and new).
+        submission (:func:`~flexjoint.grading.escape.path_text` of its path) -> CSV
+        row (all rows, old and new).
 
     Raises
     ------
@@ -124,12 +141,15 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     import nbformat  # noqa: F401  (imported now, before any student code runs)
 
     rows = read_rows(out)
-    todo = [p for p in paths if regrade or str(p) not in rows]
+    todo = [p for p in paths if regrade or path_text(p) not in rows]
+    twice = same_files(paths, roots)  # over the whole batch: a link to a row graded before too
     frozen = freeze()
     rundir = new_rundir()
     box = None
+    journal = Journal(out)
+    finished = False
     try:
-        subs = [prepare(p) for p in todo]
+        subs = [Submission(p, problem=twice[p]) if p in twice else prepare(p) for p in todo]
         for sub in subs:
             if roster is not None:
                 against_roster(sub, roster)
@@ -176,7 +196,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                         row, graded, result = grade_one(sub, result, frozen, timeout)
                     except Exception as exc:
                         sheet = sub.sheet.id if sub.sheet and not sub.problem else ""
-                        row = {"submission": str(sub.path), "sheet": sheet,
+                        row = {"submission": path_text(sub.path), "sheet": sheet,
                                "score": "" if sheet else 0, "max_score": "",
                                "student": sub.student or "",
                                "status": f"error: the grader failed on this submission "
@@ -185,6 +205,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                         graded, result = {"status": row["status"],
                                           "score": None if sheet else 0,
                                           "max_score": None, "verdicts": {}}, {}
+                    row["submission"] = key = path_text(sub.path)
                     ran = str(sub.path)
                     suspects = sorted({ran} | running)
                     running.discard(ran)
@@ -201,8 +222,8 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                             f"{' or '.join(suspects)} ran ({', '.join(changed[:3])}); restore "
                             f"it (e.g. git checkout -- {frozen.source.name}) and grade again "
                             "with --sandbox bwrap; rows graded before are kept in the CSV")
-                    rows[str(sub.path)] = row
-                    write_rows(out, rows, columns(rows))
+                    rows[key] = row
+                    journal.add(row)
                     if feedback is not None:
                         try:
                             write_feedback(sub, graded, result, feedback)
@@ -216,11 +237,13 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
             except GradingStopped:
                 runner.stop()
                 raise
+        finished = True
     finally:
         if box is not None:
             box.release()  # the user ids, for other batches
         remove(rundir)
-    write_rows(out, rows, columns(rows))
+        # the CSV, once, atomically (also when the batch stopped after some rows)
+        journal.finish(out, rows, write=finished)
     return rows
 
 
@@ -304,39 +327,44 @@ def run(args) -> int:
         raise UsageError("SUBMISSIONS: no files found")
     roster = dict(read_roster(Path(args.roster))) if args.roster else None
     out = Path(args.out)
+    roots = [Path(x) if Path(x).is_dir() else Path(x).parent for x in args.submissions]
     try:
         rows = grade_files(paths, out, timeout=timeout, jobs=jobs,
                            feedback=Path(args.feedback) if args.feedback else None,
-                           regrade=args.regrade, log=lambda line: print(line, flush=True),
-                           roster=roster, sandbox_mode=args.sandbox, memory_mb=memory,
-                           warn=lambda line: print(line, file=sys.stderr, flush=True))
+                           regrade=args.regrade, log=_say, roster=roster,
+                           sandbox_mode=args.sandbox, memory_mb=memory,
+                           warn=lambda line: _say(line, sys.stderr), roots=roots)
     except sandbox.SandboxError as exc:
         raise UsageError(str(exc)) from None
     except GradingStopped as exc:
-        print(f"python -m flexjoint grade: {exc}", file=sys.stderr)
+        _say(f"python -m flexjoint grade: {exc}", sys.stderr)
         return 3
-    ok = sum(1 for p in paths if rows.get(str(p), {}).get("status") == "ok")
-    again = [p for p in paths if not_graded(rows.get(str(p), {}))]
-    print(f"{len(paths)} submissions, {ok} ok" + (f", {len(again)} not graded" if again else "")
-          + f"; grades in {out}")
+    ok = sum(1 for p in paths if rows.get(path_text(p), {}).get("status") == "ok")
+    again = [p for p in paths if not_graded(rows.get(path_text(p), {}))]
+    _say(f"{len(paths)} submissions, {ok} ok" + (f", {len(again)} not graded" if again else "")
+         + f"; grades in {out}")
     if again:
-        print("not graded (the grader could not read their answers; their score is blank, not 0): "
-              + ", ".join(str(p) for p in again))
-        print("grade them again: " + " ".join(shlex.quote(str(x)) for x in _regrade_command(
-            args, again)))
+        _say("not graded (the grader could not read their answers; their score is blank, not 0): "
+             + ", ".join(str(p) for p in again))
+        _say("grade them again: " + " ".join(_regrade_command(args, again)))
     return 0
 
 
+def _say(line: str, stream=None) -> None:
+    """Print one line for the instructor, control characters (a file name's too) escaped."""
+    print(terminal_text(line), file=stream or sys.stdout, flush=True)
+
+
 def _regrade_command(args, paths) -> list[str]:
-    """The ``grade`` command line that grades `paths` again with this run's options."""
-    cmd = ["python", "-m", "flexjoint", "grade", *map(str, paths), "--out", str(args.out),
-           "--regrade"]
+    """The ``grade`` command line that grades `paths` again with this run's options, quoted."""
+    cmd = ["python", "-m", "flexjoint", "grade", *map(shell_word, paths), "--out",
+           shell_word(args.out), "--regrade"]
     if float(args.timeout) != 60:
-        cmd += ["--timeout", str(args.timeout)]
+        cmd += ["--timeout", shell_word(str(args.timeout))]
     for option, value, default in (("--roster", args.roster, None),
                                    ("--feedback", args.feedback, None),
                                    ("--sandbox", args.sandbox, "auto"),
                                    ("--memory", str(args.memory), str(sandbox.Limits.memory_mb))):
         if value is not None and value != default:
-            cmd += [option, str(value)]
+            cmd += [option, shell_word(value)]
     return cmd

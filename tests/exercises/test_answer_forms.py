@@ -54,8 +54,12 @@ def _slots(check):
 
 
 def _same(text):
-    """Text as compared: Markdown's escaped bars undone, memory addresses blanked."""
-    return re.sub(r"0x[0-9a-f]+", "0x…", text.replace("\\|", "|"))
+    """Text as compared: the feedback's Markdown escapes undone, memory addresses blanked."""
+    text = re.sub(r"\\([*_`\[\]~|#+=.)-])", r"\1", text)
+    for escaped, plain in (("&lt;", "<"), ("&gt;", ">"), ("\uff04", "$"), ("\uff3c", "\\"),
+                           ("&amp;", "&")):
+        text = text.replace(escaped, plain)
+    return re.sub(r"0x[0-9a-f]+", "0x…", text)
 
 
 def _reason(v):
@@ -82,7 +86,7 @@ def graded(fjx, tmp_path_factory):
         rows = {r["submission"].rsplit("/", 1)[-1]: r for r in csv.DictReader(fh)}
     feedback = {}
     for n in sorted({s[0] for s in slots}):
-        text = next((d / "fb").glob(f"*forms{n}.ipynb.md")).read_text()
+        text = next((d / "fb").glob(f"*forms{n}.ipynb-*.md")).read_text()
         for line in text.splitlines():
             if line.startswith("| `"):
                 cells = [c.strip() for c in line.strip("|").split(" | ")]
