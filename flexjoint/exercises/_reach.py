@@ -27,8 +27,8 @@ translated raised a SyntaxError without running: it reaches nothing.
 from __future__ import annotations
 
 import ast
-import importlib
 import re
+import sys
 from types import ModuleType
 
 __all__ = ["reached", "python_of"]
@@ -76,11 +76,14 @@ def _candidates(source):
 
 
 def _module(path: str):
-    """The package's module at a dotted path, or None (unknown or not importable)."""
-    try:
-        return importlib.import_module(path)
-    except Exception:
-        return None
+    """The package's module at a dotted path if the grader has loaded it, else None.
+
+    Never imports: a cell's ``import`` names what the student wrote, and running it
+    here would run in the grader whatever that file holds now (an unsandboxed kernel
+    can change it; ``flexjoint.__main__`` is the command line). A module not loaded
+    is still the package's: what is read from it counts, only its star names are unknown.
+    """
+    return sys.modules.get(path)
 
 
 class _Reader:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 
 import pytest
 
@@ -220,7 +221,8 @@ def test_the_two_line_attack_and_look_ups_do_not_score(fjx, tmp_path):
             assert int(row["score"]) <= 0.1 * int(row["max_score"]), (name, row)
     feedback = "".join(p.read_text() for p in (tmp_path / "feedback").rglob("*")
                        if p.is_file() and "lookups_04_damping" in p.name)
-    assert "look-ups do not score" in feedback and "Joint.damping_ratio" in feedback
+    shown = re.sub(r"\\(.)", r"\1", feedback)  # as a Markdown reader shows it (escapes undone)
+    assert "look-ups do not score" in shown and "Joint.damping_ratio" in shown
 
 
 #: Variants to try on every sheet (the standard one and a few drawn ones).
@@ -276,3 +278,28 @@ def test_build_exercises_feedback_form_issues_sheets_that_only_record(fjx, tmp_p
     assert check.verdict("log_decrement_of", lambda: 0.1).state == "wrong"
     assert check.verdict("which_signal", "θ is noisier").state == RECORDED
     assert check.verdict("which_signal", "maybe").state == "wrong"
+
+
+def test_reading_a_notebook_imports_nothing_it_names():
+    """The audit reads the student's imports, it never runs them in the grader.
+
+    A module the grader has not loaded (a lesson's, or ``flexjoint.__main__``, which runs
+    the command line) is not imported because a student's cell names it: with an
+    unsandboxed kernel the student could have changed that file.
+    """
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from flexjoint.exercises._reach import reached\n"
+        "before = set(sys.modules)\n"
+        "cells = [(1, 'import flexjoint.lessons.shaping as s\\nfrom flexjoint.__main__ import main\\n'\n"
+        "              'from flexjoint.lessons.modal import *\\nx = s.panel_view().readouts')]\n"
+        "found = reached(cells)\n"
+        "print(sorted(m for m in set(sys.modules) - before if m.startswith('flexjoint')))\n"
+        "print(sorted(name for kind, name, cell in found if kind == 'fj'))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120, check=True).stdout.splitlines()
+    assert out[0] == "[]", out
+    assert "main" in out[1] and "panel_view" in out[1], out  # still read as the package's names

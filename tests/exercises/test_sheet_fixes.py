@@ -89,7 +89,7 @@ def test_08_resonance_and_antiresonance_ask_for_the_undamped_poles_and_zeros():
 # -- sheet 09 --------------------------------------------------------------------------
 def test_09_the_damped_frequency_is_not_taken_for_the_natural_one():
     for seed, check, s in _variants("09_ringdown"):
-        p = check.params
+        p = SHEETS["09_ringdown"].params(seed)  # the hidden joint too (the checker shows only the public numbers)
         mu = p["Jm"] * p["Jl"] / (p["Jm"] + p["Jl"])
         zeta = p["c_true"] / (2.0 * math.sqrt(p["k_true"] * mu))
         wn = math.sqrt(p["k_true"] / mu)
