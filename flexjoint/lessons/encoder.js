@@ -88,7 +88,7 @@ export function bodeDescription(joint, plots) {
   return `Bode plot of θ and q per N m of motor torque (k = ${short(joint.k)} N m/rad, c = ` +
     `${short(joint.c)} N m s/rad): θ/u dips to ${fmt(dip, 1)} dB at the antiresonance ` +
     `${fmt(joint.antiresonance, 3)} rad/s and reaches ${fmt(peak, 1)} dB at the resonance ` +
-    `${fmt(joint.natural_frequency, 3)} rad/s; q/u shares the peak but has no dip. ` +
+    `${fmt(joint.natural_frequency, 3)} rad/s; q/u shares the resonance but has no dip. ` +
     `θ's phase climbs to ${fmt(top, 1)}° between them and never leaves -180° to 0°, ` +
     `while q's falls past -180° to ${fmt(low, 1)}°.`;
 }

@@ -125,7 +125,7 @@ def bode_description(joint, plots_: Sequence[Plot]) -> str:
     return (f"Bode plot of θ and q per N m of motor torque ({_joint_numbers(joint)}): θ/u "
             f"dips to {fmt(dip, 1)} dB at the antiresonance {fmt(joint.antiresonance, 3)} "
             f"rad/s and reaches {fmt(peak, 1)} dB at the resonance "
-            f"{fmt(joint.natural_frequency, 3)} rad/s; q/u shares the peak but has no dip. "
+            f"{fmt(joint.natural_frequency, 3)} rad/s; q/u shares the resonance but has no dip. "
             f"θ's phase climbs to {fmt(top, 1)}° between them and never leaves -180° to 0°, "
             f"while q's falls past -180° to {fmt(low, 1)}°.")
 
