@@ -1,7 +1,7 @@
 // Test runner for the core twins of lessons 06, 08 and 10 (numeric.js, frequency.js,
 // piecewise.js, shaping.js, libm.js): reads {"cases": [...]} on stdin and writes
 // {"results": [{"ok": value} | {"error": {"name", "message", "pyType"}}], "elapsed_ms"}.
-// Same codec as runner.mjs ({"$float": ...}, {"$f64": base64}).
+// The codec: codec.mjs.
 
 import { readFileSync } from "node:fs";
 import { Joint } from "../../flexjoint/core/model.js";
@@ -16,27 +16,7 @@ import { pdLoop } from "../../flexjoint/core/control.js";
 import { criticalBandwidth, heldLoad } from "../../flexjoint/core/stability.js";
 import { roots } from "../../flexjoint/core/polynomial.js";
 import { expm } from "../../flexjoint/core/expm.js";
-
-function decode(key, value) {
-  if (value !== null && typeof value === "object" && !Array.isArray(value)) {
-    if ("$float" in value) return { nan: NaN, inf: Infinity, "-inf": -Infinity, "-0": -0 }[value.$float];
-    if ("$f64" in value) return new Float64Array(new Uint8Array(Buffer.from(value.$f64, "base64")).buffer);
-  }
-  return value;
-}
-
-function encode(key, value) {
-  if (value instanceof Float64Array) {
-    return { $f64: Buffer.from(value.buffer, value.byteOffset, value.byteLength).toString("base64") };
-  }
-  if (typeof value === "number") {
-    if (Number.isNaN(value)) return { $float: "nan" };
-    if (value === Infinity) return { $float: "inf" };
-    if (value === -Infinity) return { $float: "-inf" };
-    if (Object.is(value, -0)) return { $float: "-0" };
-  }
-  return value;
-}
+import { decode, encode } from "./codec.mjs";
 
 const joint = (p) => (p && typeof p === "object" && "k" in p ? new Joint(p) : p);
 const f64 = (x) => (typeof x === "number" ? x : Float64Array.from(x));

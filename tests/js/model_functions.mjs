@@ -2,34 +2,11 @@
 // reads {"cases": [...]} on stdin, where a case is {"op": name, "args": [...]} (a `joint`
 // argument given as Joint parameters, or as {"raw": value} for a value that is not a Joint);
 // writes {"results": [{"ok": value} | {"error": {...}}], "elapsed_ms"} on stdout.
-// Same codec as runner.mjs.
+// The codec: codec.mjs.
 
 import { readFileSync } from "node:fs";
 import { Joint, motorTorque, reflectRotorInertia, rotorAngle, staticHold } from "../../flexjoint/core/model.js";
-
-function decode(key, value) {
-  if (value !== null && typeof value === "object" && !Array.isArray(value)) {
-    if ("$float" in value) return { nan: NaN, inf: Infinity, "-inf": -Infinity, "-0": -0 }[value.$float];
-    if ("$f64" in value) {
-      const bytes = Buffer.from(value.$f64, "base64");
-      return new Float64Array(new Uint8Array(bytes).buffer);
-    }
-  }
-  return value;
-}
-
-function encode(key, value) {
-  if (value instanceof Float64Array) {
-    return { $f64: Buffer.from(value.buffer, value.byteOffset, value.byteLength).toString("base64") };
-  }
-  if (typeof value === "number") {
-    if (Number.isNaN(value)) return { $float: "nan" };
-    if (value === Infinity) return { $float: "inf" };
-    if (value === -Infinity) return { $float: "-inf" };
-    if (Object.is(value, -0)) return { $float: "-0" };
-  }
-  return value;
-}
+import { decode, encode } from "./codec.mjs";
 
 const joint = (p) => (p !== null && typeof p === "object" && "raw" in p ? p.raw : new Joint(p));
 

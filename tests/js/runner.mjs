@@ -1,8 +1,7 @@
 // Test runner for the browser twin (flexjoint/browser/): reads one JSON batch of cases on
 // stdin, runs each through the JavaScript modules and writes the results as JSON on stdout.
 //
-// Codec (the same as tests/js/conftest.py): {"$float": "nan" | "inf" | "-inf" | "-0"} for the
-// numbers JSON cannot carry, {"$f64": base64} for a Float64Array (little-endian bytes).
+// Codec: codec.mjs (the same as jsrun.py's).
 // Input:  {"cases": [{"op": ..., ...}, ...]}
 // Output: {"results": [{"ok": value} | {"error": {"name", "message", "pyType"}}, ...]}
 
@@ -13,30 +12,7 @@ import { formatReadouts, labReadoutRows, labReport, readouts, regimeText, status
 import { labFrame, labSettings } from "../../flexjoint/lessons/lab.js";
 import { GL_NODES, GL_WEIGHTS } from "../../flexjoint/core/quadrature.js";
 import { PRESETS, preset, solvePreset } from "../../flexjoint/core/presets.js";
-
-function decode(key, value) {
-  if (value !== null && typeof value === "object" && !Array.isArray(value)) {
-    if ("$float" in value) return { nan: NaN, inf: Infinity, "-inf": -Infinity, "-0": -0 }[value.$float];
-    if ("$f64" in value) {
-      const bytes = Buffer.from(value.$f64, "base64");
-      return new Float64Array(new Uint8Array(bytes).buffer);
-    }
-  }
-  return value;
-}
-
-function encode(key, value) {
-  if (value instanceof Float64Array) {
-    return { $f64: Buffer.from(value.buffer, value.byteOffset, value.byteLength).toString("base64") };
-  }
-  if (typeof value === "number") {
-    if (Number.isNaN(value)) return { $float: "nan" };
-    if (value === Infinity) return { $float: "inf" };
-    if (value === -Infinity) return { $float: "-inf" };
-    if (Object.is(value, -0)) return { $float: "-0" };
-  }
-  return value;
-}
+import { decode, encode } from "./codec.mjs";
 
 const JOINT_FIELDS = ["k", "c", "Jm", "Jl", "total_inertia", "reduced_inertia", "motor_share",
   "load_share", "natural_frequency", "natural_frequency_hz", "period", "critical_damping",
