@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ...core.feedforward import PATH, flat_feedforward, rigid_feedforward
@@ -26,9 +28,28 @@ def _y(p, m, frac):
 
 
 def _outcomes(p):
-    true = _joint(p, p["ratio"] * p["k"])
-    return [f(_joint(p), p["D"], p["T"]).outcome(true).residual_twist
-            for f in (flat_feedforward, rigid_feedforward)]
+    """The residual twist the flexible and the rigid plan leave on the true joint, rad."""
+    return _residuals(p["k"], p["c"], p["Jm"], p["Jl"], p["D"], p["T"], p["ratio"])
+
+
+def _peaks(p):
+    """The rigid and the flexible plan's peak torque, N m."""
+    return _peak_torques(p["k"], p["c"], p["Jm"], p["Jl"], p["D"], p["T"])
+
+
+@functools.lru_cache(maxsize=256)
+def _peak_torques(k, c, Jm, Jl, D, T):
+    model = Joint(k=k, c=c, Jm=Jm, Jl=Jl)
+    return tuple(f(model, D, T).peak_torque for f in (rigid_feedforward, flat_feedforward))
+
+
+@functools.lru_cache(maxsize=256)
+def _residuals(k, c, Jm, Jl, D, T, ratio):
+    # Two questions and their hints ask for these of one variant: computed once.
+    model = Joint(k=k, c=c, Jm=Jm, Jl=Jl)
+    true = model.replace(k=ratio * k)
+    return tuple(f(model, D, T).outcome(true).residual_twist
+                 for f in (flat_feedforward, rigid_feedforward))
 
 
 def _better(p):
@@ -121,11 +142,10 @@ SHEET = Sheet(
             "rigid_peak", 1, "number",
             "The rigid feedforward u = J ÿ moves a rigid body along the same path. What is its "
             "largest torque?",
-            lambda p: rigid_feedforward(_joint(p), p["D"], p["T"]).peak_torque, unit="N m",
-            hints=(Hint(lambda p: p["Jl"] / (p["Jm"] + p["Jl"])
-                        * rigid_feedforward(_joint(p), p["D"], p["T"]).peak_torque,
+            lambda p: _peaks(p)[0], unit="N m",
+            hints=(Hint(lambda p: p["Jl"] / (p["Jm"] + p["Jl"]) * _peaks(p)[0],
                         "Newton's law for the rigid body moves both inertias: J = Jm + Jl."),
-                   Hint(lambda p: flat_feedforward(_joint(p), p["D"], p["T"]).peak_torque,
+                   Hint(lambda p: _peaks(p)[1],
                         "That is the flexible plan's peak; the rigid one is J ÿ alone, largest "
                         "where y⃛ = 0."))),
         Question(
