@@ -16,14 +16,13 @@
 // load. Field names are Python's (snake_case), units SI (docs/conventions.md). Array fields
 // are Float64Array over the times; a number `t` gives numbers.
 // Pure functions and one lazily-filled Response class; no DOM, no dependencies besides the
-// sibling modules. The basis's tan is libm.js's, correctly rounded (as numpy's, glibc's, is in all but
-// about 0.25 % of arguments; V8's Math.tan differs from it in about 3.6 %).
+// sibling modules. The basis's tan is Math.tan: where its last bit differs from numpy's (glibc's,
+// in about 3.6 % of arguments) the views still agree within what tests/js requires.
 
 import { CannotCompute, positive, real, timesRange } from "./validate.js";
 import { floatRepr } from "./pyformat.js";
 import { requireJoint } from "./model.js";
 import { exactDamperLoss, simpsonDamperLoss } from "./quadrature.js";
-import { tan } from "./libm.js";
 
 /** Longest Simpson interval of the lab's damper-loss ledger, s (exact.DEFAULT_QUADRATURE_STEP). */
 export const DEFAULT_QUADRATURE_STEP = 0.002;
@@ -129,7 +128,7 @@ class TwistMode {
       const half = this.halfWd;
       for (let i = 0; i < n; i++) {
         const em1 = Math.expm1(t[i] * rate);
-        const T = tan(t[i] * half);
+        const T = Math.tan(t[i] * half);
         const T2 = T * T;
         const G = (em1 + 1.0) / (T2 + 1.0);
         Em1[i] = em1;

@@ -1,14 +1,14 @@
 // Twin of the C library functions numpy and Python call, where a last-bit difference shows:
-// tan, exp and pow10 correctly rounded (glibc 2.36's tan, exp and pow agree with the correctly
-// rounded value in about 99.75 %, 99.92 % and 99.99 % of arguments, V8's Math.tan, Math.exp and
-// Math.pow in about 96 %, 90 % and 91 %), fma (the exact fused multiply-add of a BLAS kernel's
-// vfmadd) and pyHypot (Python 3.11's math.hypot, which is CPython's own compensated algorithm,
-// not C's hypot).
+// exp and pow10 correctly rounded (glibc 2.36's exp and pow agree with the correctly rounded
+// value in about 99.92 % and 99.99 % of arguments, V8's Math.exp and Math.pow in about 90 % and
+// 91 %), fma (the exact fused multiply-add of a BLAS kernel's vfmadd) and pyHypot (Python 3.11's
+// math.hypot, which is CPython's own compensated algorithm, not C's hypot). (The exact solution's
+// tan needs no such twin: Math.tan's last bit, where it differs from glibc's, stays far inside
+// what tests/js holds the views to, and it costs half as much.)
 //
-// How: a fast evaluation in double-double arithmetic (about 100 bits for exp, 65 for tan) whose
-// result is returned only when its rounding is certain; otherwise an exact evaluation in BigInt
-// fixed point with 256 bits decides. Arguments outside the ranges the course uses (|x| >= 823549
-// for tan) fall back to Math's functions. Pure functions, no DOM, no dependencies.
+// How: a fast evaluation in double-double arithmetic (about 100 bits) whose result is returned
+// only when its rounding is certain; otherwise an exact evaluation in BigInt fixed point with 256
+// bits decides. Pure functions, no DOM, no dependencies.
 
 // -- bits of a double ---------------------------------------------------------------------------
 
@@ -91,7 +91,6 @@ function ratioToDouble(n, d, k = 0) {
 
 const BITS = 256n;
 const ONE = 1n << BITS;
-const PIO2_FIX = 0x1921fb54442d18469898cc51701b839a252049c1114cf98e804177d4c76273645n;
 const LN2_FIX = 0xb17217f7d1cf79abc9e3b39803f2f6af40f343267298b62d8a0d175b8baafa2cn;
 const LN10_FIX = 0x24d763776aaa2b05ba95b58ae0b4c28a38a3fb3e76977e43a0f187a0807c0b5can;
 
@@ -128,30 +127,6 @@ function slowExp(X) {
   return ratioToDouble(E, 1n, k - 256);
 }
 
-/** tan(x) exactly as the ratio [num, den] of fixed-point BigInts. */
-function tanFix(x) {
-  const X = toFix(x);
-  const n = roundDiv(X, PIO2_FIX);
-  const R = X - n * PIO2_FIX;
-  const R2 = (R * R) >> BITS;
-  let s = R;
-  let c = ONE;
-  let ts = R;
-  let tc = ONE;
-  for (let k = 1n; ts !== 0n || tc !== 0n; k += 2n) {
-    tc = -((tc * R2) >> BITS) / (k * (k + 1n));
-    c += tc;
-    ts = -((ts * R2) >> BITS) / ((k + 1n) * (k + 2n));
-    s += ts;
-  }
-  return n % 2n === 0n ? [s, c] : [-c, s];
-}
-
-function slowTan(x) {
-  const [num, den] = tanFix(x);
-  return ratioToDouble(num, den);
-}
-
 // -- double-double arithmetic ----------------------------------------------------------------------
 
 const SPLITTER = 134217729.0;  // 2**27 + 1
@@ -185,17 +160,6 @@ function addDD(ah, al, bh, bl) {
 }
 
 /** (H, L) = (ah + al) / (bh + bl). */
-function divDD(ah, al, bh, bl) {
-  const q = ah / bh;
-  mulDD(q, 0.0, bh, bl);
-  const rh = ah - H;                       // the remainder (ah + al) - q (bh + bl)
-  const r = (rh + (ah - rh - H) - L) + al;
-  const q2 = r / bh;
-  H = q + q2;
-  L = q2 - (H - q);
-}
-
-// 1/n! as double-doubles, n = 0 .. 27 (exact rationals rounded twice)
 const INV_FACT_HI = new Float64Array(28);
 const INV_FACT_LO = new Float64Array(28);
 {
@@ -285,89 +249,6 @@ export function pow10(y) {
   const { m, e: ex } = exactParts(y);
   const X = ex >= 0 ? (m * LN10_FIX) << BigInt(ex) : (m * LN10_FIX) >> BigInt(-ex);
   return slowExp(X);
-}
-
-// tan(j/64), j = 0 .. 52, as double-doubles (filled on the first call of tan)
-let TAN_HI = null;
-let TAN_LO = null;
-
-function tanTable() {
-  TAN_HI = new Float64Array(53);
-  TAN_LO = new Float64Array(53);
-  for (let j = 1; j < 53; j++) {
-    const [num, den] = tanFix(j / 64);
-    const hi = ratioToDouble(num, den);
-    const { m, e } = exactParts(hi);
-    TAN_HI[j] = hi;
-    TAN_LO[j] = e >= 0 ? ratioToDouble(num - ((m * den) << BigInt(e)), den)
-      : ratioToDouble((num << BigInt(-e)) - m * den, den << BigInt(-e));
-  }
-}
-
-// pi/2 in three 33-bit parts and a tail (fdlibm's): n * PIO2_1 .. n * PIO2_3 are exact
-const PIO2_1 = 1.57079632673412561417e+00;
-const PIO2_2 = 6.07710050630396597660e-11;
-const PIO2_3 = 2.02226624871116645580e-21;
-const PIO2_3T = 8.47842766036889956997e-32;
-const INV_PIO2 = 6.36619772367581382433e-01;
-
-/**
- * tan(x) correctly rounded (glibc's tan, as numpy.tan and math.tan call it).
- * @param {number} x rad; |x| >= 823549 falls back to Math.tan.
- * @returns {number}
- */
-export function tan(x) {
-  const ax = Math.abs(x);
-  if (!(ax < 823549.0)) return Math.tan(x);         // NaN, infinities, huge arguments
-  if (ax < 7.450580596923828e-9) return x;          // |x| < 2**-27: tan x = x (1 + x^2/3 ...)
-  if (TAN_HI === null) tanTable();
-  // r = x - n pi/2 as a double-double
-  const n = Math.round(x * INV_PIO2);
-  const t1 = x - n * PIO2_1;                         // exact
-  const p2 = n * PIO2_2;
-  const p3 = n * PIO2_3;
-  let s = t1 - p2;
-  let v = s - t1;
-  let e = (t1 - (s - v)) - (p2 + v);
-  const s2 = s - p3;
-  v = s2 - s;
-  e += ((s - (s2 - v)) - (p3 + v)) - n * PIO2_3T;
-  s = s2 + e;
-  const rl = e - (s - s2);
-  const rh = s;
-  // tan(r) = (tan a + tan d) / (1 - tan a tan d), a = j/64, d = r - a, |d| <= 1/128
-  const j = Math.round(rh * 64);
-  const aj = j < 0 ? -j : j;
-  const dh = rh - j / 64;                            // exact
-  const d2 = dh * dh;
-  // tan d - d = d^3/3 + 2d^5/15 + 17d^7/315 + 62d^9/2835 + 1382d^11/155925 + ...
-  const tail = dh * d2 * (0.3333333333333333 + d2 * (0.13333333333333333 + d2 *
-    (0.05396825396825397 + d2 * (0.021869488536155203 + d2 * (0.008863235529902197 +
-    d2 * 0.003592128036572481))))) + 1.850371707708594e-17 * dh * d2;  // 1/3's rounding
-  // td = dh + rl + tail (d's low part rl enters with slope 1 + d^2)
-  const lo = rl + rl * d2 + tail;
-  let th = dh + lo;
-  let tl = lo - (th - dh);
-  if (j !== 0) {
-    const ah = j < 0 ? -TAN_HI[aj] : TAN_HI[aj];
-    const al = j < 0 ? -TAN_LO[aj] : TAN_LO[aj];
-    addDD(ah, al, th, tl);
-    const nh = H;
-    const nl = L;
-    mulDD(ah, al, th, tl);
-    addDD(1.0, 0.0, -H, -L);
-    const dh2 = H;
-    const dl2 = L;
-    if (n % 2 === 0) divDD(nh, nl, dh2, dl2);
-    else divDD(-dh2, -dl2, nh, nl);
-  } else if (n % 2 === 0) {
-    H = th;
-    L = tl;
-  } else {
-    divDD(-1.0, 0.0, th, tl);
-  }
-  const out = certain(H, L, Math.abs(H) * 3e-20);
-  return Number.isNaN(out) ? slowTan(x) : out;
 }
 
 /**

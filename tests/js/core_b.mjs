@@ -9,7 +9,7 @@ import { simulate } from "../../flexjoint/core/numeric.js";
 import { frequencyResponse, loadPerMotor } from "../../flexjoint/core/frequency.js";
 import { segmentTable, solvePiecewise } from "../../flexjoint/core/piecewise.js";
 import { residualVibration, settlingTime, shapedStep, shaper, shaperSensitivity, toleranceBand } from "../../flexjoint/core/shaping.js";
-import { exp, fma, pow10, pyHypot, tan } from "../../flexjoint/core/libm.js";
+import { exp, fma, pow10, pyHypot } from "../../flexjoint/core/libm.js";
 import { geomspace, spacing, unique } from "../../flexjoint/core/numpy.js";
 import { orderBound } from "../../flexjoint/core/readouts.js";
 import { pdLoop } from "../../flexjoint/core/control.js";
@@ -64,7 +64,7 @@ const OPS = {
   settling: ({ t, twist, equilibrium, band }) => settlingTime(t, twist, equilibrium, band),
   tolerance: ({ ratios, values, limit }) => toleranceBand(ratios, values, limit),
   libm: ({ fn, x, y, z }) => {
-    const f = { tan, exp, pow10 }[fn];
+    const f = { exp, pow10 }[fn];
     if (f) return Float64Array.from(x, f);
     if (fn === "hypot") return Float64Array.from(x, (v, i) => pyHypot(v, y[i]));
     if (fn === "fma") return Float64Array.from(x, (v, i) => fma(v, y[i], z[i]));

@@ -1,9 +1,9 @@
-"""libm.js: tan, exp and pow10 correctly rounded, fma exact, pyHypot equal to Python's math.hypot.
+"""libm.js: exp and pow10 correctly rounded, fma exact, pyHypot equal to Python's math.hypot.
 
-The reference of the first three is the exact value rounded once (Python's ``decimal`` with
+The reference of the first two is the exact value rounded once (Python's ``decimal`` with
 60 digits, then ``float(Fraction(...))``): 3,000 random arguments each (numpy
-``default_rng(14)``) over the ranges the course uses, plus the hard spots (tan near multiples
-of pi/2, exp near 0, lesson 8's frequencies). fma against the exact ``a*b + c`` of Fractions
+``default_rng(14)``) over the ranges the course uses, plus the hard spots (exp near 0,
+lesson 8's frequencies). fma against the exact ``a*b + c`` of Fractions
 (50,000 triples, many with cancellation), pyHypot against ``math.hypot`` (100,000 pairs over
 wide ranges): both must be equal.
 """
@@ -22,58 +22,18 @@ RUNNER = Path(__file__).with_name("core_b.mjs")
 getcontext().prec = 60
 
 
-def _pi():
-    getcontext().prec += 5
-    lasts, t, s, n, na, d, da = 0, Decimal(3), Decimal(3), 1, 0, 0, 24
-    while s != lasts:
-        lasts = s
-        n, na = n + na, na + 8
-        d, da = d + da, da + 32
-        t = (t * n) / d
-        s += t
-    getcontext().prec -= 5
-    return +s
-
-
-PI = _pi()
-
-
-def _tan(x):
-    r = Decimal(x) % PI
-    s, c, term, i = Decimal(0), Decimal(0), Decimal(1), 0
-    while True:
-        c += term
-        i += 2
-        term = -term * r * r / (i * (i - 1))
-        if abs(term) < Decimal(10) ** -70:
-            break
-    term, i = r, 1
-    while True:
-        s += term
-        i += 2
-        term = -term * r * r / (i * (i - 1))
-        if abs(term) < Decimal(10) ** -70:
-            break
-    return float(Fraction(s / c))
-
-
 def _run(cases):
     return [r["ok"] for r in Batch(cases, runner=RUNNER).result()[0]]
 
 
-def test_tan_exp_pow10_are_correctly_rounded():
+def test_exp_pow10_are_correctly_rounded():
     rng = np.random.default_rng(14)
-    tan_x = np.concatenate([rng.uniform(-60, 60, 2500), np.pi / 2 * rng.integers(-30, 30, 250) +
-                            rng.normal(size=250) * 1e-9, rng.uniform(-1e-6, 1e-6, 250)])
     exp_x = np.concatenate([rng.uniform(-40, 40, 2700), rng.normal(size=300) * 1e-12])
     pow_y = np.concatenate([rng.uniform(-5, 5, 2519), np.linspace(0.0, 3.0, 481)])
-    got_tan, got_exp, got_pow = _run([{"op": "libm", "fn": "tan", "x": tan_x},
-                                      {"op": "libm", "fn": "exp", "x": exp_x},
-                                      {"op": "libm", "fn": "pow10", "x": pow_y}])
-    want_tan = np.array([_tan(x) for x in tan_x])
+    got_exp, got_pow = _run([{"op": "libm", "fn": "exp", "x": exp_x},
+                             {"op": "libm", "fn": "pow10", "x": pow_y}])
     want_exp = np.array([float(Fraction(Decimal(x).exp())) for x in exp_x])
     want_pow = np.array([float(Fraction((Decimal(y) * Decimal(10).ln()).exp())) for y in pow_y])
-    assert np.array_equal(got_tan, want_tan), np.flatnonzero(got_tan != want_tan)[:5]
     assert np.array_equal(got_exp, want_exp), np.flatnonzero(got_exp != want_exp)[:5]
     assert np.array_equal(got_pow, want_pow), np.flatnonzero(got_pow != want_pow)[:5]
 
