@@ -38,6 +38,7 @@ import sys
 from pathlib import Path
 
 from ..core.validate import UsageError
+from ..view.progress import Progress
 from .questions import SHEETS, Question, Sheet, seed_for
 from .questions import sheet as _sheet
 
@@ -488,6 +489,29 @@ def add_arguments(parser):
                              "bank (after you add or change a question); outputs are kept")
 
 
+def _write_variant(sols, folder: Path, seed: int, student, args, problems: list) -> int:
+    """Write (or with ``--check`` compare) one variant's sheets; returns how many were written."""
+    written = 0
+    for path, nb in sols:
+        try:
+            text = _dumps(build_exercise(nb, seed, student, name=str(path),
+                                         feedback=getattr(args, "feedback", "full")))
+        except ValueError as exc:
+            raise UsageError(str(exc)) from None
+        target = folder / path.name
+        if args.check:
+            if not target.exists():
+                problems.append(f"{target}: missing")
+            elif target.read_text(encoding="utf-8") != text:
+                problems.append(f"{target}: stale (differs from {path})")
+            continue
+        folder.mkdir(parents=True, exist_ok=True)
+        if not target.exists() or target.read_text(encoding="utf-8") != text:
+            target.write_text(text, encoding="utf-8")
+        written += 1
+    return written
+
+
 def run(args) -> int:
     """Write the student sheets (or per-student variants) from the solutions, or check them.
 
@@ -527,24 +551,15 @@ def run(args) -> int:
         sols = _solutions(Path(args.solutions))
     for path, nb in sols:
         problems += _stale_solution_cells(path, nb)
-    for folder, seed, student in jobs:
-        for path, nb in sols:
-            try:
-                text = _dumps(build_exercise(nb, seed, student, name=str(path),
-                                             feedback=getattr(args, "feedback", "full")))
-            except ValueError as exc:
-                raise UsageError(str(exc)) from None
-            target = folder / path.name
-            if args.check:
-                if not target.exists():
-                    problems.append(f"{target}: missing")
-                elif target.read_text(encoding="utf-8") != text:
-                    problems.append(f"{target}: stale (differs from {path})")
-                continue
-            folder.mkdir(parents=True, exist_ok=True)
-            if not target.exists() or target.read_text(encoding="utf-8") != text:
-                target.write_text(text, encoding="utf-8")
-            written += 1
+    meter = Progress(len(jobs), "build-exercises") if args.roster else None
+    try:
+        for folder, seed, student in jobs:
+            written += _write_variant(sols, folder, seed, student, args, problems)
+            if meter is not None:
+                meter.advance()
+    finally:
+        if meter is not None:
+            meter.close()
     if args.check:
         folder = jobs[0][0]
         names = {p.name for p, _ in sols}

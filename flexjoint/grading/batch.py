@@ -63,6 +63,7 @@ from pathlib import Path
 
 from ..core.validate import UsageError
 from ..exercises.sheets import light_imports, read_roster
+from ..view.progress import Progress
 from . import sandbox
 from .escape import path_text, shell_word, terminal_text
 from .feedback import write_feedback
@@ -89,7 +90,8 @@ class GradingStopped(Exception):
 def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                 feedback: Path | None = None, regrade: bool = False, log=None,
                 roster: dict | None = None, sandbox_mode: str = "auto",
-                memory_mb: int = sandbox.Limits.memory_mb, warn=None, roots=None) -> dict:
+                memory_mb: int = sandbox.Limits.memory_mb, warn=None, roots=None,
+                progress=None) -> dict:
     """Grade submissions: a row per submission in `out` (CSV), kept as each one finishes.
 
     Parameters
@@ -123,6 +125,11 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     roots : list of Path, optional
         The submitted folders (and named files' folders): a link to a file
         outside them is not followed (:func:`~flexjoint.grading.submission.same_files`).
+    progress : callable, optional
+        Called once with the number of submissions to grade, before the first
+        runs; returns a :class:`flexjoint.view.progress.Progress`, which then
+        prints each finished submission's line (numbered ``[n/N]``, escaped)
+        instead of `log`.
 
     Returns
     -------
@@ -145,7 +152,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     twice = same_files(paths, roots)  # over the whole batch: a link to a row graded before too
     frozen = freeze()
     rundir = new_rundir()
-    box = None
+    box = meter = None
     journal = Journal(out)
     finished = False
     try:
@@ -187,6 +194,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
             finally:
                 slots.put(slot)
 
+        meter = progress(len(subs)) if progress else None
         with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
             futures = [pool.submit(one, s) for s in subs]
             try:
@@ -230,15 +238,20 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                         except Exception as exc:
                             if log:
                                 log(f"{sub.path}: feedback not written ({type(exc).__name__})")
-                    if log:
-                        most = f"/{row['max_score']}" if row.get("max_score") not in ("", None) else ""
-                        log(f"{sub.path}: {row['status']}" if not_graded(row) else
+                    most = f"/{row['max_score']}" if row.get("max_score") not in ("", None) else ""
+                    line = (f"{sub.path}: {row['status']}" if not_graded(row) else
                             f"{sub.path}: {row['status']} {row['score']}{most}")
+                    if meter is not None:
+                        meter.advance(line=terminal_text(line))
+                    elif log:
+                        log(line)
             except GradingStopped:
                 runner.stop()
                 raise
         finished = True
     finally:
+        if meter is not None:
+            meter.close()
         if box is not None:
             box.release()  # the user ids, for other batches
         remove(rundir)
@@ -328,12 +341,22 @@ def run(args) -> int:
     roster = dict(read_roster(Path(args.roster))) if args.roster else None
     out = Path(args.out)
     roots = [Path(x) if Path(x).is_dir() else Path(x).parent for x in args.submissions]
+    meter = []  # the Progress, once grade_files knows how many submissions it runs
+
+    def start(total):
+        meter.append(Progress(total, "grade"))
+        return meter[0]
+
+    def log(line):  # under the bar, if there is one
+        meter[0].write(terminal_text(line)) if meter and meter[0].bar else _say(line)
+
     try:
         rows = grade_files(paths, out, timeout=timeout, jobs=jobs,
                            feedback=Path(args.feedback) if args.feedback else None,
-                           regrade=args.regrade, log=_say, roster=roster,
+                           regrade=args.regrade, log=log, roster=roster,
                            sandbox_mode=args.sandbox, memory_mb=memory,
-                           warn=lambda line: _say(line, sys.stderr), roots=roots)
+                           warn=lambda line: _say(line, sys.stderr), roots=roots,
+                           progress=start)
     except sandbox.SandboxError as exc:
         raise UsageError(str(exc)) from None
     except GradingStopped as exc:
