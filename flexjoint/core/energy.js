@@ -1,10 +1,9 @@
 // Twin of flexjoint/core/energy.py's cumulative_damper_loss: the damper loss from 0 to every instant
 // of an evenly spaced response (the lab's energy chart), by Simpson panels on a fine grid
 // made exactly as numpy.linspace makes it.
-// Pure functions, no DOM, no dependencies besides validate.js and numpy.js.
+// Pure functions, no DOM, no dependencies besides validate.js (exact.js's Response gives the rates).
 
 import { CannotCompute } from "./validate.js";
-import { linspace } from "./numpy.js";
 
 
 /**
@@ -29,10 +28,12 @@ export function cumulativeDamperLoss(response, substeps = 2) {
   const c = response.joint.c;
   if (c === 0) return out;
   const panels = 2 * substeps;
-  const fine = linspace(0.0, t[t.length - 1], (t.length - 1) * panels + 1);
-  const rate = response.at(fine).twist_rate;
-  const power = new Float64Array(rate.length);
-  for (let i = 0; i < rate.length; i++) power[i] = c * rate[i] * rate[i];
+  // The fine grid is linspace's, so its twist rate can come from the cheaper evenly spaced
+  // basis (exact.js, Response.onLinspace): the same values to a few last places.
+  const fineResponse = response.onLinspace(t[t.length - 1], (t.length - 1) * panels + 1);
+  const fine = fineResponse.t;
+  const power = fineResponse.twist_rate;  // its own array: the local response is discarded
+  for (let i = 0; i < power.length; i++) power[i] = c * power[i] * power[i];
   const h = fine[1] - fine[0];
   const third = h / 3.0;
   let total = 0.0;

@@ -21,6 +21,7 @@
 
 import { CannotCompute, positive, real, timesRange } from "./validate.js";
 import { floatRepr } from "./pyformat.js";
+import { linspace } from "./numpy.js";
 import { requireJoint } from "./model.js";
 import { exactDamperLoss, simpsonDamperLoss } from "./quadrature.js";
 
@@ -155,7 +156,71 @@ class TwistMode {
     }
     return [Em1, R];
   }
+
+  /**
+   * The basis rows on an evenly spaced grid from 0 made by linspace(0, stop, n): the same
+   * rows as basis(t) to a few units in the last place of each row's scale, for fewer
+   * transcendental calls. E - 1 = expm1(rate t) is evaluated at every instant, exactly as
+   * basis() does (its rounding is what every row carries, so it must be Python's); the
+   * oscillation's half angle (T^2 G = E sin^2, T G = E sin cos, T = tan(wd t/2)) and the
+   * overdamped fast factor expm1(-2 gamma t) are evaluated every LINSPACE_ANCHOR-th instant
+   * and, between, from that anchor and the step's own factor (a rotation; expm1(a + d) =
+   * ea + ed + ea ed), so nothing accumulates from one instant to the next. Only for grids
+   * built by linspace from 0 (Response.onLinspace).
+   * @param {Float64Array} t linspace(0, stop, n), n >= 2, s.
+   * @returns {Float64Array[]} the basis rows, each of length n.
+   */
+  basisOnLinspace(t) {
+    const n = t.length;
+    const A = Math.min(LINSPACE_ANCHOR, n);
+    const h = t[1];
+    const rate = this.rate;
+    const Em1 = new Float64Array(n);
+    for (let i = 0; i < n; i++) Em1[i] = Math.expm1(t[i] * rate);
+    if (this.oscillatory) {
+      const half = this.halfWd;
+      const cs = new Float64Array(A);
+      const sn = new Float64Array(A);
+      for (let s = 0; s < A; s++) {
+        cs[s] = Math.cos(half * (s * h));
+        sn[s] = Math.sin(half * (s * h));
+      }
+      const T2G = new Float64Array(n);
+      const TG = new Float64Array(n);
+      for (let a = 0; a < n; a += A) {
+        const phi = t[a] * half;
+        const sa = Math.sin(phi);
+        const ca = Math.cos(phi);
+        const m = Math.min(A, n - a);
+        for (let s = 0; s < m; s++) {
+          const E = Em1[a + s] + 1.0;
+          const sin = sa * cs[s] + ca * sn[s];
+          const cos = ca * cs[s] - sa * sn[s];
+          T2G[a + s] = E * (sin * sin);
+          TG[a + s] = E * (sin * cos);
+        }
+      }
+      return [Em1, T2G, TG];
+    }
+    const R = new Float64Array(n);
+    if (this.gamma === 0.0) {
+      for (let i = 0; i < n; i++) R[i] = (Em1[i] + 1.0) * t[i];
+      return [Em1, R];
+    }
+    const fast = this.fast;
+    const fs = new Float64Array(A);
+    for (let s = 0; s < A; s++) fs[s] = Math.expm1(fast * (s * h));
+    for (let a = 0; a < n; a += A) {
+      const fa = Math.expm1(t[a] * fast);
+      const m = Math.min(A, n - a);
+      for (let s = 0; s < m; s++) R[a + s] = (fa + fs[s] + fa * fs[s]) * (Em1[a + s] + 1.0);
+    }
+    return [Em1, R];
+  }
 }
+
+/** Instants from one exactly evaluated anchor to the next in TwistMode.basisOnLinspace. */
+const LINSPACE_ANCHOR = 16;
 
 /** exact._Experiment: a joint, an initial state and constant torques (all but the times). */
 class Experiment {
@@ -263,11 +328,13 @@ export class Response {
   /**
    * @param {Experiment} experiment internal (use solve()).
    * @param {*} t times, s.
+   * @param {boolean} [evenlySpaced=false] `t` was made by linspace from 0 (onLinspace()).
    */
-  constructor(experiment, t) {
+  constructor(experiment, t, evenlySpaced = false) {
     const { times, latest, scalar } = timesRange(t, "t", "s");
     this._x = experiment;
     this._times = times;
+    this._even = evenlySpaced && times.length >= 2;
     this._scalar = scalar;
     this._cache = {};
     if (latest > experiment.checkedUntil) experiment.checkRange(latest);
@@ -304,6 +371,17 @@ export class Response {
 
   _shaped(array) { return this._scalar ? array[0] : array; }
 
+  /**
+   * The same experiment on linspace(0, stop, n), its basis evaluated the cheaper way such a
+   * grid allows (TwistMode.basisOnLinspace): every field as at(linspace(0, stop, n)) gives
+   * it, to a few units in the last place of its scale. The lab's frame uses it for its grid
+   * and its damper-loss curve's fine grid.
+   * @param {number} stop last time, s (finite, >= 0).
+   * @param {number} n number of instants (>= 2).
+   * @returns {Response}
+   */
+  onLinspace(stop, n) { return new Response(this._x, linspace(0.0, stop, n), true); }
+
   /** @type {import("./model.js").Joint} */
   get joint() { return this._x.joint; }
   /** Times, s: a number or a Float64Array. */
@@ -331,7 +409,10 @@ export class Response {
 
   /** The mode's basis rows at the times (shared by every field). */
   get _basis() {
-    if (this._basisRows === undefined) this._basisRows = this._x.mode.basis(this._times);
+    if (this._basisRows === undefined) {
+      const mode = this._x.mode;
+      this._basisRows = this._even ? mode.basisOnLinspace(this._times) : mode.basis(this._times);
+    }
     return this._basisRows;
   }
 

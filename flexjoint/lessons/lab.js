@@ -189,9 +189,10 @@ export function strided(values, stride = CHART_STRIDE) {
 export function labFrame(values = {}) {
   const settings = labSettings(values);
   const joint = new Joint({ k: settings.k, c: settings.c });
-  const t = labGrid();
-  const response = solve(joint, t, { theta0: settings.twist, theta_dot0: settings.theta_dot0,
-    q_dot0: settings.q_dot0, u: settings.u, load: settings.load });
+  // the grid is linspace's: its basis can be evaluated the cheaper way (Response.onLinspace)
+  const response = solve(joint, 0.0, { theta0: settings.twist, theta_dot0: settings.theta_dot0,
+    q_dot0: settings.q_dot0, u: settings.u, load: settings.load }).onLinspace(DURATION, GRID_POINTS);
+  const t = response.t;
   const series = {
     twist: response.twist,
     twist_eq: new Float64Array(t.length).fill(response.relative_equilibrium_twist),

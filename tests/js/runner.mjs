@@ -52,6 +52,9 @@ const OPS = {
   },
   // a `joint` that is not a Joint (the refusal)
   solveRaw: ({ joint, t }) => pick(solve(joint, t), ["twist"]),
+  // the fields on linspace(0, stop, n) by the evenly spaced basis (the lab's grids)
+  solveOnLinspace: ({ joint, inputs, stop, n, fields }) =>
+    pick(solve(new Joint(joint), 0.0, inputs).onLinspace(stop, n), fields),
   // the same experiment at several scalar times (Response.at)
   solveAt: ({ joint, t, times, inputs, fields }) => {
     const r = solve(new Joint(joint), t, inputs);

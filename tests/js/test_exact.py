@@ -205,13 +205,18 @@ def _python(experiment, t):
 
 
 @pytest.fixture(scope="module")
-def compared():
+def experiments():
+    """The 2,080 experiments (made once for the tests below)."""
+    return _experiments()
+
+
+@pytest.fixture(scope="module")
+def compared(experiments):
     """Per experiment: the regime, grid and each field's relative error."""
-    return _compare()
+    return _compare(experiments)
 
 
-def _compare():
-    experiments = _experiments()
+def _compare(experiments):
     cases = []
     for e in experiments:
         cases.append({"op": "solve", "joint": e["joint"], "t": e["t"], "inputs": e["inputs"],
@@ -280,3 +285,36 @@ def test_every_field_agrees(compared, regime):
     bad = {name: (err, row["grid"], row["experiment"]["joint"], row["experiment"]["inputs"])
            for name, (err, row) in worst.items() if not err <= TOLERANCE}
     assert not bad, f"fields beyond {TOLERANCE:g} of their scale: {bad}"
+
+
+def test_every_field_agrees_on_linspace(experiments):
+    """``Response.onLinspace`` (the lab's grid and its damper-loss curve) against Python.
+
+    On a grid made by linspace the JavaScript evaluates the oscillation's half angle and the
+    overdamped fast factor every 16th instant and the instants between from their anchor
+    (exact.js, ``TwistMode.basisOnLinspace``); Python evaluates every instant. Over the 2,080
+    experiments, on ``linspace(0, t[-1], n)`` with n from 2 to 4,001 (the lab's fine grid, every 20th),
+    every field computed from the basis must agree within TOLERANCE of its scale, as on any
+    other grid (the damper losses evaluate the twist rate at their own nodes, not the grid's).
+    """
+    fields = [name for name in ARRAY_FIELDS if "loss" not in name and name != "energy_residual"]
+    sizes = (2, 17, 33, 130)  # and the lab's fine grid (4,001) every 20th experiment
+    cases = [{"op": "solveOnLinspace", "joint": e["joint"], "inputs": e["inputs"],
+              "stop": float(e["t"][-1]), "n": 4001 if i % 20 == 0 else sizes[i % len(sizes)],
+              "fields": fields} for i, e in enumerate(experiments)]
+    batch = Batch(cases)
+    reference = []
+    for e, case in zip(experiments, cases):
+        r = e["python"](np.linspace(0.0, case["stop"], case["n"]))
+        py = {name: np.asarray(getattr(r, name), dtype=float) for name in fields}
+        reference.append((py, _scales(r, fields)))
+    results, _ = batch.result()
+    worst = {}
+    for case, (want, scales), got in zip(cases, reference, results):
+        assert "ok" in got, (case, got)
+        for name in fields:
+            err = float(np.max(np.abs(np.asarray(got["ok"][name]) - want[name]))) / scales[name]
+            worst[name] = max(worst.get(name, 0.0), err)
+            assert err <= TOLERANCE, (case, name, err)
+    print(f"\non linspace: {len(cases)} experiments, worst " +
+          ", ".join(f"{name} {err:.1e}" for name, err in sorted(worst.items())))
