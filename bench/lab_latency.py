@@ -20,8 +20,8 @@ Views, routes and events are interleaved press by press, so all see the same mac
 load. The panels compute in the browser (their browser views), so neither the route nor
 the kernel should show in their times; the peer shows what a kernel round trip costs on
 each route. The lab's browser view is also timed by itself in the same Chromium: one
-frame (1001 instants solved exactly, the energy ledger, the readouts), median of 200 at
-random settings.
+frame (1001 instants solved exactly, the energy ledger, the readouts) at random settings:
+the median of 40 blocks' means, 10 frames a block (the page's clock ticks in 0.1 ms).
 
 Targets: every median at most 25 ms on both routes, remote at most 1.2x direct; the lab
 frame at most 1 ms. The last line is::
@@ -198,15 +198,21 @@ def _lab_frame_median(page) -> float:
         const lab = await import(url);
         let seed = 7;
         const rand = () => { seed = (seed * 16807) % 2147483647; return seed / 2147483647; };
+        // performance.now() ticks in 0.1 ms steps on a page that is not cross-origin
+        // isolated: time blocks of 10 frames (their GC pauses included) and take the median
+        // block's mean, after 2 blocks of warm-up.
         const times = [];
-        for (let i = 0; i < 220; i++) {
-            const values = {k: 1 + Math.round(rand() * 62) / 2, c: Math.round(rand() * 150) / 100,
+        for (let b = 0; b < 42; b++) {
+            const block = [];
+            for (let i = 0; i < 10; i++) {
+                block.push({k: 1 + Math.round(rand() * 62) / 2, c: Math.round(rand() * 150) / 100,
                             twist: Math.round((rand() - 0.5) * 40) / 100,
                             u: Math.round((rand() - 0.5) * 40) / 20, load: 0.0,
-                            theta_dot0: 0.0, q_dot0: 0.0, time: Math.round(rand() * 100) / 100};
+                            theta_dot0: 0.0, q_dot0: 0.0, time: Math.round(rand() * 100) / 100});
+            }
             const t0 = performance.now();
-            lab.panelView(values);
-            if (i >= 20) times.push(performance.now() - t0);
+            for (const values of block) lab.panelView(values);
+            if (b >= 2) times.push((performance.now() - t0) / 10);
         }
         times.sort((a, b) => a - b);
         return times[times.length >> 1];
