@@ -32,15 +32,15 @@ Commands::
 from __future__ import annotations
 
 import copy
-import csv
 import re
 import sys
 from pathlib import Path
 
 from ..core.validate import UsageError
 from ..view.progress import Progress
-from .questions import SHEETS, Question, Sheet, seed_for
+from .questions import SHEETS, Question, Sheet
 from .questions import sheet as _sheet
+from .roster import read_roster
 
 __all__ = ["BEGIN", "END", "HOW", "how_it_works", "setup_source", "placeholder", "strip_solution",
            "defined_names", "read_roster", "light_imports", "make_variant", "build_exercise", "add_arguments", "run"]
@@ -53,7 +53,6 @@ def light_imports():
 
 BEGIN = "### BEGIN SOLUTION"
 END = "### END SOLUTION"
-_STUDENT_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._@-]{0,99}$")
 
 
 def setup_source(sheet: Sheet, seed: int = 0, student: str | None = None,
@@ -410,57 +409,6 @@ def _update_solution(path, nb) -> bool:
     return True
 
 
-def read_roster(path: Path):
-    """The roster's students and their variant seeds.
-
-    Parameters
-    ----------
-    path : Path
-        A CSV with a ``student`` column (or ``id``/``student_id``) and an
-        optional ``seed`` column.
-
-    Returns
-    -------
-    list of (str, int)
-
-    Raises
-    ------
-    flexjoint.core.validate.UsageError
-        An unreadable file, no students, a bad id or seed, a repeated student.
-    """
-    try:  # utf-8-sig: a roster saved by a spreadsheet may start with a byte-order mark
-        with open(path, newline="", encoding="utf-8-sig") as fh:
-            rows = list(csv.DictReader(fh))
-    except OSError as exc:
-        raise UsageError(f"--roster: cannot read {path}: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise UsageError(f"--roster: {path} is not UTF-8 text (save the roster as CSV, "
-                         "UTF-8)") from None
-    if not rows:
-        raise UsageError(f"--roster: {path} has no students")
-    key = next((k for k in ("student", "id", "student_id") if k in rows[0]), None)
-    if key is None:
-        raise UsageError(f"--roster: {path} needs a 'student' column, has {list(rows[0])}")
-    seen, out = set(), []
-    for n, row in enumerate(rows, start=2):
-        sid = (row.get(key) or "").strip()
-        if not _STUDENT_ID.match(sid):
-            raise UsageError(f"--roster: line {n}: student id {sid!r} must be letters, digits, "
-                             "'.', '_', '-' or '@'")
-        if sid in seen:
-            raise UsageError(f"--roster: line {n}: student {sid!r} appears twice")
-        seen.add(sid)
-        seed_text = (row.get("seed") or "").strip()
-        try:
-            seed = int(seed_text) if seed_text else seed_for(sid)
-        except ValueError:
-            raise UsageError(f"--roster: line {n}: seed must be an integer, got {seed_text!r}") from None
-        if seed < 0:
-            raise UsageError(f"--roster: line {n}: seed must be >= 0, got {seed}")
-        out.append((sid, seed))
-    return out
-
-
 def add_arguments(parser):
     """Add the ``build-exercises`` options to a subcommand parser.
 
@@ -477,8 +425,10 @@ def add_arguments(parser):
     parser.add_argument("--check", action="store_true",
                         help="write nothing; exit 1 if the sheets on disk are stale")
     parser.add_argument("--roster", default=None, metavar="CSV",
-                        help="CSV with a 'student' column (optional 'seed'): one variant per student, "
-                             "written to OUT/<student>/")
+                        help="the class: a CSV with a 'student' column (optional 'seed'), or "
+                             "Canvas's gradebook export as downloaded (its ID column, Canvas's "
+                             "user id, is the student id); one variant per student, written to "
+                             "OUT/<student>/")
     parser.add_argument("--feedback", choices=("full", "form"), default="full",
                         help="what the sheets' check() says: 'full' (default, for practice: a "
                              "verdict with hints; choice questions only 'recorded') or 'form' "

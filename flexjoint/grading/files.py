@@ -1,5 +1,10 @@
 """Files the instructor's commands read and write: text, rosters, CSVs, ``--sheet`` ids.
 
+Rosters are read by :func:`read_class` and :func:`read_roster` of
+:mod:`flexjoint.exercises.roster` (``build-exercises`` reads them there too, a
+layer below grading), so every command reads a roster alike; the grading
+commands import them from here.
+
 Every file written goes through a temporary file in the same folder and
 :func:`os.replace`, so a reader never sees half a file; nothing is written
 when the input is bad. Bad input raises :class:`flexjoint.core.validate.UsageError`
@@ -16,10 +21,11 @@ from pathlib import Path
 
 from ..core.validate import UsageError
 from ..exercises.questions import SHEETS
-from ..exercises.sheets import read_roster
+from ..exercises.roster import read_class, read_roster
 from .escape import csv_cell, terminal_text
 
-__all__ = ["sheet_ids", "max_score", "read_text", "roster_pairs", "distinct_output", "write_csv"]
+__all__ = ["sheet_ids", "max_score", "read_text", "read_class", "read_roster", "distinct_output",
+           "write_csv"]
 
 
 def sheet_ids(given) -> list[str]:
@@ -63,16 +69,14 @@ def max_score(sheet_id: str) -> int:
     return sum(q.points for q in SHEETS[sheet_id].questions)
 
 
-def read_text(path, option: str, bom: bool = False) -> str:
-    """A file's UTF-8 text; `bom` accepts (and drops) a leading byte-order mark.
+def read_text(path, option: str) -> str:
+    """A file's UTF-8 text; a leading byte-order mark (Excel's "CSV UTF-8") is dropped.
 
     Parameters
     ----------
     path : str or Path
     option : str
         The option or argument that named the file (for messages).
-    bom : bool, default False
-        Accept a leading byte-order mark.
 
     Returns
     -------
@@ -81,37 +85,16 @@ def read_text(path, option: str, bom: bool = False) -> str:
     Raises
     ------
     UsageError
-        The file cannot be read, is not UTF-8, or starts with a byte-order mark
-        that `bom` does not allow.
+        The file cannot be read or is not UTF-8.
     """
     try:
         data = Path(path).read_bytes()
     except OSError as exc:
         raise UsageError(f"{option}: cannot read {terminal_text(path)}: {exc.strerror}") from None
     try:
-        text = data.decode("utf-8-sig" if bom else "utf-8")
+        return data.decode("utf-8-sig")
     except UnicodeDecodeError:
         raise UsageError(f"{option}: {path} is not UTF-8 text (save it as a UTF-8 CSV)") from None
-    if text.startswith("\ufeff"):
-        raise UsageError(f"{option}: {path} starts with a byte-order mark (Excel's 'CSV UTF-8'); "
-                         "save it as a plain UTF-8 CSV, as build-exercises reads it")
-    return text
-
-
-def roster_pairs(path) -> list[tuple[str, int]]:
-    """The roster's (student, seed) pairs, read as ``build-exercises --roster`` reads them.
-
-    Parameters
-    ----------
-    path : str or Path
-        The roster CSV (``--roster``).
-
-    Returns
-    -------
-    list of (str, int)
-    """
-    read_text(path, "--roster")  # an unreadable or non-UTF-8 file: a message naming --roster
-    return read_roster(Path(path))
 
 
 def distinct_output(out, **inputs) -> Path:

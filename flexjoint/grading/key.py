@@ -8,9 +8,10 @@
 The key has one row per student, sheet and question (:data:`KEY_COLUMNS`):
 the expected answer of the variant issued to that student, computed by
 :func:`flexjoint.exercises.checks.make_key` exactly as the grader computes it. The
-roster is read by :func:`flexjoint.exercises.sheets.read_roster`, as
-``build-exercises --roster`` reads it, so each row's ``seed`` is the variant
-the student was issued. Numbers are written with ``repr`` (they read back as
+roster is read by :func:`flexjoint.exercises.roster.read_roster`, as
+``build-exercises --roster`` reads it (also Canvas's gradebook export, whose
+``ID`` column is the student id), so each row's ``seed`` is the variant the
+student was issued. Numbers are written with ``repr`` (they read back as
 the same float), a choice as its option text, a function question as JSON: a
 list of pairs ``[inputs, expected output]``, one per call the grader makes.
 Without a roster the key is the standard variant (seed 0) and the ``student``
@@ -27,7 +28,7 @@ from ..exercises.answers import number_text
 from ..exercises.checks import Key, make_key
 from ..exercises.questions import SHEETS
 from .escape import terminal_text
-from .files import distinct_output, max_score, roster_pairs, sheet_ids, write_csv
+from .files import distinct_output, max_score, read_roster, sheet_ids, write_csv
 
 __all__ = ["KEY_COLUMNS", "KeyEntry", "answer_key", "key_row", "key_table", "add_arguments",
            "run"]
@@ -67,7 +68,7 @@ def answer_key(students, sheets=None) -> list[KeyEntry]:
     Parameters
     ----------
     students : list of (str, int)
-        ``(student, seed)`` pairs, as :func:`flexjoint.exercises.sheets.read_roster`
+        ``(student, seed)`` pairs, as :func:`flexjoint.exercises.roster.read_roster`
         returns them; ``[("", 0)]`` for the standard variant.
     sheets : list of str, optional
         Sheet ids, in the order wanted; every sheet of the bank by default.
@@ -208,7 +209,8 @@ def add_arguments(parser):
         ``--sheet`` (repeatable).
     """
     parser.add_argument("--roster", default=None, metavar="CSV",
-                        help="the roster given to build-exercises --roster: one key per student "
+                        help="the roster given to build-exercises --roster (or Canvas's gradebook "
+                             "export: its ID column is the student id): one key per student "
                              "(default: the standard variant)")
     parser.add_argument("--out", default=None, metavar="CSV",
                         help="write the key as CSV here (default: print it as a table)")
@@ -238,7 +240,7 @@ def run(args) -> int:
                              "roster)")
         students = [("", 0)]
     else:
-        students = roster_pairs(args.roster)
+        students = read_roster(args.roster)
         if args.student is not None:
             students = [(s, seed) for s, seed in students if s == args.student.strip()]
             if not students:

@@ -225,7 +225,8 @@ def poisoned(fjx, tmp_path_factory):
     out = d / "grades.csv"
     grade = fjx.flexjoint("grade", *sorted(names.values()), "--out", out, "--roster", roster,
                           "--feedback", d / "feedback", cwd=subs)  # as `grade *.ipynb` names them
-    canvas = fjx.flexjoint("export", out, "--roster", roster, "--out", d / "canvas.csv", cwd=d)
+    canvas = fjx.flexjoint("export", out, "--roster", roster, "--out", d / "canvas.csv",
+                           "--missing", "blank", cwd=d)  # every student a row: nobody handed in
     plain = fjx.flexjoint("export", out, "--roster", roster, "--format", "plain", "--out",
                           d / "plain.csv", cwd=d)
     key = fjx.flexjoint("key", "--roster", roster, "--out", d / "key.csv", cwd=d)
