@@ -81,6 +81,9 @@ class Student:
         Its line in the file (for messages).
     name, id, sis_user_id, sis_login_id, section : str
         What the Canvas file's student columns get (``""`` where the roster has none).
+    canvas_grades : tuple of (str, str)
+        A Canvas export's assignment columns for this student: (header, the cell as
+        Canvas wrote it, ``""`` when ungraded); empty for a flexjoint roster.
     """
 
     student: str
@@ -91,6 +94,21 @@ class Student:
     sis_user_id: str = ""
     sis_login_id: str = ""
     section: str = ""
+    canvas_grades: tuple = ()
+
+    def canvas_grade(self, header: str) -> str:
+        """What the Canvas export holds for this student under `header` (``""``: nothing).
+
+        Parameters
+        ----------
+        header : str
+            An assignment column's header, ``Title (id)``.
+
+        Returns
+        -------
+        str
+        """
+        return dict(self.canvas_grades).get(header, "")
 
 
 @dataclass(frozen=True)
@@ -234,7 +252,8 @@ def _canvas(path, header, rows) -> Roster:
                                  seen, name=name, id=sid,
                                  sis_user_id=_cell(row, col.get("SIS User ID")),
                                  sis_login_id=_cell(row, col.get("SIS Login ID")),
-                                 section=_cell(row, section)))
+                                 section=_cell(row, section),
+                                 canvas_grades=tuple((h, _cell(row, i)) for i, h, *_ in columns)))
     found = tuple(Assignment(h, title, aid, points.get(i)) for i, h, title, aid in columns)
     return Roster(tuple(students), True, found)
 

@@ -21,8 +21,10 @@ header. ``--format plain`` writes ``student``, the sheets and ``total``.
 Nothing handed in (``--missing``, :data:`MISSING`): ``omit`` (the default)
 leaves the student's row out, so Canvas keeps whatever it has for them; a
 Canvas row cannot leave out one cell, so when a student handed in some of the
-exported sheets but not others the export stops and says so (export one sheet
-at a time, or choose). ``zero`` writes 0 (over a grade Canvas has, too);
+exported sheets but not others, the other cells hold what the roster -- Canvas's
+own gradebook export -- holds there (Canvas sees no change); with a roster that
+is not Canvas's export the export stops and says so (export one sheet at a
+time, or choose). ``zero`` writes 0 (over a grade Canvas has, too);
 ``blank`` writes an empty cell, which **removes** a grade Canvas has. An
 ``error:`` row counts as its score (0), since something was handed in. Two rows
 of one student and sheet give the higher score and one warning line. One bad
@@ -412,7 +414,9 @@ def gradebook_table(book, students, sheets, fmt: str = "canvas", headers=None,
     missing : {"omit", "blank", "zero"}, default "omit"
         A sheet the student handed nothing in for: ``omit`` -- in the Canvas
         file, the student's row is left out when they handed in none of
-        `sheets` (a blank cell in the plain file); ``blank`` -- an empty cell;
+        `sheets`, and when they handed in some, the cell holds what the
+        roster (Canvas's own export) holds there, so Canvas sees no change
+        (a blank cell in the plain file); ``blank`` -- an empty cell;
         ``zero`` -- ``0``.
 
     Returns
@@ -422,9 +426,10 @@ def gradebook_table(book, students, sheets, fmt: str = "canvas", headers=None,
     Raises
     ------
     ValueError
-        An unknown `fmt` or `missing`; with ``omit`` in the Canvas file, a student
-        who handed in some of `sheets` but not all (a Canvas row cannot leave a
-        cell out; the message names them).
+        An unknown `fmt` or `missing`; with ``omit`` in the Canvas file and a
+        roster that is not Canvas's export, a student who handed in some of
+        `sheets` but not all (a Canvas row cannot leave a cell out; the message
+        names them).
     """
     if fmt not in FORMATS:
         raise ValueError(f"format must be one of {', '.join(FORMATS)}, got {fmt!r}")
@@ -436,9 +441,15 @@ def gradebook_table(book, students, sheets, fmt: str = "canvas", headers=None,
         return [["student"] + list(sheets) + ["total"]] + [
             [s.student] + [_score(book[s.student].get(sh)) or gap for sh in sheets]
             + [_score(sum(book[s.student].get(sh, 0.0) for sh in sheets))] for s in students]
+    def kept(s, sh):
+        """Under omit, the cell of a sheet `s` handed nothing in for: what Canvas's own export
+        (the roster) holds there, so the import changes nothing; None without one."""
+        return s.canvas_grade(headers.get(sh, sh)) if s.canvas_grades else None
+
     if missing == "omit":
         partial = [(s.student, [sh for sh in sheets if sh not in book[s.student]])
-                   for s in students if 0 < len(set(sheets) & set(book[s.student])) < len(sheets)]
+                   for s in students if 0 < len(set(sheets) & set(book[s.student])) < len(sheets)
+                   and any(kept(s, sh) is None for sh in sheets if sh not in book[s.student])]
         if partial:
             shown = "; ".join(f"{who}: {', '.join(gone)}" for who, gone in partial[:3])
             raise ValueError(
@@ -458,7 +469,8 @@ def gradebook_table(book, students, sheets, fmt: str = "canvas", headers=None,
         who = [getattr(s, field) for field in CANVAS_COLUMNS.values()]
         if not named:
             who[0] = s.student
-        rows.append(who + [_score(scores.get(sh)) or gap for sh in sheets])
+        rows.append(who + [_score(scores.get(sh)) if sh in scores
+                           else (kept(s, sh) if missing == "omit" else gap) for sh in sheets])
     return rows
 
 
@@ -497,9 +509,10 @@ def add_arguments(parser):
     parser.add_argument("--missing", default="omit", choices=MISSING,
                         help="a sheet a student handed nothing in for. omit (default, the one "
                              "that cannot change a grade in Canvas): the student's row is left "
-                             "out, so Canvas keeps what it has; a student who handed in some of "
-                             "the sheets but not others stops the export (export one --sheet at "
-                             "a time). zero: writes 0, also over a grade Canvas has. blank: an "
+                             "out, so Canvas keeps what it has; for a student who handed in some "
+                             "of the sheets but not others, the others' cells repeat what "
+                             "Canvas's gradebook export (the --roster) holds, and with another "
+                             "roster the export stops (export one --sheet at a time). zero: writes 0, also over a grade Canvas has. blank: an "
                              "empty cell, which REMOVES a grade Canvas has (an ungraded cell "
                              "stays ungraded)")
 

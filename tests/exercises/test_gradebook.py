@@ -523,16 +523,32 @@ def test_what_nothing_handed_in_does_in_canvas(fjx, course_roster, course_grades
     assert (removed != []) == (missing == "blank")
 
 
-def test_omit_stops_when_a_row_would_need_a_blank(fjx, course_roster, tmp_path):
-    g = grades_file(tmp_path / "g.csv", [row("1001", "01_coupling", 7, seed=seed_for("1001")),
-                                         row("1003", "02_twist_under_load", 3, seed=seed_for("1003"))])
+def test_omit_keeps_what_canvas_has_for_a_sheet_not_handed_in(fjx, course_roster, tmp_path):
+    """With Canvas's export as the roster, a sheet a student handed nothing in for gets the cell
+    Canvas already has (a hand-entered 5 stays 5, an ungraded cell stays empty): the import
+    changes exactly the grades handed in, nothing else."""
+    g = grades_file(tmp_path / "g.csv", [row("1001", "02_twist_under_load", 3, seed=seed_for("1001")),
+                                         row("1003", "01_coupling", 6, seed=seed_for("1003"))])
     out = tmp_path / "c.csv"
-    one_line_error(fjx.flexjoint("export", g, "--roster", course_roster, "--out", out, *HOMEWORK_1),
-                   "--missing omit", "2 student(s)", "1001: 02_twist_under_load",
-                   "1003: 01_coupling", "--sheet", "--missing zero")
+    _, canvas = export_to(fjx, g, course_roster, out, *HOMEWORK_1)
+    cells = {x["user"]: x["cells"] for x in canvas["rows"]}
+    assert cells == {"1003": {"12345": "6", "22222": ""}, "1001": {"12345": "5", "22222": "3"}}
+    assert sorted(canvas["changes"]) == [("1001", "22222", "", "3"), ("1003", "12345", "", "6")]
+
+
+def test_omit_stops_when_a_row_would_need_a_blank(fjx, canvas_roster, tmp_path):
+    """A flexjoint roster knows nothing of Canvas's grades: a row that would need a cell left
+    out stops the export (a blank would remove a grade)."""
+    g = grades_file(tmp_path / "g.csv", [row("ada", "01_coupling", 7),
+                                         row("cy", "02_twist_under_load", 3)])
+    out = tmp_path / "c.csv"
+    one_line_error(fjx.flexjoint("export", g, "--roster", canvas_roster, "--out", out),
+                   "--missing omit", "2 student(s)", "ada: 02_twist_under_load",
+                   "cy: 01_coupling", "--sheet", "--missing zero")
     assert not out.exists()
-    _, canvas = export_to(fjx, g, course_roster, out, "--sheet", "01_coupling", *HOMEWORK_1)
-    assert [x["user"] for x in canvas["rows"]] == ["1001"]
+    r = fjx.flexjoint("export", g, "--roster", canvas_roster, "--out", out, "--sheet", "01_coupling")
+    assert r.returncode == 0, r.stderr
+    assert [x[0] for x in read_csv(out)[2:]] == ["Lovelace, Ada"]
 
 
 def test_assignment_titles_with_a_flexjoint_roster(fjx, canvas_roster, grades, tmp_path):
