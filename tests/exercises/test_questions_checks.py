@@ -20,6 +20,7 @@ import pytest
 from flexjoint.exercises.calls import time_limit
 from flexjoint.exercises.checks import MISSING, Checker, Raised, evaluate
 from flexjoint.exercises.questions import SHEETS, seed_for, sheet
+from flexjoint.exercises.questions.base import inertia_scale
 from flexjoint.exercises.questions.damping import CRITICAL_K
 
 # (sheet, question) -> the seed lesson's figure and its printed precision.
@@ -87,8 +88,13 @@ def test_variants_are_reproducible_in_range_and_change_expected(sid):
                 value = abs(value)  # a third of the class holds a load that pushes forward
             if sid == "04_damping" and name == "k" and value in CRITICAL_K:
                 continue  # critically damped variants take a stiffness with c_crit on the grid
-            assert lo - 1e-12 <= value <= hi + 1e-12
-            assert abs((value - lo) / step - round((value - lo) / step)) < 1e-6
+            slack = 1e-6
+            if name in s.scaled:  # drawn for the course inertias, then scaled to the variant's
+                scale = inertia_scale(p)
+                half = 0.0005 if name.startswith("c") else 0.005  # rounded to 0.001 or 0.01
+                value, slack = value / scale, 1.01 * half / scale / step
+            assert lo - 1e-12 - slack * step <= value <= hi + 1e-12 + slack * step
+            assert abs((value - lo) / step - round((value - lo) / step)) < slack
     changed = [q.id for q in s.questions if q.kind == "number"
                and not math.isclose(q.expected(pa), q.expected(s.params(0)), rel_tol=1e-9)]
     assert changed, f"variant {a} of {sid} changes no expected number"

@@ -25,13 +25,22 @@ from typing import Any, Callable
 import numpy as np
 
 __all__ = ["Hint", "Question", "Sheet", "seed_for", "KINDS", "DATA_FIGURES", "flipped",
-           "doubled", "TOTAL_NOT_REDUCED"]
+           "doubled", "TOTAL_NOT_REDUCED", "COURSE_INERTIAS", "INERTIA_RANGES", "same_dynamics",
+           "inertia_scale"]
 
 #: The kinds of answer a question takes.
 KINDS = ("number", "choice", "function")
 
 #: Significant figures of measured data in a setup cell (a sheet's :attr:`Sheet.data`).
 DATA_FIGURES = 6
+
+#: The course's inertias ``(Jm, Jl)``, kg m²: every lesson's, and variant 0 of every sheet.
+COURSE_INERTIAS = (0.02, 0.08)
+
+#: Grids ``(low, high, step)`` on which a sheet's variants may draw the inertias, kg m²
+#: (a sheet lists them in its :attr:`Sheet.ranges`). The load is always the heavier side,
+#: ``Jl/Jm >= 1.25``, so no mistake that swaps the two goes unnoticed.
+INERTIA_RANGES = dict(Jm=(0.010, 0.040, 0.002), Jl=(0.050, 0.160, 0.005))
 
 
 @dataclass(frozen=True)
@@ -266,6 +275,11 @@ class Sheet:
         grid draws, for draws that depend on each other (e.g. a damping
         coefficient chosen for a damping regime); ``rng`` is the variant's
         :class:`numpy.random.Generator`. Not used for variant 0.
+    scaled : tuple of str
+        Stiffnesses and damping coefficients whose grid in :attr:`ranges` is meant for
+        :data:`COURSE_INERTIAS`: a variant that draws the inertias too scales them with
+        :func:`same_dynamics` (after the grid draws, before :attr:`variant`), so its ωn and
+        ζ span what the grids span with the course inertias.
     data : callable, optional
         ``data(params, rng) -> dict`` of measured samples (name -> sequence
         of floats, e.g. a noisy ring-down trace) that the setup cell shows
@@ -283,6 +297,7 @@ class Sheet:
     questions: tuple
     derived: Callable[[dict], dict] = field(default=_no_derived)
     variant: Callable | None = None
+    scaled: tuple = ()
     data: Callable | None = None
 
     def params(self, seed: int = 0) -> dict:
@@ -309,6 +324,7 @@ class Sheet:
             for name in sorted(self.ranges):
                 lo, step, n = _grid(*self.ranges[name])
                 p[name] = round(lo + step * int(rng.integers(0, n + 1)), 10)
+            p.update(same_dynamics(p, self.scaled) if self.scaled else {})
             if self.variant is not None:
                 p.update({k: round(float(v), 10) for k, v in self.variant(dict(p), rng).items()})
         p.update(self.derived(p))
@@ -399,6 +415,60 @@ def seed_for(student: str) -> int:
     """
     digest = hashlib.sha256(str(student).strip().lower().encode()).hexdigest()
     return int(digest[:12], 16) or 1
+
+
+def same_dynamics(p: dict, names=("k",)) -> dict:
+    """Stiffness (and damping) scaled with a variant's inertias, so its dynamics stay the course's.
+
+    A variant that draws the inertias (:data:`INERTIA_RANGES`) draws the stiffness and
+    damping on grids meant for the course inertias; scaled by μ/μ₀ (μ = Jm Jl/(Jm + Jl),
+    μ₀ the course's), the natural frequency ωn = √(k/μ) and the damping ratio
+    ζ = c/(2√(kμ)) span exactly what they span with the course inertias, so what a sheet
+    says about them (stable, underdamped, an order near 4, ...) still holds.
+
+    Parameters
+    ----------
+    p : dict
+        The variant's drawn parameters, with ``Jm`` and ``Jl`` (kg m²) and each of `names`.
+    names : tuple of str, default ("k",)
+        The stiffnesses (N m/rad) and damping coefficients (N m s/rad) to scale.
+
+    Returns
+    -------
+    dict
+        Name -> scaled value, rounded to 0.01 N m/rad (a stiffness) or 0.001 N m s/rad (a
+        name starting with ``c``).
+
+    Examples
+    --------
+    >>> same_dynamics({"Jm": 0.02, "Jl": 0.08, "k": 8.0})
+    {'k': 8.0}
+    >>> same_dynamics({"Jm": 0.04, "Jl": 0.16, "k": 8.0, "c": 0.2}, ("k", "c"))
+    {'k': 16.0, 'c': 0.4}
+    """
+    scale = inertia_scale(p)
+    return {n: round(p[n] * scale, 3 if n.startswith("c") else 2) for n in names}
+
+
+def inertia_scale(p: dict) -> float:
+    """μ/μ₀: a variant's reduced inertia over the course's (:data:`COURSE_INERTIAS`).
+
+    Parameters
+    ----------
+    p : dict
+        Parameters with ``Jm`` and ``Jl``, kg m².
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> inertia_scale({"Jm": 0.02, "Jl": 0.08})
+    1.0
+    """
+    jm, jl = COURSE_INERTIAS
+    return (p["Jm"] * p["Jl"] / (p["Jm"] + p["Jl"])) / (jm * jl / (jm + jl))
 
 
 # -- mistakes several sheets recognise ------------------------------------------------------

@@ -8,7 +8,7 @@ import math
 from ...core.control import characteristic_polynomial, pd_gains, pd_loop
 from ...core.model import Joint
 from ...core.stability import critical_bandwidth, held_load
-from .base import Hint, Question, Sheet
+from .base import INERTIA_RANGES, Hint, Question, Sheet
 
 
 def _joint(p):
@@ -64,8 +64,9 @@ SHEET = Sheet(
     title="Close the loop",
     lesson="notebooks/11_close_the_loop.ipynb",
     defaults=dict(k=8.0, c=0.2, Jm=0.02, Jl=0.08, zeta_c=0.7, wb=5.0, wb_high=12.0),
-    ranges=dict(k=(5.0, 16.0, 0.5), c=(0.05, 0.5, 0.05), wb=(2.0, 8.0, 0.5),
-                wb_high=(6.0, 24.0, 1.0)),
+    ranges=dict(k=(5.0, 16.0, 0.1), c=(0.05, 0.5, 0.01), wb=(2.0, 8.0, 0.1),
+                wb_high=(6.0, 24.0, 0.5), **INERTIA_RANGES),
+    scaled=("k", "c"),
     info=dict(k=("N m/rad", "stiffness"), c=("N m s/rad", "coupling damping"),
               Jm=("kg m²", "motor inertia, joint side"), Jl=("kg m²", "load inertia"),
               zeta_c=("", "damping ratio of the rigid-body tuning"),

@@ -14,7 +14,7 @@ import math
 
 from ...core.exact import solve
 from ...core.model import Joint
-from .base import TOTAL_NOT_REDUCED, Hint, Question, Sheet
+from .base import COURSE_INERTIAS, INERTIA_RANGES, TOTAL_NOT_REDUCED, Hint, Question, Sheet
 
 REGIMES = ("undamped", "underdamped", "critical", "overdamped")
 
@@ -45,7 +45,8 @@ def _on_grid(rng, lo, hi, step=0.05):
 def _regimes(p, rng):
     """Pick the regime of c (and of the heavier c2), then damping values that have it."""
     regime = REGIMES[int(rng.choice(4, p=[0.15, 0.4, 0.2, 0.25]))]
-    if regime == "critical":
+    if regime == "critical":  # the course inertias, whose critical damping is on the grid
+        p["Jm"], p["Jl"] = COURSE_INERTIAS
         p["k"] = float(CRITICAL_K[int(rng.integers(0, len(CRITICAL_K)))])
     crit = _c_crit(p)
     c = {"undamped": 0.0, "critical": round(crit, 10),
@@ -55,7 +56,7 @@ def _regimes(p, rng):
     c2 = _on_grid(rng, max(c, 0.05), 0.9 * crit) if rng.random() < 0.4 else None
     if c2 is None:
         c2 = _on_grid(rng, max(c, 1.1 * crit), max(c, 1.1 * crit) + 1.5 * crit)
-    return {"k": p["k"], "c": c, "c2": c2,
+    return {"k": p["k"], "Jm": p["Jm"], "Jl": p["Jl"], "c": c, "c2": c2,
             "c3": _on_grid(rng, 2.0 * crit, 4.0 * crit)}
 
 
@@ -89,7 +90,8 @@ SHEET = Sheet(
     title="Damping regimes",
     lesson="notebooks/04_damping_regimes.ipynb",
     defaults=dict(k=8.0, c=0.2, c2=1.5, c3=2.0, spin=2.0, Jm=0.02, Jl=0.08),
-    ranges=dict(k=(5.0, 16.0, 0.5), spin=(1.0, 3.0, 0.5)),
+    ranges=dict(k=(5.0, 16.0, 0.1), spin=(1.0, 5.0, 0.1), **INERTIA_RANGES),
+    scaled=("k",),
     info=dict(k=("N m/rad", "stiffness"), c=("N m s/rad", "coupling damping"),
               c2=("N m s/rad", "a heavier damper"), c3=("N m s/rad", "a heavy damper"),
               spin=("rad/s", "a speed"),

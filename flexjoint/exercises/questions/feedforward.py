@@ -90,7 +90,7 @@ SHEET = Sheet(
     title="Plan the move",
     lesson="notebooks/12_plan_the_move.ipynb",
     defaults=dict(k=8.0, c=0.2, Jm=0.02, Jl=0.08, D=0.5, T=0.3, ratio=1.2),
-    ranges=dict(k=(5.0, 16.0, 0.5), c=(0.05, 0.3, 0.05), D=(0.2, 1.0, 0.1), T=(0.2, 0.8, 0.05),
+    ranges=dict(k=(5.0, 16.0, 0.1), c=(0.05, 0.3, 0.01), D=(0.2, 1.0, 0.02), T=(0.2, 0.8, 0.01),
                 ratio=(0.7, 1.3, 0.05)),
     info=dict(k=("N m/rad", "stiffness of the model"), c=("N m s/rad", "coupling damping"),
               Jm=("kg m²", "motor inertia, joint side"), Jl=("kg m²", "load inertia"),

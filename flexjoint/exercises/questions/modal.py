@@ -13,7 +13,7 @@ import numpy as np
 
 from ...core.exact import solve
 from ...core.model import Joint, initial_accelerations
-from .base import TOTAL_NOT_REDUCED, Hint, Question, Sheet, doubled
+from .base import INERTIA_RANGES, TOTAL_NOT_REDUCED, Hint, Question, Sheet, doubled
 
 
 def _joint(p):
@@ -61,7 +61,8 @@ def _fixed_text(p):
 def _scenario(p, rng):
     """Half of the class balances the torques (the mean angle stays put), half does not."""
     u2 = p["u"]
-    return {"u2": u2, "load2": u2 if rng.random() < 0.5 else round(u2 / 2, 10)}
+    return {"u2": u2,
+            "load2": u2 if rng.random() < 0.5 else round(u2 / 2, 10)}
 
 
 def _twist_eq(p, u, load):
@@ -73,8 +74,9 @@ SHEET = Sheet(
     title="Common motion and elastic oscillation",
     lesson="notebooks/03_modal_decomposition.ipynb",
     defaults=dict(theta0=0.1, k=8.0, u=0.5, load=0.2, Jm=0.02, Jl=0.08, u2=0.0, load2=0.0),
-    ranges=dict(theta0=(0.05, 0.15, 0.01), k=(5.0, 16.0, 0.5), u=(0.3, 0.8, 0.05),
-                load=(0.1, 0.6, 0.05)),
+    ranges=dict(theta0=(0.05, 0.15, 0.005), k=(5.0, 16.0, 0.1), u=(0.3, 0.8, 0.01),
+                load=(0.1, 0.6, 0.01), **INERTIA_RANGES),
+    scaled=("k",),
     info=dict(theta0=("rad", "initial motor coordinate (q0 = 0, both at rest)"),
               k=("N m/rad", "stiffness"),
               Jm=("kg m²", "motor inertia, joint side"), Jl=("kg m²", "load inertia"),

@@ -18,7 +18,7 @@ import numpy as np
 from ...core.exact import solve
 from ...core.model import Joint
 from ...core.numeric import simulate
-from .base import Hint, Question, Sheet
+from .base import INERTIA_RANGES, Hint, Question, Sheet
 
 
 def _joint(p):
@@ -66,7 +66,8 @@ SHEET = Sheet(
     lesson="notebooks/06_numerical_check.ipynb",
     defaults=dict(k=8.0, theta0=0.1, duration=0.1, h=0.01, h_fine=0.0001, tolerance=1e-7,
                   Jm=0.02, Jl=0.08),
-    ranges=dict(k=(5.0, 16.0, 0.5), theta0=(0.05, 0.15, 0.01)),
+    ranges=dict(k=(5.0, 16.0, 0.1), theta0=(0.05, 0.15, 0.001), **INERTIA_RANGES),
+    scaled=("k",),
     info=dict(k=("N m/rad", "stiffness"), theta0=("rad", "initial twist (q0 = 0, both at rest)"),
               Jm=("kg m²", "motor inertia, joint side"), Jl=("kg m²", "load inertia"),
               duration=("s", "length of the run"), h=("s", "coarse RK4 step"),

@@ -24,7 +24,7 @@ import numpy as np
 from ...core.exact import solve
 from ...core.identify import identify_ringdown
 from ...core.model import Joint
-from .base import Hint, Question, Sheet
+from .base import INERTIA_RANGES, Hint, Question, Sheet
 
 #: Samples in a trace (the setup cell lists them).
 SAMPLES = 400
@@ -72,7 +72,8 @@ SHEET = Sheet(
     title="Identify the joint from a ring-down",
     lesson="notebooks/09_identify_from_a_ringdown.ipynb",
     defaults=dict(k_true=8.0, c_true=0.15, Jm=0.02, Jl=0.08, dt=0.005, twist0=0.1),
-    ranges=dict(k_true=(5.0, 16.0, 0.5), twist0=(0.05, 0.15, 0.01)),
+    ranges=dict(k_true=(5.0, 16.0, 0.1), twist0=(0.05, 0.15, 0.01), **INERTIA_RANGES),
+    scaled=("k_true",),
     info=dict(Jm=("kg m²", "motor inertia, joint side"), Jl=("kg m²", "load inertia"),
               dt=("s", "sampling interval: sample i was taken at t = i·dt"),
               twist=("rad", "the measured twist of a free decay")),

@@ -46,7 +46,7 @@ SHEET = Sheet(
     title="Move without ringing",
     lesson="notebooks/10_move_without_ringing.ipynb",
     defaults=dict(k=8.0, c=0.2, Jm=0.02, Jl=0.08, u=0.5, ratio=1.2),
-    ranges=dict(k=(5.0, 16.0, 0.5), c=(0.05, 0.3, 0.05), u=(0.2, 1.0, 0.05),
+    ranges=dict(k=(5.0, 16.0, 0.1), c=(0.05, 0.3, 0.005), u=(0.2, 1.0, 0.01),
                 ratio=(0.7, 1.3, 0.05)),
     info=dict(k=("N m/rad", "stiffness"), c=("N m s/rad", "coupling damping"),
               Jm=("kg m²", "motor inertia, joint side"), Jl=("kg m²", "load inertia"),

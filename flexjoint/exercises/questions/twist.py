@@ -53,7 +53,7 @@ SHEET = Sheet(
     title="Twist under load",
     lesson="notebooks/02_twist_under_load.ipynb",
     defaults=dict(load=0.5, k=8.0, Jm=0.02, Jl=0.08, twist0=0.1),
-    ranges=dict(load=(0.3, 0.8, 0.05), k=(5.0, 12.0, 0.5), twist0=(0.05, 0.15, 0.01)),
+    ranges=dict(load=(0.2, 1.0, 0.01), k=(4.0, 14.0, 0.1), twist0=(0.02, 0.2, 0.002)),
     info=dict(load=("N m", "signed load torque τl (the load feels −τl)"),
               k=("N m/rad", "stiffness"), k2=("N m/rad", "the doubled stiffness"),
               Jm=("kg m²", "motor inertia, joint side"), Jl=("kg m²", "load inertia"),
