@@ -32,14 +32,18 @@ Student code is hostile input. How a batch runs:
 ``status`` is ``ok``; ``timeout: cell N did not finish within --timeout S
 s; later cells never ran``; ``error: the kernel died in cell N; answers
 before it graded``; or ``error: <reason>`` (not a notebook, unknown sheet,
-...). A notebook that ran but whose answers the grader could not read (its
+...; a notebook whose metadata was lost is graded by what its setup cell says,
+and its note says so). A notebook that ran but whose answers the grader could not read (its
 printing broken, the kernel dead or silent while the grader read, another
 program driving the kernel, the worker failing, ...) is **not graded**: its
 status is ``error: <reason>`` + :data:`flexjoint.grading.scoring.NOT_GRADED`,
 its ``score`` and question columns are blank (never a 0 that looks like the
 student's), and the batch's last lines list it with the command that grades
 it again. Every file of a submitted folder gets a row; two submissions of one
-student and sheet get a ``note``. Each finished submission's row is appended
+student and sheet get a ``note``, and so does a submission that looks like
+another student's (the same file, identical answer-cell code, identical number
+answers not all right: :mod:`flexjoint.grading.similarity`, a hint, never a
+change of score; the batch's last lines list them). Each finished submission's row is appended
 (and flushed) to ``--out``'s journal, ``grades.csv.partial``; the CSV is
 written once, atomically, when the batch ends (the cost per submission does
 not grow with the class). Rows already in ``--out``, or in the journal of a
@@ -64,7 +68,7 @@ from pathlib import Path
 from ..core.validate import UsageError
 from ..exercises.sheets import light_imports, read_roster
 from ..view.progress import Progress
-from . import sandbox
+from . import sandbox, similarity
 from .escape import path_text, shell_word, terminal_text
 from .feedback import write_feedback
 from .freeze import changed_files, freeze, key_of
@@ -72,6 +76,7 @@ from .results import Journal, not_graded, read_rows
 from .runner import GRADER_CELL_TIMEOUT, STARTUP_ALLOWANCE, Runner, new_rundir, remove
 from .scoring import NOT_GRADED, grade_one
 from .submission import (
+    RECOVERED,
     Submission,
     against_roster,
     expand,
@@ -180,6 +185,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
         for i in range(max(1, jobs)):
             slots.put(i)
         running = set()
+        prints = {}  # submission -> what similarity.mark compares it by
 
         def one(sub: Submission):
             if sub.problem:
@@ -214,6 +220,8 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                                           "score": None if sheet else 0,
                                           "max_score": None, "verdicts": {}}, {}
                     row["submission"] = key = path_text(sub.path)
+                    if sub.recovered:
+                        row["note"] = RECOVERED
                     ran = str(sub.path)
                     suspects = sorted({ran} | running)
                     running.discard(ran)
@@ -232,6 +240,9 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                             "with --sandbox bwrap; rows graded before are kept in the CSV")
                     rows[key] = row
                     journal.add(row)
+                    prints[key] = similarity.fingerprint(
+                        sub.sheet, sub.student or key, sub.digest, sub.cells,
+                        graded.get("verdicts") if graded.get("score") is not None else None)
                     if feedback is not None:
                         try:
                             write_feedback(sub, graded, result, feedback)
@@ -248,6 +259,15 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
             except GradingStopped:
                 runner.stop()
                 raise
+        try:
+            for p in paths:  # the batch's files graded before: their code, read again
+                k = path_text(p)
+                if k in rows and k not in prints:
+                    prints[k] = similarity.kept_print(p, k, rows[k])
+            similarity.mark(rows, prints)
+        except Exception as exc:  # a hint, never the batch
+            if log:
+                log(f"similarity hints not written ({type(exc).__name__}: {exc})")
         finished = True
     finally:
         if meter is not None:
@@ -366,6 +386,8 @@ def run(args) -> int:
     again = [p for p in paths if not_graded(rows.get(path_text(p), {}))]
     _say(f"{len(paths)} submissions, {ok} ok" + (f", {len(again)} not graded" if again else "")
          + f"; grades in {out}")
+    for line in similarity.flagged(rows, [path_text(p) for p in paths]):
+        _say(line)
     if again:
         _say("not graded (the grader could not read their answers; their score is blank, not 0): "
              + ", ".join(str(p) for p in again))

@@ -4,7 +4,10 @@
 (every file of a folder gets a row); :func:`prepare` reads one file into a
 :class:`Submission` -- its sheet, variant, student and code cells -- or the
 problem that makes it an ``error:`` row; :func:`against_roster` grades it as
-the variant the roster issued.
+the variant the roster issued. A notebook whose metadata was lost (its cells
+pasted into a new file) is recognised by its setup cell
+(:func:`from_setup_cell`: the ``Checker(...)`` call is parsed, never run), and
+its row's note says so (:data:`RECOVERED`).
 
 No file stops, hangs or doubles the batch: folders are walked without
 recursion (a folder deeper than :data:`MAX_DEPTH` is a row of its own, links
@@ -17,8 +20,13 @@ of the submitted folders, so neither is graded.
 
 from __future__ import annotations
 
+import ast
+import hashlib
+import json
+import re
 import os
 import stat
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -27,7 +35,8 @@ from ..exercises.questions import SHEETS
 from .escape import path_text, terminal_text
 
 __all__ = ["NOTEBOOK_SUFFIX", "MAX_FILE", "MAX_DEPTH", "Submission", "prepare", "against_roster",
-           "graded_seed", "expand", "same_files"]
+           "graded_seed", "expand", "same_files", "code_cells", "from_setup_cell", "RECOVERED",
+           "MAX_SETUP"]
 
 
 #: Largest submitted file read, bytes.
@@ -36,6 +45,10 @@ MAX_FILE = 20 << 20
 MAX_DEPTH = 64
 #: Suffixes read as notebooks (case does not matter).
 NOTEBOOK_SUFFIX = ".ipynb"
+#: The note of a submission whose sheet and variant were read from its setup cell.
+RECOVERED = "sheet and variant read from the setup cell; notebook metadata missing"
+#: Longest cell parsed for a setup cell, characters (a setup cell with measured data is ~20 kB).
+MAX_SETUP = 200_000
 
 
 @dataclass
@@ -60,6 +73,10 @@ class Submission:
         The ``error: ...`` status that keeps it from running, if any.
     issued : int or None
         The roster's seed, when it differs from the claimed one.
+    recovered : bool
+        The sheet and variant were read from the setup cell (the metadata was lost).
+    digest : str
+        SHA-256 of the file's bytes, hex ("" when it was not read).
     """
     path: Path
     sheet: object = None
@@ -69,6 +86,8 @@ class Submission:
     sources: list = field(default_factory=list)  # every cell's source, for messages
     problem: str | None = None
     issued: int | None = None  # the roster's seed, when it differs from the claimed one
+    recovered: bool = False
+    digest: str = ""
 
 
 def prepare(path: Path) -> Submission:
@@ -92,6 +111,7 @@ def prepare(path: Path) -> Submission:
     data = _read(path, sub)
     if data is None:
         return sub
+    sub.digest = hashlib.sha256(data).hexdigest()
     try:
         nb = nbformat.reads(data.decode("utf-8"), as_version=4)
     except UnicodeDecodeError:
@@ -115,9 +135,15 @@ def prepare(path: Path) -> Submission:
             sub.cells.append([i, cell["source"]])
     meta = nb.get("metadata", {}).get("flexjoint") if isinstance(nb.get("metadata"), dict) else None
     if not isinstance(meta, dict) or "sheet" not in meta:
-        sub.problem = ("error: unknown sheet (no flexjoint metadata; use a sheet from "
-                       "build-exercises)")
-        return sub
+        meta, problem = from_setup_cell(sub.cells)
+        if problem:
+            sub.problem = problem
+            return sub
+        if meta is None:
+            sub.problem = ("error: unknown sheet (no flexjoint metadata, and no setup cell "
+                           "with check = Checker(...); use a sheet from build-exercises)")
+            return sub
+        sub.recovered = True
     sid = meta.get("sheet")
     if not isinstance(sid, str) or sid not in SHEETS:
         sub.problem = f"error: unknown sheet {str(sid)[:60]!r}"
@@ -237,6 +263,119 @@ def _read(path: Path, sub: Submission):
         sub.problem = f"error: the file is larger than {MAX_FILE >> 20} MB"
         return None
     return b"".join(chunks)
+
+
+#: The setup cell's first line: ``# Sheet ID, variant N[ for STUDENT]. ...``.
+_SETUP_LINE = re.compile(r"#\s*Sheet\s+(\S+),\s*variant\s+(\S+?)(?:\s+for\s+([^\s.]+(?:\.[^\s.]+)*))?\.")
+
+
+def _checker_call(tree):
+    """The first ``Checker(...)`` call of a parsed cell, or None."""
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call):
+            f = node.func
+            name = f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) \
+                else None
+            if name == "Checker":
+                return node
+    return None
+
+
+def from_setup_cell(cells) -> tuple[dict | None, str | None]:
+    """The sheet, variant and student a notebook's setup cell names, read without running it.
+
+    The setup cell (:func:`flexjoint.exercises.sheets.setup_source`) makes the checker,
+    ``check = Checker('02_twist_under_load', variant=123)``, under the comment ``# Sheet
+    02_twist_under_load, variant 123 for ada. ...``. The first code cell with a
+    ``Checker(...)`` call is parsed with :mod:`ast` (at most :data:`MAX_SETUP` characters;
+    nothing of it is run) and only literals are read: the sheet id a string, the variant a
+    whole number >= 0 (``variant=`` or the second argument; 0 when absent, as for
+    ``Checker``); the student comes from the comment, when it names one.
+
+    Parameters
+    ----------
+    cells : list of [int, str]
+        ``[cell number, source]`` of the notebook's code cells.
+
+    Returns
+    -------
+    (dict or None, str or None)
+        ``{"sheet", "seed", "student"}`` and None; or None and the ``error:`` status of a
+        setup cell that names no known sheet or no whole-number variant; or (None, None)
+        when no cell makes a checker.
+    """
+    for number, source in cells:
+        if "Checker" not in source[:MAX_SETUP]:
+            continue
+        if len(source) > MAX_SETUP:
+            continue
+        try:
+            with warnings.catch_warnings():  # e.g. an invalid escape in the student's text
+                warnings.simplefilter("ignore")
+                call = _checker_call(ast.parse(source))
+        except (SyntaxError, ValueError, RecursionError, MemoryError):
+            continue
+        if call is None:
+            continue
+        where = f"in the setup cell (cell {number}; the notebook metadata is missing)"
+        args = list(call.args)
+        sid = args[0] if args else next((k.value for k in call.keywords if k.arg == "sheet_id"),
+                                        None)
+        if not (isinstance(sid, ast.Constant) and isinstance(sid.value, str)):
+            return None, f"error: the setup cell's Checker(...) names no sheet {where}"
+        if sid.value not in SHEETS:
+            return None, f"error: unknown sheet {sid.value[:60]!r} {where}"
+        variant = args[1] if len(args) > 1 else next(
+            (k.value for k in call.keywords if k.arg == "variant"), None)
+        if variant is None:
+            seed = 0
+        elif (isinstance(variant, ast.Constant) and type(variant.value) is int
+              and variant.value >= 0):
+            seed = variant.value
+        else:
+            text = ast.get_source_segment(source, variant) or "?"
+            return None, (f"error: bad variant {text[:40]!r} {where}: not a whole number >= 0")
+        line = _SETUP_LINE.match(source.lstrip())
+        student = line.group(3) if line and line.group(1) == sid.value else None
+        return {"sheet": sid.value, "seed": seed, "student": student}, None
+    return None, None
+
+
+def code_cells(path: Path) -> tuple[str, list]:
+    """A file's SHA-256 and its code cells, read as plain JSON (no validation, nothing run).
+
+    For comparing a submission graded by an earlier batch (:mod:`flexjoint.grading.similarity`):
+    cheaper than :func:`prepare`, and as safe (only a regular file is opened, at most
+    :data:`MAX_FILE` bytes).
+
+    Parameters
+    ----------
+    path : Path
+
+    Returns
+    -------
+    (str, list of [int, str])
+        The hex digest ("" when the file cannot be read) and ``[cell number (1-based),
+        source]`` of each code cell (empty when it is not a notebook).
+    """
+    data = _read(path, Submission(path))
+    if data is None:
+        return "", []
+    digest = hashlib.sha256(data).hexdigest()
+    try:
+        nb = json.loads(data.decode("utf-8"))
+    except (UnicodeDecodeError, ValueError, RecursionError):
+        return digest, []
+    cells = nb.get("cells") if isinstance(nb, dict) else None
+    out = []
+    for i, cell in enumerate(cells if isinstance(cells, list) else [], start=1):
+        if isinstance(cell, dict) and cell.get("cell_type") == "code":
+            source = cell.get("source")
+            if isinstance(source, list) and all(isinstance(x, str) for x in source):
+                source = "".join(source)
+            if isinstance(source, str):
+                out.append([i, source])
+    return digest, out
 
 
 def against_roster(sub: Submission, roster: dict) -> None:
