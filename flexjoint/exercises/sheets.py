@@ -38,12 +38,13 @@ from pathlib import Path
 
 from ..core.validate import UsageError
 from ..view.progress import Progress
-from .questions import SHEETS, Question, Sheet
+from .questions import SHEETS, Question, Sheet, seed_for
 from .questions import sheet as _sheet
 from .roster import read_roster
 
 __all__ = ["BEGIN", "END", "HOW", "how_it_works", "setup_source", "placeholder", "strip_solution",
-           "defined_names", "read_roster", "light_imports", "make_variant", "build_exercise", "add_arguments", "run"]
+           "defined_names", "read_roster", "light_imports", "make_variant", "build_exercise", "add_arguments", "run",
+           "same_numbers"]
 
 def light_imports():
     """Skip jsonschema's IRI format checker (1.5-2.5 s to import here, never used
@@ -409,6 +410,46 @@ def _update_solution(path, nb) -> bool:
     return True
 
 
+def same_numbers(students) -> str | None:
+    """Why a roster's variants are not all distinct, or None: two students with one sheet's numbers.
+
+    Two students whose setup cells show the same numbers on a sheet have the same answer
+    key there. The draws make that rare (``tests/exercises/test_distinct_variants.py``);
+    when it happens, a student whose seed comes from their id (no ``seed`` in the roster)
+    gets a seed that is free on every sheet proposed instead. Students who all have a seed
+    of the instructor's own (e.g. 0 for everyone) are left as they are.
+
+    Parameters
+    ----------
+    students : list of (str, int)
+        Student id and variant seed, as :func:`read_roster` returns them.
+
+    Returns
+    -------
+    str or None
+        One sentence for ``--roster``, naming the sheet, the students and the seed to give.
+    """
+    def numbers(sheet, seed):
+        return repr(sorted(sheet.shown(seed).items()))
+
+    taken = {sid: {} for sid in SHEETS}
+    for student, seed in students:
+        for sid, sheet in SHEETS.items():
+            key = numbers(sheet, seed)
+            other = taken[sid].setdefault(key, (student, seed))
+            derived = [who for who, s in (other, (student, seed))
+                       if other[0] != student and seed_for(who) == s]
+            if derived:
+                who = derived[-1]
+                free = next(s for n in range(1, 1000)
+                            if all(numbers(sh, s := seed_for(f"{who}#{n}")) not in taken[i]
+                                   for i, sh in SHEETS.items()))
+                return (f"students {other[0]} and {student} would get the same numbers on sheet "
+                        f"{sid} (the same answers); give {who} another variant: seed {free} in "
+                        "the roster's seed column")
+    return None
+
+
 def add_arguments(parser):
     """Add the ``build-exercises`` options to a subcommand parser.
 
@@ -485,7 +526,11 @@ def run(args) -> int:
             raise UsageError("--roster needs --out DIR")
         if args.check:
             raise UsageError("--check compares exercises/ with the solutions; do not give --roster")
-        jobs = [(Path(args.out) / sid, seed, sid) for sid, seed in read_roster(Path(args.roster))]
+        students = read_roster(Path(args.roster))
+        clash = same_numbers(students)
+        if clash:
+            raise UsageError(f"--roster: {clash}")
+        jobs = [(Path(args.out) / sid, seed, sid) for sid, seed in students]
     else:
         jobs = [(Path(args.out or "exercises"), 0, None)]
     problems, written = [], 0

@@ -17,10 +17,13 @@ for the roster's ``seed`` column that gives them numbers of their own.
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from flexjoint.exercises.checks import make_key
 from flexjoint.exercises.questions import SHEETS, seed_for
+from flexjoint.exercises.sheets import same_numbers
 
 pytestmark = pytest.mark.slow
 
@@ -62,3 +65,24 @@ def test_no_two_students_of_200_share_a_whole_key(sid, roster_seeds):
     groups = sharing(SHEETS[sid], roster_seeds)
     shared = sorted(ROSTER[i] for g in groups for i in g)
     assert not shared, f"{len(shared)} of {len(ROSTER)} students share their whole key: {shared[:6]}"
+
+
+def test_the_200_roster_passes_the_check_build_exercises_makes():
+    assert same_numbers([(s, seed_for(s)) for s in ROSTER]) is None
+
+
+def test_build_exercises_refuses_two_students_with_the_same_numbers(fjx, tmp_path):
+    roster = tmp_path / "roster.csv"
+    roster.write_text(f"student,seed\nada,\nbob,{seed_for('ada')}\n")  # bob: ada's numbers
+    r = fjx.flexjoint("build-exercises", "--roster", roster, "--out", tmp_path / "out")
+    assert r.returncode == 2 and not (tmp_path / "out").exists()
+    first = next(iter(SHEETS))
+    line = r.stderr.strip().splitlines()[-1]
+    assert (f"--roster: students ada and bob would get the same numbers on sheet {first} (the "
+            "same answers); give ada another variant: seed ") in line
+    seed = int(re.search(r"another variant: seed (\d+) in the roster's seed column$", line)[1])
+    # the seed it proposes gives ada numbers of her own on every sheet
+    assert same_numbers([("ada", seed), ("bob", seed_for("ada"))]) is None
+    assert all(SHEETS[s].shown(seed) != SHEETS[s].shown(seed_for("ada")) for s in SHEETS)
+    # a seed of the instructor's own for everyone (the standard numbers, say) is theirs to give
+    assert same_numbers([("ada", 0), ("bob", 0)]) is None
