@@ -42,7 +42,7 @@ from ..exercises.questions import SHEETS
 from .escape import terminal_text
 from .submission import code_cells
 
-__all__ = ["MIN_TOKENS", "MIN_ANSWERS", "SHOWN", "Print", "normal_code", "fingerprint",
+__all__ = ["MIN_TOKENS", "MIN_ANSWERS", "SHOWN", "MAX_CELL", "Print", "normal_code", "fingerprint",
            "kept_print", "common_limit", "mark", "flagged", "PREFIX"]
 
 #: Fewest Python tokens (comments and layout not counted) of a cell whose copy is a hint.
@@ -53,6 +53,8 @@ MIN_ANSWERS = 3
 SHOWN = 3
 #: How a similarity hint starts in the note.
 PREFIX = "similar to "
+#: Longest cell tokenized, characters; a longer one is compared line by line (cheaper).
+MAX_CELL = 100_000
 
 _SKIP = {tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT, tokenize.DEDENT,
          tokenize.ENDMARKER, tokenize.ENCODING}
@@ -101,8 +103,9 @@ def normal_code(source: str) -> tuple[str, int]:
     (str, int)
         The tokens joined by single spaces (indentation and line ends kept as
         markers, so blocks still differ), and how many tokens it has, ``...`` not
-        counted. Source that does not tokenize (a magic, an unclosed string) is
-        compared line by line, ``#`` to the end of a line dropped.
+        counted. Source that does not tokenize (a magic, an unclosed string) or
+        is longer than :data:`MAX_CELL` is compared line by line, ``#`` to the end
+        of a line dropped.
 
     Examples
     --------
@@ -112,8 +115,10 @@ def normal_code(source: str) -> tuple[str, int]:
     True
     """
     try:
+        if len(source) > MAX_CELL:
+            raise ValueError("too long to tokenize")
         toks = list(tokenize.generate_tokens(io.StringIO(source).readline))
-    except (tokenize.TokenError, SyntaxError, ValueError):
+    except (tokenize.TokenError, SyntaxError, ValueError, RecursionError):
         lines = [" ".join(line.split("#", 1)[0].split()) for line in source.splitlines()]
         lines = [x for x in lines if x]
         return "\n".join(lines), sum(len(x.split()) for x in lines)

@@ -4,8 +4,9 @@ Variants spread the damping over all four regimes -- undamped, underdamped,
 critical, overdamped -- so a class does not share one answer: a variant
 first picks the regime, then a damping coefficient on the 0.05 N m s/rad grid
 that has it. Critical damping needs c = 2√(kμ) exactly, so those variants
-take a stiffness for which that is a grid value (k = 10 or 22.5 N m/rad with
-the course inertias: c_crit = 0.8 or 1.2 N m s/rad).
+take the course inertias and a stiffness for which that is a grid value
+(k = 10 or 22.5 N m/rad: c_crit = 0.8 or 1.2 N m s/rad); the others draw
+the inertias too (:data:`~flexjoint.exercises.questions.base.INERTIA_RANGES`).
 """
 
 from __future__ import annotations

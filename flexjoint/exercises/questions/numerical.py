@@ -3,7 +3,10 @@
 Errors are the largest twist error over the whole run, not the error at one
 instant: at one instant the error passes through zero as the phase of the
 oscillation changes, so a ratio of two such errors can say almost anything;
-the largest error over the run gives RK4's order, 4.0–4.1, for every variant.
+the largest error over the run gives RK4's order, 4.0–4.1, for every variant
+(a variant draws the inertias too, its stiffness scaled so that ωn spans what it
+does with the course inertias: the order depends on ωn h; the run's length stays
+0.1 s, since with another the largest error's phase can put the order below 4).
 Measured this way it is 4.009 at the least, so the order is checked to 4
 significant figures: the textbook 4 is accepted only where it is what is
 measured, and elsewhere gets the hint to measure it.

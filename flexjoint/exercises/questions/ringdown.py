@@ -11,7 +11,9 @@ The damping is heavy enough to tell the damped frequency ωd of the trace from
 the natural frequency ωn it asks for: a variant draws its damping ratio ζ
 from 0.20 to 0.30, so ωn exceeds ωd by 2.1 % to 4.8 % -- twice the tolerance
 of ``omega_n_id`` (1 %) at least, beyond what an estimate from the peaks
-misses by -- and μωd² misses k by twice its tolerance (2 %).
+misses by -- and μωd² misses k by twice its tolerance (2 %). A variant draws
+the inertias too, its stiffness scaled with them so ωn spans what it does with
+the course inertias.
 """
 
 from __future__ import annotations
