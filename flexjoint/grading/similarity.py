@@ -4,7 +4,8 @@ After a batch is graded, :func:`mark` adds a hint to the ``note`` of each row
 that shares with another student's submission of the same sheet
 
 * the **same file** (the bytes' SHA-256): one notebook handed in under two names
-  or by two students;
+  or by two students (not the sheet handed in blank: it has code or answers of
+  the student's);
 * **identical answer-cell code**: a code cell of at least :data:`MIN_TOKENS`
   Python tokens that is the same once comments, blank lines and spacing are
   removed (:func:`normal_code`). A placeholder or a check cell is shorter; a cell
@@ -223,7 +224,7 @@ def _groups(prints: dict):
     per_sheet = {}
     for key, p in prints.items():
         per_sheet[p.sheet] = per_sheet.get(p.sheet, 0) + 1
-        if p.digest:
+        if p.digest and (p.cells or p.answers is not None):  # not a sheet handed in blank
             buckets.setdefault(("file", p.digest), {})[key] = []
         for h, number in p.cells.items():
             buckets.setdefault(("code", p.sheet, h), {}).setdefault(key, []).append(number)

@@ -104,6 +104,8 @@ def graded(fjx, tmp_path_factory):
     add("unknown.ipynb", unknown)
     nometa = fjx.read(fjx.EXERCISES / "02_twist_under_load.ipynb")
     del nometa.metadata["flexjoint"]
+    # and no setup cell either (with one, the sheet is read from it: test_identity.py)
+    nometa.cells = [c for c in nometa.cells if "Checker(" not in c.source]
     add("nometa.ipynb", nometa)
     # per-student variants from a roster
     roster = d / "roster.csv"

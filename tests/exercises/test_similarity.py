@@ -92,6 +92,10 @@ def test_an_identical_file_is_a_hint_and_another_hint_part_is_kept():
                                        "similar to y.ipynb: identical file")
     mark(rows, prints)  # written again, not twice
     assert rows["x.ipynb"]["note"].count("similar to") == 1
+    # the sheet handed in blank twice is the same file, but nothing of a student's is copied
+    blank = {"x.ipynb": fingerprint(S2, "x.ipynb", "abc", [[4, "hold_u = ..."]]),
+             "y.ipynb": fingerprint(S2, "y.ipynb", "abc", [[4, "hold_u = ..."]])}
+    assert mark(rows_for(blank), blank) == []
 
 
 def test_answers_identical_and_not_all_right_are_a_hint_right_ones_of_one_variant_are_not():
@@ -136,7 +140,8 @@ def test_a_hint_a_batch_could_not_check_again_is_kept():
 def test_names_in_a_hint_cannot_break_the_note():
     """A ';' (the note's separator) and control characters in a name are escaped."""
     bad = "x;\x1b[31m; y.ipynb"
-    prints = {bad: fingerprint(S2, bad, "d", []), "z.ipynb": fingerprint(S2, "z", "d", [])}
+    prints = {bad: fingerprint(S2, bad, "d", [[4, WORK]]),
+              "z.ipynb": fingerprint(S2, "z", "d", [[4, WORK]])}
     rows = rows_for(prints)
     mark(rows, prints)
     note = rows["z.ipynb"]["note"]
