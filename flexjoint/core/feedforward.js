@@ -226,6 +226,7 @@ export class Feedforward {
       let lo = grid[i], hi = grid[i + 1], flo = f[i];
       for (let n = 0; n < 80; n++) {
         const mid = 0.5 * (lo + hi);
+        if (mid === lo || mid === hi) break;  // adjacent floats: more halving changes nothing
         const fm = slope(mid);
         if ((fm < 0.0) === (flo < 0.0)) {
           lo = mid;

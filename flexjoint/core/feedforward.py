@@ -486,6 +486,8 @@ class Feedforward:
         lo, hi, flo = grid[change], grid[change + 1], f[change]
         for _ in range(80):   # the bracket halves each time: 2**-80 < one float's spacing
             mid = 0.5 * (lo + hi)
+            if np.all((mid == lo) | (mid == hi)):
+                break   # every bracket is two adjacent floats: more halving changes nothing
             fm = slope(mid)
             left = (fm < 0.0) == (flo < 0.0)   # the root is right of mid
             lo, flo = np.where(left, mid, lo), np.where(left, fm, flo)
