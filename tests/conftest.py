@@ -33,7 +33,9 @@ def expm_state(joint, t, x0, u=0.0, load=0.0):
     A = augmented_matrix(joint, u, load)
     z0 = np.append(np.asarray(x0, dtype=float), 1.0)
     t = np.asarray(t, dtype=float)
-    out = np.array([expm(A * ti) @ z0 for ti in t.ravel()]).T[:4]
+    # one batched call: scipy exponentiates each (5, 5) slice as it would alone (the same
+    # numbers as a loop over the times, bit for bit), without a Python call per time
+    out = (expm(A[None] * t.reshape(-1, 1, 1)) @ z0).T[:4]
     return out.reshape((4,) + t.shape)
 
 

@@ -46,6 +46,24 @@ def exact(expm_state, s, t, theta0=0.0, u=0.0, load=0.0, c=0.0, k=None, Jm=None,
     return expm_state(joint, t, [theta0, 0.0, 0.0, 0.0], u, load)
 
 
+def exact_steps(expm_state, s, h, n, theta0=0.0, c=0.0):
+    """[theta, q, theta_dot, q_dot] at the times h, 2h, ..., nh, shape (4, n), with no torque.
+
+    The state after one step h is linear in the state before it: its matrix E has for
+    columns the matrix-exponential states at h from each unit state, and its powers give
+    the states at every step (a matrix product a step, where the matrix exponential costs
+    half a millisecond at each time). They agree with :func:`exact` at each time to n
+    roundings, far below the RK4 and Simpson errors the sheets ask about.
+    """
+    joint = SimpleNamespace(k=s.k, c=c, Jm=s.Jm, Jl=s.Jl)
+    E = np.column_stack([expm_state(joint, h, unit) for unit in np.eye(4)])
+    x, out = np.array([theta0, 0.0, 0.0, 0.0]), np.empty((4, n))
+    for i in range(n):
+        x = E @ x
+        out[:, i] = x
+    return out
+
+
 # -- the reference student, one function per sheet --------------------------------------
 def answers_01(s, expm_state):
     Jm = s.N ** 2 * s.J_rotor
@@ -112,8 +130,8 @@ def answers_05(s, expm_state):
     loss = e0 - energy(exact(expm_state, s, s.time, s.theta0, c=s.c))
 
     def simpson(n):
-        nodes = np.linspace(0.0, s.time, n + 1)
-        x = exact(expm_state, s, nodes, s.theta0, c=s.c)
+        x = np.column_stack([[s.theta0, 0.0, 0.0, 0.0],
+                             exact_steps(expm_state, s, s.time / n, n, s.theta0, c=s.c)])
         f = s.c * (x[2] - x[3]) ** 2
         return s.time / n / 3 * (f[0] + 4 * f[1:-1:2].sum() + 2 * f[2:-1:2].sum() + f[-1])
 
@@ -144,13 +162,20 @@ def answers_06(s, expm_state):
         return list(y + h / 6 * (a + 2 * b + 2 * cc + d))
 
     def worst(h):
+        # The joint is linear, so one RK4 step of size h is the matrix M below (the exponential's
+        # Taylor series to h**4, which is what the four stages of step() add up to); its powers
+        # give the same states as stepping, to rounding, at a matrix product a step.
         n = round(s.duration / h)
-        ref = exact(expm_state, s, h * np.arange(1, n + 1), s.theta0)
-        y, out = [s.theta0, 0.0, 0.0, 0.0], 0.0
+        ref = exact_steps(expm_state, s, h, n, s.theta0)
+        A = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0],
+                      [-s.k / s.Jm, s.k / s.Jm, 0.0, 0.0], [s.k / s.Jl, -s.k / s.Jl, 0.0, 0.0]])
+        hA, eye = h * A, np.eye(4)
+        M = eye + hA @ (eye + hA / 2 @ (eye + hA / 3 @ (eye + hA / 4)))
+        y, twist = np.array([s.theta0, 0.0, 0.0, 0.0]), np.empty(n)
         for i in range(n):
-            y = step(s.k, 0.0, y, h)
-            out = max(out, abs((y[0] - y[1]) - (ref[0, i] - ref[1, i])))
-        return out
+            y = M @ y
+            twist[i] = y[0] - y[1]
+        return float(np.max(np.abs(twist - (ref[0] - ref[1]))))
 
     e = worst(s.h)
     return {
@@ -232,7 +257,9 @@ def answers_11(s, expm_state):
     def poly(k, c, Jm, Jl, Kp, Kd, on_load):
         D = [Jm * Jl, c * (Jm + Jl), k * (Jm + Jl)]
         N = [c, k] if on_load else [Jl, c, k]
-        return list(np.polyadd(np.polymul([1.0, 0.0, 0.0], D), np.polymul([Kd, Kp], N)))
+        motion, control = np.convolve([1.0, 0.0, 0.0], D), np.convolve([Kd, Kp], N)
+        motion[len(motion) - len(control):] += control  # highest power first: align the ends
+        return list(motion)
 
     def unstable(wb):
         a = poly(s.k, s.c, s.Jm, s.Jl, J * wb * wb, 2 * s.zeta_c * J * wb, 1)
@@ -243,6 +270,8 @@ def answers_11(s, expm_state):
         lo, hi = hi, 2 * hi
     for _ in range(80):
         mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break  # adjacent floats: halving again changes nothing
         lo, hi = (lo, mid) if unstable(mid) else (mid, hi)
     return {
         "Kp": J * s.wb ** 2, "Kd": 2 * s.zeta_c * J * s.wb, "loop_polynomial": poly,
