@@ -6,6 +6,17 @@
 import { CannotCompute } from "./validate.js";
 
 
+/** The fine grid's arrays, kept for the next call of the same size (module-private). */
+let kept = null;
+
+function fineScratch(n) {
+  if (kept === null || kept.t.length !== n) {
+    kept = { t: new Float64Array(n), rate: new Float64Array(n),
+      rows: [new Float64Array(n), new Float64Array(n), new Float64Array(n)] };
+  }
+  return kept;
+}
+
 /**
  * Damper loss from 0 to every instant of an evenly spaced response, J
  * (energy.cumulative_damper_loss): each grid interval split into `substeps` Simpson panels
@@ -29,10 +40,11 @@ export function cumulativeDamperLoss(response, substeps = 2) {
   if (c === 0) return out;
   const panels = 2 * substeps;
   // The fine grid is linspace's, so its twist rate can come from the cheaper evenly spaced
-  // basis (exact.js, Response.onLinspace): the same values to a few last places.
-  const fineResponse = response.onLinspace(t[t.length - 1], (t.length - 1) * panels + 1);
-  const fine = fineResponse.t;
-  const power = fineResponse.twist_rate;  // its own array: the local response is discarded
+  // basis (exact.js, Response.twistRateOnLinspace): the same values to a few last places,
+  // in arrays kept from one call to the next.
+  const scratch = fineScratch((t.length - 1) * panels + 1);
+  const power = response.twistRateOnLinspace(t[t.length - 1], scratch);
+  const fine = scratch.t;
   for (let i = 0; i < power.length; i++) power[i] = c * power[i] * power[i];
   const h = fine[1] - fine[0];
   const third = h / 3.0;

@@ -168,14 +168,16 @@ class TwistMode {
    * ea + ed + ea ed), so nothing accumulates from one instant to the next. Only for grids
    * built by linspace from 0 (Response.onLinspace).
    * @param {Float64Array} t linspace(0, stop, n), n >= 2, s.
+   * @param {Float64Array[]} [into] rows of length n to fill (three), instead of new ones.
    * @returns {Float64Array[]} the basis rows, each of length n.
    */
-  basisOnLinspace(t) {
+  basisOnLinspace(t, into) {
     const n = t.length;
     const A = Math.min(LINSPACE_ANCHOR, n);
     const h = t[1];
     const rate = this.rate;
-    const Em1 = new Float64Array(n);
+    const row = (i) => (into ? into[i] : new Float64Array(n));
+    const Em1 = row(0);
     for (let i = 0; i < n; i++) Em1[i] = Math.expm1(t[i] * rate);
     if (this.oscillatory) {
       const half = this.halfWd;
@@ -185,8 +187,8 @@ class TwistMode {
         cs[s] = Math.cos(half * (s * h));
         sn[s] = Math.sin(half * (s * h));
       }
-      const T2G = new Float64Array(n);
-      const TG = new Float64Array(n);
+      const T2G = row(1);
+      const TG = row(2);
       for (let a = 0; a < n; a += A) {
         const phi = t[a] * half;
         const sa = Math.sin(phi);
@@ -202,7 +204,7 @@ class TwistMode {
       }
       return [Em1, T2G, TG];
     }
-    const R = new Float64Array(n);
+    const R = row(1);
     if (this.gamma === 0.0) {
       for (let i = 0; i < n; i++) R[i] = (Em1[i] + 1.0) * t[i];
       return [Em1, R];
@@ -293,9 +295,9 @@ class Experiment {
     return this.combine(basis, row, start);
   }
 
-  combine(basis, row, start) {
+  combine(basis, row, start, into) {
     const n = basis[0].length;
-    const out = new Float64Array(n);
+    const out = into || new Float64Array(n);
     const base = row * this.ncol + this.poly;
     const w0 = this.coefficients[base];
     const w1 = this.coefficients[base + 1];
@@ -381,6 +383,23 @@ export class Response {
    * @returns {Response}
    */
   onLinspace(stop, n) { return new Response(this._x, linspace(0.0, stop, n), true); }
+
+  /**
+   * The twist rate on linspace(0, stop, n), rad/s, written into `scratch`'s arrays (as
+   * onLinspace(stop, n).twist_rate, without allocating): for a caller that redoes it on every
+   * frame and needs only the numbers (cumulativeDamperLoss), since fresh arrays each frame
+   * make a busy page's browser collect garbage far more often.
+   * @param {number} stop last time, s (finite, >= 0, within the times already checked).
+   * @param {{t: Float64Array, rows: Float64Array[], rate: Float64Array}} scratch arrays of
+   *   length n >= 2 (three rows).
+   * @returns {Float64Array} `scratch.rate`, filled.
+   */
+  twistRateOnLinspace(stop, scratch) {
+    const x = this._x;
+    const t = linspace(0.0, stop, scratch.t.length, scratch.t);
+    if (stop > x.checkedUntil) x.checkRange(stop);
+    return x.combine(x.mode.basisOnLinspace(t, scratch.rows), 9, x.twist_rate0, scratch.rate);
+  }
 
   /** @type {import("./model.js").Joint} */
   get joint() { return this._x.joint; }

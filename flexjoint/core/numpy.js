@@ -8,10 +8,11 @@ import { pow10 } from "./libm.js";
  * @param {number} start
  * @param {number} stop
  * @param {number} num number of points (>= 0).
+ * @param {Float64Array} [into] an array of length num to fill instead of a new one.
  * @returns {Float64Array} length num.
  */
-export function linspace(start, stop, num) {
-  const y = new Float64Array(num);
+export function linspace(start, stop, num, into) {
+  const y = into || new Float64Array(num);
   const div = num - 1;
   const delta = stop - start;
   if (div > 0) {

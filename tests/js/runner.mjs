@@ -53,8 +53,14 @@ const OPS = {
   // a `joint` that is not a Joint (the refusal)
   solveRaw: ({ joint, t }) => pick(solve(joint, t), ["twist"]),
   // the fields on linspace(0, stop, n) by the evenly spaced basis (the lab's grids)
-  solveOnLinspace: ({ joint, inputs, stop, n, fields }) =>
-    pick(solve(new Joint(joint), 0.0, inputs).onLinspace(stop, n), fields),
+  solveOnLinspace: ({ joint, inputs, stop, n, fields }) => {
+    const r = solve(new Joint(joint), 0.0, inputs);
+    const scratch = { t: new Float64Array(n), rate: new Float64Array(n),
+      rows: [new Float64Array(n), new Float64Array(n), new Float64Array(n)] };
+    // the allocation-free twin of the twist rate must give the same numbers
+    return { ...pick(r.onLinspace(stop, n), fields),
+      twist_rate_into: Float64Array.from(r.twistRateOnLinspace(stop, scratch)) };
+  },
   // the same experiment at several scalar times (Response.at)
   solveAt: ({ joint, t, times, inputs, fields }) => {
     const r = solve(new Joint(joint), t, inputs);

@@ -312,6 +312,7 @@ def test_every_field_agrees_on_linspace(experiments):
     worst = {}
     for case, (want, scales), got in zip(cases, reference, results):
         assert "ok" in got, (case, got)
+        assert np.array_equal(got["ok"]["twist_rate_into"], got["ok"]["twist_rate"]), case
         for name in fields:
             err = float(np.max(np.abs(np.asarray(got["ok"][name]) - want[name]))) / scales[name]
             worst[name] = max(worst.get(name, 0.0), err)
