@@ -68,9 +68,12 @@ from . import sandbox
 from .escape import path_text, shell_word, terminal_text
 from .feedback import write_feedback
 from .freeze import changed_files, freeze, key_of
-from .results import Journal, not_graded, read_rows
+from .identity import Plan, mtime, resume
+from .rescore import rescore
+from .results import DUPLICATES, Journal, not_graded, read_rows
 from .runner import GRADER_CELL_TIMEOUT, STARTUP_ALLOWANCE, Runner, new_rundir, remove
 from .scoring import NOT_GRADED, grade_one
+from .store import AnswerStore, make_record, read_answers
 from .submission import (
     Submission,
     against_roster,
@@ -91,7 +94,8 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                 feedback: Path | None = None, regrade: bool = False, log=None,
                 roster: dict | None = None, sandbox_mode: str = "auto",
                 memory_mb: int = sandbox.Limits.memory_mb, warn=None, roots=None,
-                progress=None) -> dict:
+                progress=None, duplicates: str = "highest",
+                resumed: Plan | None = None) -> dict:
     """Grade submissions: a row per submission in `out` (CSV), kept as each one finishes.
 
     Parameters
@@ -100,10 +104,13 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
         Submitted files (every one gets a row; only notebooks are run).
     out : Path
         The CSV; existing rows are kept (also those of a batch that was killed,
-        from its journal), and their submissions skipped unless `regrade`. Each
-        finished row is appended to the journal
-        (:class:`~flexjoint.grading.results.Journal`); the CSV is written once,
-        atomically, at the end.
+        from its journal), and their submissions skipped unless `regrade` or
+        their bytes changed (a file is matched to its row by resolved path and
+        content hash, :func:`flexjoint.grading.identity.resume`, so another
+        spelling of its path finds it). Each finished row is appended to the
+        journal (:class:`~flexjoint.grading.results.Journal`) and what it
+        answered to the answer store (:mod:`flexjoint.grading.store`); the CSV
+        is written once, atomically, at the end.
     timeout : float, default 60
         Seconds for the student's cells of one notebook.
     jobs : int, default 1
@@ -130,6 +137,11 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
         runs; returns a :class:`flexjoint.view.progress.Progress`, which then
         prints each finished submission's line (numbered ``[n/N]``, escaped)
         instead of `log`.
+    duplicates : {"highest", "latest"}, default "highest"
+        Which of a student's submissions of a sheet counts
+        (:func:`flexjoint.grading.results.mark_duplicates`).
+    resumed : flexjoint.grading.identity.Plan, optional
+        Filled with what the run does with each file (its row; graded or kept).
 
     Returns
     -------
@@ -148,15 +160,25 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     import nbformat  # noqa: F401  (imported now, before any student code runs)
 
     rows = read_rows(out)
-    todo = [p for p in paths if regrade or path_text(p) not in rows]
+    records = read_answers(out)
     twice = same_files(paths, roots)  # over the whole batch: a link to a row graded before too
+    plan = resume(paths, rows, records, regrade, unhashed=twice)
+    if resumed is not None:
+        vars(resumed).update(vars(plan))
+    when = {k: r.get("mtime") for k, r in records.items()}
     frozen = freeze()
     rundir = new_rundir()
     box = meter = None
     journal = Journal(out)
+    answers = AnswerStore(out)
     finished = False
     try:
-        subs = [Submission(p, problem=twice[p]) if p in twice else prepare(p) for p in todo]
+        subs, origin = [], {}  # origin: the file each submission was read from
+        for p in plan.todo:
+            sub = Submission(p, problem=twice[p]) if p in twice else prepare(p)
+            sub.path = plan.spelling.get(p, p)  # its row's name, when first graded as another
+            origin[id(sub)] = p
+            subs.append(sub)
         for sub in subs:
             if roster is not None:
                 against_roster(sub, roster)
@@ -199,9 +221,9 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
             futures = [pool.submit(one, s) for s in subs]
             try:
                 for fut in as_completed(futures):
-                    sub, result = fut.result()
+                    sub, raw = fut.result()
                     try:
-                        row, graded, result = grade_one(sub, result, frozen, timeout)
+                        row, graded, result = grade_one(sub, raw, frozen, timeout)
                     except Exception as exc:
                         sheet = sub.sheet.id if sub.sheet and not sub.problem else ""
                         row = {"submission": path_text(sub.path), "sheet": sheet,
@@ -213,7 +235,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                         graded, result = {"status": row["status"],
                                           "score": None if sheet else 0,
                                           "max_score": None, "verdicts": {}}, {}
-                    row["submission"] = key = path_text(sub.path)
+                    row["submission"] = key = plan.keys[origin[id(sub)]]
                     ran = str(sub.path)
                     suspects = sorted({ran} | running)
                     running.discard(ran)
@@ -232,6 +254,17 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                             "with --sandbox bwrap; rows graded before are kept in the CSV")
                     rows[key] = row
                     journal.add(row)
+                    try:
+                        record = make_record(
+                            sub, raw, row, graded, timeout=timeout, feedback=feedback,
+                            keys=frozen.keys.get((sub.sheet.id, graded_seed(sub)))
+                            if sub.sheet else None, source=origin[id(sub)])
+                        answers.add(record)
+                        when[key] = record["mtime"]
+                    except Exception as exc:  # never the batch: the row stands, not rescorable
+                        if log:
+                            log(f"{sub.path}: answers not stored ({type(exc).__name__}: {exc})"
+                                "; --rescore will say it needs --regrade")
                     if feedback is not None:
                         try:
                             write_feedback(sub, graded, result, feedback)
@@ -256,7 +289,10 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
             box.release()  # the user ids, for other batches
         remove(rundir)
         # the CSV, once, atomically (also when the batch stopped after some rows)
-        journal.finish(out, rows, write=finished)
+        for key in rows.keys() - when.keys():  # rows graded before the answer store
+            when[key] = mtime(key)
+        journal.finish(out, rows, write=finished, duplicates=duplicates, when=when)
+        answers.finish(rows, write=finished)
     return rows
 
 
@@ -268,10 +304,12 @@ def add_arguments(parser):
     parser : argparse.ArgumentParser
         The ``grade`` subparser; gets the ``SUBMISSION`` paths and ``--out``,
         ``--timeout`` (s), ``--jobs``, ``--feedback``, ``--regrade``,
-        ``--roster``, ``--sandbox`` and ``--memory`` (MB).
+        ``--rescore``, ``--duplicates``, ``--roster``, ``--sandbox`` and
+        ``--memory`` (MB).
     """
-    parser.add_argument("submissions", nargs="+", metavar="SUBMISSION",
-                        help="files, or folders: every file in them gets a row")
+    parser.add_argument("submissions", nargs="*", metavar="SUBMISSION",
+                        help="files, or folders: every file in them gets a row (with --rescore: "
+                             "rescore only these; default all)")
     parser.add_argument("--out", required=True, metavar="CSV", help="grades file to write")
     parser.add_argument("--timeout", default="60", metavar="S",
                         help="seconds for one notebook's cells (default 60)")
@@ -280,7 +318,17 @@ def add_arguments(parser):
     parser.add_argument("--feedback", default=None, metavar="DIR",
                         help="write one Markdown report per submission here")
     parser.add_argument("--regrade", action="store_true",
-                        help="grade again submissions that already have a row in --out")
+                        help="grade again submissions that already have a row in --out (a file "
+                             "is matched to its row by resolved path and content: a changed file "
+                             "is graded again without it)")
+    parser.add_argument("--rescore", action="store_true",
+                        help="run no notebook: score the answers stored beside --out "
+                             "(NAME.answers.jsonl) again against the question bank as it is now, "
+                             "rewrite --out and the feedback, and list the rows that changed")
+    parser.add_argument("--duplicates", default="highest", metavar="{highest,latest}",
+                        help="which of a student's submissions of a sheet counts: the highest "
+                             "score (default) or the latest file (modification time); the others "
+                             "stay in --out, noted 'not counted'")
     parser.add_argument("--roster", default=None, metavar="CSV",
                         help="the roster given to build-exercises --roster: grade each submission "
                              "as the variant issued to its student, not the seed it claims")
@@ -311,6 +359,13 @@ def run(args) -> int:
         batch stopped (the package changed under it). Bad options raise
         :class:`flexjoint.core.validate.UsageError`.
     """
+    if args.duplicates not in DUPLICATES:
+        raise UsageError(f"--duplicates must be one of {', '.join(DUPLICATES)}, "
+                         f"got {args.duplicates!r}")
+    if args.rescore:
+        return _rescore(args)
+    if not args.submissions:
+        raise UsageError("SUBMISSIONS: give the files or folders to grade (or --rescore)")
     try:
         timeout = float(args.timeout)
     except ValueError:
@@ -350,26 +405,61 @@ def run(args) -> int:
     def log(line):  # under the bar, if there is one
         meter[0].write(terminal_text(line)) if meter and meter[0].bar else _say(line)
 
+    plan = Plan()
     try:
         rows = grade_files(paths, out, timeout=timeout, jobs=jobs,
                            feedback=Path(args.feedback) if args.feedback else None,
                            regrade=args.regrade, log=log, roster=roster,
                            sandbox_mode=args.sandbox, memory_mb=memory,
                            warn=lambda line: _say(line, sys.stderr), roots=roots,
-                           progress=start)
+                           progress=start, duplicates=args.duplicates, resumed=plan)
     except sandbox.SandboxError as exc:
         raise UsageError(str(exc)) from None
     except GradingStopped as exc:
         _say(f"python -m flexjoint grade: {exc}", sys.stderr)
         return 3
-    ok = sum(1 for p in paths if rows.get(path_text(p), {}).get("status") == "ok")
-    again = [p for p in paths if not_graded(rows.get(path_text(p), {}))]
-    _say(f"{len(paths)} submissions, {ok} ok" + (f", {len(again)} not graded" if again else "")
+    first = {}  # each row's first path: two spellings of one file are one submission
+    for p in paths:
+        first.setdefault(plan.keys[p], p)
+    ok = sum(1 for k in first if rows.get(k, {}).get("status") == "ok")
+    again = [p for k, p in first.items() if not_graded(rows.get(k, {}))]
+    _say(f"{len(first)} submissions, {ok} ok" + (f", {len(again)} not graded" if again else "")
          + f"; grades in {out}")
+    kept = len(first) - len(plan.todo)
+    if kept:
+        _say(f"{kept} of them graded before and unchanged: their rows in --out are kept "
+             "(--regrade grades them again)")
+    if plan.changed:
+        _say("graded again, changed since they were graded: "
+             + ", ".join(str(p) for p in plan.changed))
     if again:
         _say("not graded (the grader could not read their answers; their score is blank, not 0): "
              + ", ".join(str(p) for p in again))
         _say("grade them again: " + " ".join(_regrade_command(args, again)))
+    return 0
+
+
+def _rescore(args) -> int:
+    """``grade --rescore``: score the stored answers again; print the changes and a total."""
+    if args.regrade:
+        raise UsageError("--rescore and --regrade: give one (--rescore runs no notebook, "
+                         "--regrade runs them all again)")
+    if args.roster:
+        raise UsageError("--rescore scores each answer as the variant it was graded as; drop "
+                         "--roster (to grade with a new roster, use --regrade)")
+    out = Path(args.out)
+    only = None
+    if args.submissions:
+        rows, records = read_rows(out), read_answers(out)
+        only = set(resume(expand(args.submissions), rows, records).keys.values()) & rows.keys()
+        if not only:
+            raise UsageError("SUBMISSIONS: none of them has a row in --out to rescore")
+    done = rescore(out, feedback=Path(args.feedback) if args.feedback else None, only=only,
+                   duplicates=args.duplicates, log=_say)
+    for line in done.lines():
+        _say(line)
+    if done.needs:
+        _say("grade them again: " + " ".join(_regrade_command(args, [Path(k) for k, _ in done.needs])))
     return 0
 
 
@@ -387,7 +477,8 @@ def _regrade_command(args, paths) -> list[str]:
     for option, value, default in (("--roster", args.roster, None),
                                    ("--feedback", args.feedback, None),
                                    ("--sandbox", args.sandbox, "auto"),
-                                   ("--memory", str(args.memory), str(sandbox.Limits.memory_mb))):
+                                   ("--memory", str(args.memory), str(sandbox.Limits.memory_mb)),
+                                   ("--duplicates", args.duplicates, "highest")):
         if value is not None and value != default:
             cmd += [option, shell_word(value)]
     return cmd

@@ -27,7 +27,9 @@ is not Canvas's export the export stops and says so (export one sheet at a
 time, or choose). ``zero`` writes 0 (over a grade Canvas has, too);
 ``blank`` writes an empty cell, which **removes** a grade Canvas has. An
 ``error:`` row counts as its score (0), since something was handed in. Two rows
-of one student and sheet give the higher score and one warning line. One bad
+of one student and sheet give the one the grades CSV counts (``grade
+--duplicates``: the higher score unless ``latest`` was chosen) and one warning
+line. One bad
 row never stops the export: a row of a student the roster lacks, with a score
 that is not a number or a sheet the bank does not know is left out with a
 warning line, and the rest of the class goes through.
@@ -58,6 +60,7 @@ from .files import (
     sheet_ids,
     write_csv,
 )
+from .results import counted
 
 __all__ = ["CANVAS_COLUMNS", "GRADES_COLUMNS", "FORMATS", "MISSING", "POINTS_POSSIBLE", "Grade",
            "read_grades", "gradebook", "parse_assignments", "assignment_headers",
@@ -92,6 +95,8 @@ class Grade:
     seed : int or None
         The variant it was graded as (None when blank).
     max_score : float or None
+    counted : bool
+        False for a duplicate that ``grade --duplicates`` left out (its note).
     """
 
     line: int
@@ -102,6 +107,7 @@ class Grade:
     score: float
     seed: int | None = None
     max_score: float | None = None
+    counted: bool = True
 
 
 def _number(text: str):
@@ -168,7 +174,7 @@ def read_grades(path, warn=None) -> list[Grade]:
             seed = (row.get("seed") or "").strip()
             out.append(Grade(n, row.get("submission") or "", student, sheet, status, score,
                              int(seed) if seed.isdigit() else None,
-                             _number((row.get("max_score") or "").strip())))
+                             _number((row.get("max_score") or "").strip()), counted(row)))
     except csv.Error as exc:
         raise UsageError(f"GRADES: {path} line {reader.line_num} is not valid CSV ({exc})") from None
     return out
@@ -220,12 +226,15 @@ def gradebook(grades, students, sheets, warn=None) -> dict:
     book = {s.student: {} for s in students}
     bank_max = {}
     for (student, sheet), rows in groups.items():
-        best = max(rows, key=lambda g: g.score)
+        counting = [g for g in rows if g.counted] or rows
+        best = max(counting, key=lambda g: g.score)
         book[student][sheet] = best.score
         if len(rows) > 1:
             warn(f"warning: student {student} handed in {sheet} {len(rows)} times ("
                  + ", ".join(g.submission or f"line {g.line}" for g in rows)
-                 + f"); the gradebook takes the higher score, {_score(best.score)}")
+                 + ("); the gradebook takes the higher score" if len(counting) == len(rows) else
+                    "); the gradebook takes the one the grades count (grade --duplicates)")
+                 + f", {_score(best.score)}")
         for g in rows:
             if g.seed is not None and g.seed != issued[student]:
                 warn(f"warning: line {g.line}: {student}'s {sheet} was graded as seed {g.seed}, "

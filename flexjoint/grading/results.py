@@ -25,8 +25,8 @@ from ..core.validate import UsageError
 from ..exercises.questions import SHEETS
 from .escape import csv_cell, csv_value
 
-__all__ = ["BASE_COLUMNS", "Journal", "columns", "journal_path", "mark_duplicates", "not_graded",
-           "read_rows", "write_rows"]
+__all__ = ["BASE_COLUMNS", "DUPLICATES", "Journal", "columns", "counted", "journal_path",
+           "mark_duplicates", "not_graded", "read_rows", "write_rows"]
 
 
 #: The CSV's first columns; one column per question follows. ``student`` is the id in
@@ -149,7 +149,8 @@ class Journal:
         self._fh.flush()
         self.count += 1
 
-    def finish(self, out: Path, rows: dict, write: bool = True) -> None:
+    def finish(self, out: Path, rows: dict, write: bool = True, duplicates: str = "highest",
+               when: dict | None = None) -> None:
         """Write the CSV once, atomically, with every row; then remove the journal.
 
         Parameters
@@ -162,40 +163,106 @@ class Journal:
             False when the batch failed before it graded anything: then the
             CSV is written only if this batch appended rows, and a journal left
             by an earlier batch is kept.
+        duplicates : {"highest", "latest"}, default "highest"
+        when : dict of str to float, optional
+            Which duplicate counts (:func:`mark_duplicates`).
         """
         self._fh.close()
         if write or self.count:
-            write_rows(out, rows, columns(rows))
+            write_rows(out, rows, columns(rows), duplicates, when)
         elif self.path.stat().st_size:
             return
         self.path.unlink(missing_ok=True)
 
 
-def mark_duplicates(rows: dict) -> None:
+#: ``grade --duplicates``: which of a student's submissions of one sheet counts -- the
+#: highest score (ties: the first by name), or the latest file (by its modification time
+#: when graded; ties: the last by name), among those with a score if any has one.
+DUPLICATES = ("highest", "latest")
+#: How a note says which counts.
+_WHY = {"highest": "highest score", "latest": "latest file"}
+#: A note's duplicate part: up to the next ``;`` (one in a file name is written ``\;``).
+_DUPLICATE = re.compile(r"duplicate(?:, (?:counted|not counted) \([a-z ]+\))?: (?:[^;\\]|\\.)*(; )?")
+
+
+def counted(row: dict) -> bool:
+    """Whether a row counts for its student and sheet (not a duplicate that ``--duplicates`` left out).
+
+    Parameters
+    ----------
+    row : dict
+        A row of the grades CSV.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> counted({"note": "duplicate, not counted (latest file): student ada handed in 02 2 times"})
+    False
+    >>> counted({"note": ""})
+    True
+    """
+    return not str(row.get("note") or "").startswith("duplicate, not counted")
+
+
+def _part(text: str) -> str:
+    """Text inside one part of a note: a ``;`` (which ends a part) written ``\\;``."""
+    return text.replace(";", "\\;")
+
+
+def _score(row: dict) -> float:
+    try:
+        return float(row.get("score"))
+    except (TypeError, ValueError):
+        return float("-inf")  # not graded (blank): never above a score
+
+
+def _counting(keys: list, rows: dict, policy: str, when: dict) -> str:
+    """The submission that counts of one student's submissions of one sheet."""
+    keys = sorted(keys)
+    if policy == "highest":
+        return max(keys, key=lambda k: (_score(rows[k]), -keys.index(k)))
+    scored = [k for k in keys if _score(rows[k]) > float("-inf")] or keys
+    return max(scored, key=lambda k: (when.get(k) if when.get(k) is not None else float("-inf"),
+                                      keys.index(k)))
+
+
+def mark_duplicates(rows: dict, policy: str = "highest", when: dict | None = None) -> None:
     """Flag, in place, every row of a student who handed in the same sheet more than once.
 
     Parameters
     ----------
     rows : dict of str to dict
-        Submission -> CSV row; each row's ``note`` is rewritten.
+        Submission -> CSV row; each row's ``note`` is rewritten. Of each
+        student's submissions of a sheet one counts (its note says
+        ``duplicate, counted (...)``), the others say ``duplicate, not counted
+        (...)`` and stay in the CSV (:func:`counted`).
+    policy : {"highest", "latest"}, default "highest"
+        See :data:`DUPLICATES`.
+    when : dict of str to float, optional
+        Submission -> its file's modification time (s), for ``"latest"``.
     """
     groups = {}
     for key, r in rows.items():
         if r.get("student") and r.get("sheet"):
             groups.setdefault((r["student"], r["sheet"]), []).append(key)
     for (student, sheet), keys in groups.items():
+        best = _counting(keys, rows, policy, when or {}) if len(keys) > 1 else None
         for key in keys:
-            note = rows[key].get("note", "") or ""
-            note = re.sub(r"duplicate: [^;]*(; )?", "", note).strip("; ")
+            note = _DUPLICATE.sub("", rows[key].get("note", "") or "").strip("; ")
             if len(keys) > 1:
-                others = ", ".join(k for k in sorted(keys) if k != key)
-                dup = (f"duplicate: student {student} handed in {sheet} {len(keys)} times "
-                       f"(also {others})")
+                others = ", ".join(_part(k) for k in sorted(keys) if k != key)
+                dup = (f"duplicate, {'counted' if key == best else 'not counted'} "
+                       f"({_WHY[policy]}): student {_part(student)} handed in {sheet} "
+                       f"{len(keys)} times (also {others})")
                 note = f"{dup}; {note}" if note else dup
             rows[key]["note"] = note
 
 
-def write_rows(path: Path, rows: dict, columns: list[str]) -> None:
+def write_rows(path: Path, rows: dict, columns: list[str], duplicates: str = "highest",
+               when: dict | None = None) -> None:
     """Write the CSV atomically: a temporary file in the same folder, then :func:`os.replace`.
 
     Parameters
@@ -206,8 +273,11 @@ def write_rows(path: Path, rows: dict, columns: list[str]) -> None:
         Submission -> row; written sorted by submission, duplicates flagged first.
     columns : list of str
         The header (:func:`columns`).
+    duplicates : {"highest", "latest"}, default "highest"
+    when : dict of str to float, optional
+        How :func:`mark_duplicates` picks the row that counts.
     """
-    mark_duplicates(rows)
+    mark_duplicates(rows, duplicates, when)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     with os.fdopen(fd, "w", newline="", encoding="utf-8", errors="backslashreplace") as fh:

@@ -17,6 +17,7 @@ of the submitted folders, so neither is graded.
 
 from __future__ import annotations
 
+import hashlib
 import os
 import stat
 from dataclasses import dataclass, field
@@ -27,7 +28,7 @@ from ..exercises.questions import SHEETS
 from .escape import path_text, terminal_text
 
 __all__ = ["NOTEBOOK_SUFFIX", "MAX_FILE", "MAX_DEPTH", "Submission", "prepare", "against_roster",
-           "graded_seed", "expand", "same_files"]
+           "graded_seed", "expand", "same_files", "content_hash"]
 
 
 #: Largest submitted file read, bytes.
@@ -60,6 +61,8 @@ class Submission:
         The ``error: ...`` status that keeps it from running, if any.
     issued : int or None
         The roster's seed, when it differs from the claimed one.
+    sha256 : str or None
+        SHA-256 of the bytes read (hex), None when the file was not read.
     """
     path: Path
     sheet: object = None
@@ -69,6 +72,7 @@ class Submission:
     sources: list = field(default_factory=list)  # every cell's source, for messages
     problem: str | None = None
     issued: int | None = None  # the roster's seed, when it differs from the claimed one
+    sha256: str | None = None  # of the bytes read (the submission's identity with its path)
 
 
 def prepare(path: Path) -> Submission:
@@ -92,6 +96,7 @@ def prepare(path: Path) -> Submission:
     data = _read(path, sub)
     if data is None:
         return sub
+    sub.sha256 = hashlib.sha256(data).hexdigest()
     try:
         nb = nbformat.reads(data.decode("utf-8"), as_version=4)
     except UnicodeDecodeError:
@@ -237,6 +242,23 @@ def _read(path: Path, sub: Submission):
         sub.problem = f"error: the file is larger than {MAX_FILE >> 20} MB"
         return None
     return b"".join(chunks)
+
+
+def content_hash(path: Path) -> str | None:
+    """SHA-256 (hex) of a file's bytes as :func:`prepare` reads them; None if it would not read it.
+
+    Parameters
+    ----------
+    path : Path
+
+    Returns
+    -------
+    str or None
+        None for what :func:`prepare` does not open (not a regular notebook
+        file, too large, unreadable); opening never blocks.
+    """
+    data = _read(Path(path), Submission(Path(path)))
+    return None if data is None else hashlib.sha256(data).hexdigest()
 
 
 def against_roster(sub: Submission, roster: dict) -> None:

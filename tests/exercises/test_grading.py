@@ -422,8 +422,185 @@ def test_two_submissions_of_one_student_and_sheet_are_flagged(fjx, tmp_path):
     a1 = str(tmp_path / "in" / "ada" / "02_twist_under_load.ipynb")
     a2 = str(tmp_path / "in" / "ada" / "02 again.IPYNB")
     assert len(rows) == 4  # every file gets a row, the stray text file too
-    assert rows[a1]["note"] == f"duplicate: student ada handed in 02_twist_under_load 2 times (also {a2})"
-    assert rows[a2]["note"] == f"duplicate: student ada handed in 02_twist_under_load 2 times (also {a1})"
+    # the same score: the first by name counts ("02 again" sorts before "02_twist")
+    assert rows[a1]["note"] == ("duplicate, not counted (highest score): student ada handed in "
+                                f"02_twist_under_load 2 times (also {a2})")
+    assert rows[a2]["note"] == ("duplicate, counted (highest score): student ada handed in "
+                                f"02_twist_under_load 2 times (also {a1})")
     assert rows[str(tmp_path / "in" / "bob" / "02_twist_under_load.ipynb")]["note"] == ""
     assert rows[str(tmp_path / "in" / "bob" / "notes.txt")]["status"].startswith(
         "error: not a notebook (a .txt file")
+
+
+# -- the answer store and --rescore (on the class graded above: no notebook runs again) ------
+
+def _decoded(enc):
+    from flexjoint.exercises.answers import decode
+
+    return decode(enc)
+
+
+def test_each_submissions_answers_are_stored_beside_the_csv(graded):
+    import hashlib
+    import os
+
+    import numpy as np
+
+    from flexjoint.grading.store import MAX_RECORD, answers_path, read_answers
+
+    rows, d, _ = graded
+    store = answers_path(d / "grades.csv")
+    assert store.name == "grades.answers.jsonl"
+    lines = store.read_text(encoding="ascii").splitlines()
+    assert len(lines) == len(rows) and all(len(line) <= MAX_RECORD for line in lines)
+    recs = {k.rsplit("/", 1)[-1]: r for k, r in read_answers(d / "grades.csv").items()}
+    assert set(recs) == set(rows)
+    sheet = SHEETS["02_twist_under_load"]
+    p = sheet.params(0)
+    sol = recs["solution_02_twist_under_load.ipynb"]
+    for q in sheet.questions:
+        if q.kind == "function":
+            assert sol["inputs"][q.id] == [list(a) for a in q.call_inputs(p)]
+            outs = [_decoded(o["ok"]) for o in sol["result"]["calls"][q.id]]
+            want = [q.expected(p)(*a) for a in q.call_inputs(p)]
+            np.testing.assert_allclose(np.asarray(outs, float), np.asarray(want, float),
+                                       rtol=q.rtol)
+        elif q.kind == "number":
+            assert _decoded(sol["result"]["values"][q.id]) == pytest.approx(q.expected(p),
+                                                                           rel=q.rtol)
+        else:
+            assert _decoded(sol["result"]["values"][q.id]) == q.expected(p)
+    path = d / "subs" / "solution_02_twist_under_load.ipynb"
+    assert sol["sha256"] == hashlib.sha256(path.read_bytes()).hexdigest()
+    assert sol["where"] == os.path.realpath(path) and sol["mtime"] == path.stat().st_mtime
+    wrong = recs["wrong02.ipynb"]
+    assert _decoded(wrong["result"]["values"]["hold_u"]) == -0.5
+    assert "sign of τl is flipped" in wrong["verdicts"]["hold_u"]["hint"]
+    assert wrong["verdicts"]["hold_u"]["shown"] == "-0.5 N m"
+    loop = recs["loop.ipynb"]
+    assert loop["result"]["status"] == "timeout" and loop["result"]["stopped"]["started"]
+    assert recs["broken.ipynb"]["problem"] == "error: not a notebook (broken JSON)"
+    assert recs["broken.ipynb"]["result"] is None
+
+
+def _copy_class(d, tmp_path, name="grades.csv"):
+    """A copy of a graded CSV and its answer store, to rescore without touching the original."""
+    import shutil
+
+    from flexjoint.grading.store import answers_path
+
+    out = tmp_path / name
+    shutil.copy(d / name, out)
+    shutil.copy(answers_path(d / name), answers_path(out))
+    return out
+
+
+def test_rescore_with_the_bank_unchanged_gives_every_row_and_feedback_again(fjx, graded,
+                                                                             graded_with_roster,
+                                                                             tmp_path):
+    rows, d, _ = graded
+    for name, folder in (("grades.csv", "feedback"), ("grades_roster.csv", "feedback_roster")):
+        out = _copy_class(d, tmp_path, name)
+        r = fjx.flexjoint("grade", "--out", out, "--rescore", "--feedback", tmp_path / folder)
+        assert r.returncode == 0, r.stderr
+        total = r.stdout.strip().splitlines()[-1]
+        assert total.startswith(f"rescored {sum(1 for _ in open(d / name)) - 1} rows in ")
+        assert total.endswith(": 0 changed (total score +0)"), r.stdout
+        assert out.read_bytes() == (d / name).read_bytes()
+        written = sorted(p.name for p in (tmp_path / folder).glob("*.md"))
+        assert written == sorted(p.name for p in (d / folder).glob("*.md"))
+        for fname in written:
+            assert (tmp_path / folder / fname).read_text() == (d / folder / fname).read_text()
+
+
+def test_rescore_applies_a_changed_key_tolerance_and_points(graded, tmp_path, monkeypatch,
+                                                            capsys):
+    import csv as _csv
+    import dataclasses
+
+    from flexjoint.cli import main
+    from flexjoint.grading.store import read_answers
+
+    rows, d, _ = graded
+    out = _copy_class(d, tmp_path)
+    sid = "02_twist_under_load"
+    s = SHEETS[sid]
+    u, e, t = s.question("hold_u"), s.question("hold_energy"), s.question("hold_twist")
+    changed = {u.id: dataclasses.replace(u, expected=lambda p: -u.expected(p)),  # the key
+               e.id: dataclasses.replace(e, points=3),  # the points
+               t.id: dataclasses.replace(t, expected=lambda p: 1.01 * t.expected(p))}  # 1 % off
+    monkeypatch.setitem(SHEETS, sid, dataclasses.replace(
+        s, questions=tuple(changed.get(q.id, q) for q in s.questions)))
+    old = {r["submission"]: r for r in _csv.DictReader(open(d / "grades.csv", newline=""))}
+    recs = read_answers(out)
+    assert main(["grade", "--out", str(out), "--rescore", "--feedback", str(tmp_path / "fb")]) == 0
+    said = capsys.readouterr().out
+    new = {r["submission"]: r for r in _csv.DictReader(open(out, newline=""))}
+    assert set(new) == set(old)
+    expect = {}
+    for key, r in old.items():
+        if r["sheet"] != sid or r["score"] == "":
+            assert new[key] == r  # other sheets, and rows not graded, are as they were
+            continue
+        p = s.params(int(r["seed"]))
+        enc = (recs[key]["result"] or {}).get("values") or {}
+        x = _decoded(enc.get("hold_u", {"t": "missing"}))
+        flipped = -u.expected(p)
+        right_u = isinstance(x, float) and abs(x - flipped) <= u.atol + u.rtol * abs(flipped)
+        cells = {"hold_u": "1" if right_u else "0",
+                 "hold_energy": "3" if r["hold_energy"] == "1" else "0",
+                 "hold_twist": "0"}  # answers right to 0.1 % are 1 % off now
+        score = (int(r["score"]) - int(r["hold_u"]) - int(r["hold_energy"]) - int(r["hold_twist"])
+                 + sum(map(int, cells.values())))
+        assert new[key] == {**r, **cells, "score": str(score), "max_score": str(s.max_score + 2)}
+        expect[key] = score - int(r["score"])
+    lines = said.splitlines()
+    sol, wrong = (str(d / "subs" / n) for n in ("solution_02_twist_under_load.ipynb", "wrong02.ipynb"))
+    most = f"max_score {s.max_score} → {s.max_score + 2}"
+    assert f"changed: {sol}: {most}, hold_u 1 → 0, hold_twist 1 → 0, hold_energy 1 → 3" in lines
+    assert f"changed: {wrong}: score 0 → 1, {most}, hold_u 0 → 1" in lines
+    n_changed = sum(1 for k in old if old[k]["sheet"] == sid and old[k]["score"] != "")
+    assert lines[-1].endswith(f": {n_changed} changed (total score {sum(expect.values()):+d})")
+    # the tolerance: 2 % takes every answer that was right back in
+    monkeypatch.setitem(SHEETS, sid, dataclasses.replace(
+        s, questions=tuple(dataclasses.replace(changed[q.id], rtol=0.02) if q.id == t.id else
+                           changed.get(q.id, q) for q in s.questions)))
+    assert main(["grade", "--out", str(out), "--rescore", "--feedback", str(tmp_path / "fb")]) == 0
+    again = {r["submission"]: r for r in _csv.DictReader(open(out, newline=""))}
+    assert all(again[k]["hold_twist"] == old[k]["hold_twist"] for k in expect)
+    feedback = next((tmp_path / "fb").glob("*solution_02_twist*.md")).read_text()
+    assert "| `hold_energy` | 3 / 3 |" in feedback and "| `hold_u` | 0 / 1 |" in feedback
+
+
+def test_rescore_keeps_hand_edits_and_names_rows_without_stored_answers(fjx, graded, tmp_path):
+    import csv as _csv
+    import json
+
+    from flexjoint.grading.store import answers_path
+
+    rows, d, _ = graded
+    out = _copy_class(d, tmp_path)
+    text = out.read_text()
+    wrong = str(d / "subs" / "wrong02.ipynb")
+    line = next(x for x in text.splitlines() if x.startswith(wrong + ","))
+    cells = next(_csv.reader([line]))
+    cells[3] = "5"  # the instructor gave 5 points by hand
+    edited = ",".join(cells)
+    out.write_text(text.replace(line, edited))
+    sol = str(d / "subs" / "solution_03_modal.ipynb")
+    store = answers_path(out)
+    store.write_text("".join(x + "\n" for x in store.read_text().splitlines()
+                             if json.loads(x)["submission"] != sol))  # graded before the store
+    r = fjx.flexjoint("grade", "--out", out, "--rescore")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert f"needs --regrade: {sol}: no stored answers (graded before the answer store)" in lines
+    assert any(x.startswith(f"kept, edited by hand: {wrong} ") for x in lines)
+    assert lines[-1] == f"grade them again: python -m flexjoint grade {sol} --out {out} --regrade"
+    assert lines[-2].endswith(", 1 need --regrade, 1 edited by hand, kept")
+    assert out.read_text() == text.replace(line, edited)  # nothing else changed either
+    (tmp_path / "grades.csv.partial").write_text("")
+    r = fjx.flexjoint("grade", "--out", out, "--rescore")
+    assert r.returncode == 2 and "a batch that did not finish left" in r.stderr
+    r = fjx.flexjoint("grade", "--out", tmp_path / "none.csv", "--rescore")
+    assert r.returncode == 2 and "none.csv does not exist" in r.stderr
