@@ -455,7 +455,7 @@ def _rescore(args) -> int:
         if not only:
             raise UsageError("SUBMISSIONS: none of them has a row in --out to rescore")
     done = rescore(out, feedback=Path(args.feedback) if args.feedback else None, only=only,
-                   duplicates=args.duplicates, log=_say)
+                   duplicates=args.duplicates, progress=lambda total: Progress(total, "rescore"))
     for line in done.lines():
         _say(line)
     if done.needs:

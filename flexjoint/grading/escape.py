@@ -15,6 +15,10 @@ trusted as text:
   shown as their full-width forms ``＄`` and ``＼``, so MathJax in JupyterLab
   never typesets it), and at most :data:`FIELD_LIMIT` characters, with a
   note saying how much was cut.
+* :func:`html_text` -- for an HTML page (``report``): ``&``, ``<``, ``>`` and both
+  quotes become entities (so it is inert in text and in an attribute), control and
+  invisible format characters are shown by name as in the feedback, and at most
+  a given number of characters is kept, with a note saying how much was cut.
 * :func:`terminal_text` -- for the terminal: control and format characters
   (escape sequences, bell, backspace, bidirectional overrides) and bytes of
   a file name that are not UTF-8 are shown as ``\\x1b``, ``\\u202e``, ...
@@ -33,12 +37,13 @@ trusted as text:
 
 from __future__ import annotations
 
+import html
 import os
 import re
 import shlex
 
-__all__ = ["FIELD_LIMIT", "UNSAFE", "markdown_text", "terminal_text", "csv_cell", "csv_value",
-           "path_text", "shell_word"]
+__all__ = ["FIELD_LIMIT", "UNSAFE", "markdown_text", "html_text", "terminal_text", "csv_cell",
+           "csv_value", "path_text", "shell_word"]
 
 
 #: Most characters of one student-controlled field in the feedback; the rest is cut, with a note.
@@ -118,6 +123,36 @@ def markdown_text(value, limit: int = FIELD_LIMIT) -> str:
     if start:  # escape the character that would make it a block (the "." of "1.")
         i = next(start.start(g) for g in range(1, 5) if start.group(g))
         text = f"{text[:i]}\\{text[i:]}"
+    if cut > 0:
+        text += f" … (cut: {cut} more character{'s' if cut != 1 else ''})"
+    return text
+
+
+def html_text(value, limit: int = FIELD_LIMIT) -> str:
+    """Student-controlled text for an HTML page: shown as written, never read as markup.
+
+    Parameters
+    ----------
+    value : object
+        The text (anything else is turned into text with ``str``).
+    limit : int, default :data:`FIELD_LIMIT`
+        Most characters kept; a longer text is cut and says how much.
+
+    Returns
+    -------
+    str
+        Safe in an element's text and in a quoted attribute value.
+
+    Examples
+    --------
+    >>> html_text('<img src=x onerror="alert(1)">\u202e')
+    '&lt;img src=x onerror=&quot;alert(1)&quot;&gt;⟨U+202E⟩'
+    """
+    text = value if isinstance(value, str) else str(value)
+    cut = len(text) - limit
+    if cut > 0:
+        text = text[:limit]
+    text = html.escape(UNSAFE.sub(lambda m: _named(m.group()), text), quote=True)
     if cut > 0:
         text += f" … (cut: {cut} more character{'s' if cut != 1 else ''})"
     return text

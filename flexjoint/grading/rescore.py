@@ -151,7 +151,7 @@ def _submission(record: dict, sheet) -> Submission:
 
 
 def rescore(out: Path, feedback: Path | None = None, only=None, duplicates: str = "highest",
-            log=None) -> Rescored:
+            progress=None) -> Rescored:
     """Score every stored answer of the grades CSV `out` again against the bank as it is now.
 
     Parameters
@@ -166,8 +166,9 @@ def rescore(out: Path, feedback: Path | None = None, only=None, duplicates: str 
         Rescore these rows only (submissions); all by default.
     duplicates : {"highest", "latest"}, default "highest"
         Which of a student's submissions of a sheet counts.
-    log : callable, optional
-        Called with ``[n/N]`` progress lines.
+    progress : callable, optional
+        Called once with the number of rows to rescore; returns a
+        :class:`flexjoint.view.progress.Progress`, advanced once per row.
 
     Returns
     -------
@@ -189,58 +190,69 @@ def rescore(out: Path, feedback: Path | None = None, only=None, duplicates: str 
     done = Rescored()
     frozen = Frozen(Path(), {}, "", "")
     todo = [k for k in sorted(rows) if only is None or k in only]
-    step = max(1, len(todo) // 10)
-    for n, key in enumerate(todo, start=1):
-        if log and (n % step == 0 or n == len(todo)):
-            log(f"[{n}/{len(todo)}] rescoring, {time.perf_counter() - start:.1f} s")
-        row, rec = rows[key], records.get(key)
-        if rec is None:
-            if row.get("sheet"):
-                done.needs.append((key, "no stored answers (graded before the answer store)"))
-            continue
-        sheet = SHEETS.get(rec.get("sheet") or "")
-        if graded_cells(row, rec.get("asked") or ()) != rec.get("graded"):
-            done.edited.append(key)
-            continue
-        keys, seed = None, rec.get("graded_seed")
-        if sheet is not None and not rec.get("problem"):
-            t = time.perf_counter()
-            try:
-                keys = key_of(frozen, sheet, seed)
-            except Exception as exc:  # a bug in the bank: this row, not the rescore
-                done.needs.append((key, f"the grader could not compute its answers ({exc})"[:200]))
-                continue
-            finally:
-                done.key_seconds += time.perf_counter() - t
-        why = stale(rec, sheet, keys)
-        if why:
-            done.needs.append((key, why))
-            continue
-        sub = _submission(rec, sheet if rec.get("sheet") else None)
-        result = rec.get("result") or {"status": rec.get("problem") or "error", "values": None}
-        new, graded, result = grade_one(sub, result, frozen, rec.get("timeout") or 60.0)
-        new["submission"] = key
-        merged = {k: v for k, v in row.items() if k not in (rec.get("asked") or ())}
-        merged.update({k: "" if v is None else str(v) for k, v in new.items()})
-        cells = [(c, str(row.get(c, "") or ""), merged.get(c, ""))
-                 for c in dict.fromkeys(["status", "score", "max_score", *(rec.get("asked") or ()),
-                                         *(q.id for q in (sub.sheet.questions if sub.sheet else ()))])
-                 if str(row.get(c, "") or "") != merged.get(c, "")]
-        rows[key] = merged
-        done.rows += 1
-        if cells:
-            done.changes.append((key, cells))
-        fresh = make_record(sub, rec.get("result"), merged, graded,
-                            timeout=rec.get("timeout") or 60.0, keys=keys,
-                            feedback=Path(rec["feedback"]) if rec.get("feedback") else None)
-        fresh.update({k: rec.get(k) for k in ("where", "mtime", "graded_at")},
-                     rescored_at=time.time())
-        records[key] = fresh
-        folder = feedback or (Path(rec["feedback"]) if rec.get("feedback") else None)
-        if folder is not None and (feedback is not None or folder.is_dir()):
-            write_feedback(sub, graded, result, folder)
+    meter = progress(len(todo)) if progress else None
+    try:
+        for key in todo:
+            _one(key, rows, records, frozen, feedback, done)
+            if meter is not None:
+                meter.advance()
+    finally:
+        if meter is not None:
+            meter.close()
     when = {k: (records[k].get("mtime") if k in records else mtime(k)) for k in rows}
     write_rows(out, rows, columns(rows), duplicates, when)
     write_answers(answers_path(out), {k: r for k, r in records.items() if k in rows})
     done.seconds = time.perf_counter() - start
     return done
+
+
+def _one(key: str, rows: dict, records: dict, frozen: Frozen, feedback, done: Rescored) -> None:
+    """Rescore one row in place (`rows`, `records`), saying in `done` what came of it."""
+    row, rec = rows[key], records.get(key)
+    if rec is None:
+        if row.get("sheet"):
+            done.needs.append((key, "no stored answers (graded before the answer store)"))
+        return
+    asked = rec.get("asked") or []
+    if graded_cells(row, asked) != rec.get("graded"):
+        done.edited.append(key)
+        return
+    sheet = SHEETS.get(rec.get("sheet") or "")
+    keys = None
+    if sheet is not None and not rec.get("problem"):
+        start = time.perf_counter()
+        try:
+            keys = key_of(frozen, sheet, rec.get("graded_seed"))
+        except Exception as exc:  # a bug in the bank: this row, not the rescore
+            done.needs.append((key, f"the grader could not compute its answers ({exc})"[:200]))
+            return
+        finally:
+            done.key_seconds += time.perf_counter() - start
+    why = stale(rec, sheet, keys)
+    if why:
+        done.needs.append((key, why))
+        return
+    sub = _submission(rec, sheet)
+    timeout = rec.get("timeout") or 60.0
+    stored = rec.get("result") or {"status": rec.get("problem") or "error", "values": None}
+    new, graded, result = grade_one(sub, stored, frozen, timeout)
+    new["submission"] = key
+    merged = {k: v for k, v in row.items() if k not in asked}  # notes, extra columns kept
+    merged.update({k: "" if v is None else str(v) for k, v in new.items()})
+    qids = [q.id for q in sheet.questions] if sheet is not None else []
+    cells = [(c, str(row.get(c) or ""), merged.get(c, ""))
+             for c in dict.fromkeys(["status", "score", "max_score", *asked, *qids])
+             if str(row.get(c) or "") != merged.get(c, "")]
+    rows[key] = merged
+    done.rows += 1
+    if cells:
+        done.changes.append((key, cells))
+    folder = Path(rec["feedback"]) if rec.get("feedback") else None
+    fresh = make_record(sub, rec.get("result"), merged, graded, timeout=timeout, keys=keys,
+                        feedback=folder)
+    fresh.update({k: rec.get(k) for k in ("where", "mtime", "graded_at")},
+                 rescored_at=time.time())
+    records[key] = fresh
+    folder = feedback or folder
+    if folder is not None and (feedback is not None or folder.is_dir()):
+        write_feedback(sub, graded, result, folder)
