@@ -459,7 +459,8 @@ def _rescore(args) -> int:
     for line in done.lines():
         _say(line)
     if done.needs:
-        _say("grade them again: " + " ".join(_regrade_command(args, [Path(k) for k, _ in done.needs])))
+        again = [Path(key) for key, _ in done.needs]
+        _say("grade them again: " + " ".join(_regrade_command(args, again)))
     return 0
 
 

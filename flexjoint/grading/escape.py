@@ -114,15 +114,23 @@ def markdown_text(value, limit: int = FIELD_LIMIT) -> str:
         One line of Markdown that renders as the text itself (also inside a
         table cell, and as HTML with raw HTML allowed).
     """
-    text = value if isinstance(value, str) else str(value)
-    cut = len(text) - limit
-    if cut > 0:
-        text = text[:limit]
+    return _limited(value, limit, _markdown)
+
+
+def _markdown(text: str) -> str:
     text = UNSAFE.sub(lambda m: _named(m.group()), text).translate(_MARKDOWN_TABLE)
     start = _BLOCK_START.match(text)
     if start:  # escape the character that would make it a block (the "." of "1.")
         i = next(start.start(g) for g in range(1, 5) if start.group(g))
         text = f"{text[:i]}\\{text[i:]}"
+    return text
+
+
+def _limited(value, limit: int, safe) -> str:
+    """`value` as text, cut at `limit` characters (saying how much), made safe by `safe`."""
+    text = value if isinstance(value, str) else str(value)
+    cut = len(text) - limit
+    text = safe(text[:limit] if cut > 0 else text)
     if cut > 0:
         text += f" … (cut: {cut} more character{'s' if cut != 1 else ''})"
     return text
@@ -148,14 +156,8 @@ def html_text(value, limit: int = FIELD_LIMIT) -> str:
     >>> html_text('<img src=x onerror="alert(1)">\u202e')
     '&lt;img src=x onerror=&quot;alert(1)&quot;&gt;⟨U+202E⟩'
     """
-    text = value if isinstance(value, str) else str(value)
-    cut = len(text) - limit
-    if cut > 0:
-        text = text[:limit]
-    text = html.escape(UNSAFE.sub(lambda m: _named(m.group()), text), quote=True)
-    if cut > 0:
-        text += f" … (cut: {cut} more character{'s' if cut != 1 else ''})"
-    return text
+    return _limited(value, limit, lambda text: html.escape(
+        UNSAFE.sub(lambda m: _named(m.group()), text), quote=True))
 
 
 def terminal_text(value) -> str:

@@ -383,8 +383,9 @@ def _sheet_html(st: SheetStats, figs) -> list[str]:
              + (f" Mean {statistics.fmean(scores):.2f} of {s.max_score} points, median "
                 f"{statistics.median(scores):g}." if scores else "") + "</p>"]
     for png, text in figs:
-        lines += ["<figure>", f'<img src="data:image/png;base64,{png}" alt="{html_text(text, 600)}">',
-                  f"<figcaption>{html_text(text, 600)}</figcaption>", "</figure>"]
+        alt = html_text(text, 600)
+        lines += ["<figure>", f'<img src="data:image/png;base64,{png}" alt="{alt}">',
+                  f"<figcaption>{alt}</figcaption>", "</figure>"]
     lines += ["<table>", "<thead><tr><th>question</th><th>kind</th><th>points</th>"
               "<th>share right</th><th>mean points</th><th>discrimination</th>"
               "<th>unanswered</th><th>most frequent wrong answers</th><th>hints fired</th>"
@@ -406,8 +407,8 @@ def _similar_html(found) -> list[str]:
     lines = ['<section id="similar">', "<h2>Similar submissions</h2>"]
     if not found:
         return lines + ["<p>No row's note flags a similar submission.</p>", "</section>"]
-    lines += [f"<p>{_count(len(found), 'row')} whose note flags a similar submission (a hint to look, not "
-              "a verdict; the scores are as graded).</p>", "<table>",
+    lines += [f"<p>{_count(len(found), 'row')} whose note flags a similar submission (a hint to "
+              "look, not a verdict; the scores are as graded).</p>", "<table>",
               "<thead><tr><th>sheet</th><th>submission</th><th>student</th><th>score</th>"
               "<th>note</th></tr></thead>", "<tbody>"]
     for key, row, note in found:

@@ -25,8 +25,8 @@ from ..core.validate import UsageError
 from ..exercises.questions import SHEETS
 from .escape import csv_cell, csv_value
 
-__all__ = ["BASE_COLUMNS", "DUPLICATES", "Journal", "columns", "counted", "journal_path",
-           "mark_duplicates", "not_graded", "read_rows", "write_rows"]
+__all__ = ["BASE_COLUMNS", "DUPLICATES", "JsonLines", "Journal", "columns", "counted",
+           "journal_path", "mark_duplicates", "not_graded", "read_rows", "write_rows"]
 
 
 #: The CSV's first columns; one column per question follows. ``student`` is the id in
@@ -100,27 +100,96 @@ def journal_path(path: Path) -> Path:
 
 def _journal_rows(path: Path) -> dict:
     """The rows a batch that did not finish appended (a cut last line is skipped)."""
-    rows = {}
-    try:
-        with open(path, encoding="utf-8", errors="replace") as fh:
-            lines = fh.readlines()
-    except FileNotFoundError:
-        return rows
-    except OSError as exc:
-        raise UsageError(f"--out: cannot read the unfinished batch's rows {path} "
-                         f"({exc})") from None
-    for line in lines:
+    return {row["submission"]: {str(k): "" if v is None else str(v) for k, v in row.items()}
+            for row in JsonLines.read(path, "the unfinished batch's rows")
+            if isinstance(row.get("submission"), str)}
+
+
+class JsonLines:
+    """A file a running batch appends JSON lines to, each flushed before :meth:`add` returns.
+
+    Parameters
+    ----------
+    path : Path
+        The file (its folder is created; an existing file is appended to).
+    """
+
+    def __init__(self, path: Path):
+        self.path = path
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._fh = open(self.path, "a", encoding="ascii")  # noqa: SIM115 (closed by close)
+        #: Lines appended by this batch.
+        self.count = 0
+
+    def add(self, item: dict) -> None:
+        """Append one line, flushed to the operating system before this returns.
+
+        Parameters
+        ----------
+        item : dict
+            Anything :func:`json.dumps` writes without NaN or infinity; written as ASCII.
+        """
+        self._fh.write(self.line(item))
+        self._fh.flush()
+        self.count += 1
+
+    @staticmethod
+    def read(path: Path, what: str) -> list:
+        """The objects of a file of JSON lines, in order (a cut or broken line is skipped).
+
+        Parameters
+        ----------
+        path : Path
+            The file; none there: no objects.
+        what : str
+            What the file holds, for the message when it cannot be read.
+
+        Returns
+        -------
+        list of dict
+
+        Raises
+        ------
+        UsageError
+            The file exists but cannot be read (the message names ``--out``).
+        """
         try:
-            row = json.loads(line)
-        except ValueError:
-            continue  # the line being written when the batch was killed
-        if isinstance(row, dict) and isinstance(row.get("submission"), str):
-            rows[row["submission"]] = {str(k): "" if v is None else str(v)
-                                       for k, v in row.items()}
-    return rows
+            with open(path, encoding="utf-8", errors="replace") as fh:
+                lines = fh.readlines()
+        except FileNotFoundError:
+            return []
+        except OSError as exc:
+            raise UsageError(f"--out: cannot read {what} {path} ({exc})") from None
+        items = []
+        for line in lines:
+            try:
+                item = json.loads(line)
+            except ValueError:
+                continue  # the line being written when a batch was killed
+            if isinstance(item, dict):
+                items.append(item)
+        return items
+
+    @staticmethod
+    def line(item: dict) -> str:
+        """The line :meth:`add` writes for `item`: compact ASCII JSON and a line feed.
+
+        Parameters
+        ----------
+        item : dict
+
+        Returns
+        -------
+        str
+        """
+        return json.dumps(item, ensure_ascii=True, allow_nan=False, separators=(",", ":")) + "\n"
+
+    def close(self) -> None:
+        """Close the file (the lines stay)."""
+        self._fh.close()
 
 
-class Journal:
+class Journal(JsonLines):
     """Finished rows of a running batch, appended one JSON line each and flushed.
 
     Parameters
@@ -130,11 +199,7 @@ class Journal:
     """
 
     def __init__(self, out: Path):
-        self.path = journal_path(out)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._fh = open(self.path, "a", encoding="utf-8")  # noqa: SIM115 (closed by finish)
-        #: Rows appended by this batch.
-        self.count = 0
+        super().__init__(journal_path(out))
 
     def add(self, row: dict) -> None:
         """Append one row, flushed to the operating system before this returns.
@@ -144,10 +209,7 @@ class Journal:
         row : dict
             A CSV row; values are kept as text (as the CSV reads back).
         """
-        self._fh.write(json.dumps({k: "" if v is None else str(v) for k, v in row.items()},
-                                  ensure_ascii=True) + "\n")
-        self._fh.flush()
-        self.count += 1
+        super().add({k: "" if v is None else str(v) for k, v in row.items()})
 
     def finish(self, out: Path, rows: dict, write: bool = True, duplicates: str = "highest",
                when: dict | None = None) -> None:
@@ -167,7 +229,7 @@ class Journal:
         when : dict of str to float, optional
             Which duplicate counts (:func:`mark_duplicates`).
         """
-        self._fh.close()
+        self.close()
         if write or self.count:
             write_rows(out, rows, columns(rows), duplicates, when)
         elif self.path.stat().st_size:
@@ -182,11 +244,12 @@ DUPLICATES = ("highest", "latest")
 #: How a note says which counts.
 _WHY = {"highest": "highest score", "latest": "latest file"}
 #: A note's duplicate part: up to the next ``;`` (one in a file name is written ``\;``).
-_DUPLICATE = re.compile(r"duplicate(?:, (?:counted|not counted) \([a-z ]+\))?: (?:[^;\\]|\\.)*(; )?")
+_DUPLICATE = re.compile(
+    r"duplicate(?:, (?:counted|not counted) \([a-z ]+\))?: (?:[^;\\]|\\.)*(; )?")
 
 
 def counted(row: dict) -> bool:
-    """Whether a row counts for its student and sheet (not a duplicate that ``--duplicates`` left out).
+    """Whether a row counts for its student and sheet (not a duplicate ``--duplicates`` left out).
 
     Parameters
     ----------

@@ -35,17 +35,15 @@ then needs ``--regrade`` to be scored again.
 
 from __future__ import annotations
 
-import json
 import os
 import tempfile
 import time
 from pathlib import Path
 
-from ..core.validate import UsageError
 from ..exercises import answers
 from ..exercises._encode import MAX_ITEMS
-from .escape import path_text
 from .identity import mtime, where
+from .results import JsonLines
 from .scoring import clean
 from .submission import graded_seed
 
@@ -252,36 +250,17 @@ def make_record(sub, raw, row: dict, graded: dict, *, timeout: float, keys=None,
         "result": None if sub.problem or raw is None else _result(raw, sheet),
         "graded": graded_cells(row, qids), "verdicts": _verdicts(graded, keys),
     }
-    if len(_line(rec)) > MAX_RECORD:
+    if len(JsonLines.line(rec)) > MAX_RECORD:
         rec.update(cells=None, too_large="its code cells")
-        if len(_line(rec)) > MAX_RECORD:
+        if len(JsonLines.line(rec)) > MAX_RECORD:
             rec.update(result=None, verdicts={}, too_large="its answers")
     return rec
 
 
-def _line(rec: dict) -> str:
-    return json.dumps(rec, ensure_ascii=True, allow_nan=False, separators=(",", ":")) + "\n"
-
-
 def _records(path: Path) -> dict:
     """The records of a store file, the last of each submission winning (a cut line skipped)."""
-    out = {}
-    try:
-        with open(path, encoding="ascii", errors="replace") as fh:
-            for line in fh:
-                try:
-                    rec = json.loads(line)
-                except ValueError:
-                    continue  # the line being written when a batch was killed
-                if (isinstance(rec, dict) and rec.get("v") == VERSION
-                        and isinstance(rec.get("submission"), str)):
-                    out[rec["submission"]] = rec
-    except FileNotFoundError:
-        pass
-    except OSError as exc:
-        raise UsageError(f"--out: cannot read the answer store {path_text(path)} "
-                         f"({exc.strerror})") from None
-    return out
+    return {rec["submission"]: rec for rec in JsonLines.read(path, "the answer store")
+            if rec.get("v") == VERSION and isinstance(rec.get("submission"), str)}
 
 
 def read_answers(out: Path) -> dict:
@@ -304,7 +283,7 @@ def read_answers(out: Path) -> dict:
     return _records(answers_path(out))
 
 
-class AnswerStore:
+class AnswerStore(JsonLines):
     """The records of a running batch, appended one JSON line each and flushed.
 
     Parameters
@@ -314,23 +293,7 @@ class AnswerStore:
     """
 
     def __init__(self, out: Path):
-        self.path = answers_path(out)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._fh = open(self.path, "a", encoding="ascii")  # noqa: SIM115 (closed by finish)
-        #: Records appended by this batch.
-        self.count = 0
-
-    def add(self, record: dict) -> None:
-        """Append one record, flushed to the operating system before this returns.
-
-        Parameters
-        ----------
-        record : dict
-            From :func:`make_record`.
-        """
-        self._fh.write(_line(record))
-        self._fh.flush()
-        self.count += 1
+        super().__init__(answers_path(out))
 
     def finish(self, rows: dict, write: bool = True) -> None:
         """Write the store again, atomically: the last record of each row in `rows`.
@@ -343,7 +306,7 @@ class AnswerStore:
             False when the batch failed before it graded anything: the file is
             then rewritten only if this batch appended records.
         """
-        self._fh.close()
+        self.close()
         if write or self.count:
             write_answers(self.path, {k: r for k, r in _records(self.path).items() if k in rows})
 
@@ -362,5 +325,5 @@ def write_answers(path: Path, records: dict) -> None:
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     with os.fdopen(fd, "w", encoding="ascii") as fh:
         for key in sorted(records):
-            fh.write(_line(records[key]))
+            fh.write(JsonLines.line(records[key]))
     os.replace(tmp, path)

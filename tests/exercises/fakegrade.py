@@ -153,7 +153,8 @@ def report_class(folder: Path, monkeypatch) -> Path:
             answers.update(balanced_peak=..., imposed_twist=..., hold=...)
         if i == 8:
             answers["hold_energy"] = 2 * sheet.question("hold_energy").expected(p)
-        write(answered(sid, answers, student=name, seed=seed), folder / "in" / name / f"{sid}.ipynb")
+        write(answered(sid, answers, student=name, seed=seed),
+              folder / "in" / name / f"{sid}.ipynb")
     write(answered(sid, {"hold_u": ..., "hold_twist": ...}, student="ada", seed=seed_for("ada")),
           folder / "in" / "ada" / "again.ipynb")
     for i, name in enumerate(names[:3]):

@@ -555,7 +555,8 @@ def test_rescore_applies_a_changed_key_tolerance_and_points(graded, tmp_path, mo
         assert new[key] == {**r, **cells, "score": str(score), "max_score": str(s.max_score + 2)}
         expect[key] = score - int(r["score"])
     lines = said.splitlines()
-    sol, wrong = (str(d / "subs" / n) for n in ("solution_02_twist_under_load.ipynb", "wrong02.ipynb"))
+    sol, wrong = (str(d / "subs" / n)
+                  for n in ("solution_02_twist_under_load.ipynb", "wrong02.ipynb"))
     most = f"max_score {s.max_score} → {s.max_score + 2}"
     assert f"changed: {sol}: {most}, hold_u 1 → 0, hold_twist 1 → 0, hold_energy 1 → 3" in lines
     assert f"changed: {wrong}: score 0 → 1, {most}, hold_u 0 → 1" in lines

@@ -88,9 +88,10 @@ def test_a_row_graded_before_the_answer_store_is_kept_as_before(tmp_path, ran):
 
 def _twice(tmp_path):
     """Ada hands in sheet 02 twice: right first, then a copy with 2 answers left out."""
-    old = fakegrade.write(fakegrade.answered(SID, student="ada"), tmp_path / "in" / "ada" / "v2.ipynb")
-    new = fakegrade.write(fakegrade.answered(SID, {"hold_u": ..., "hold_twist": ...}, student="ada"),
-                          tmp_path / "in" / "ada" / "v1.ipynb")
+    folder = tmp_path / "in" / "ada"
+    old = fakegrade.write(fakegrade.answered(SID, student="ada"), folder / "v2.ipynb")
+    new = fakegrade.write(fakegrade.answered(SID, {"hold_u": ..., "hold_twist": ...},
+                                             student="ada"), folder / "v1.ipynb")
     os.utime(old, (1_700_000_000, 1_700_000_000))
     os.utime(new, (1_700_000_900, 1_700_000_900))  # 15 minutes later; its name sorts first
     return old, new
@@ -100,7 +101,7 @@ def _twice(tmp_path):
 def test_duplicates_decides_which_submission_counts(tmp_path, ran, policy):
     old, new = _twice(tmp_path)
     out = tmp_path / "grades.csv"
-    _grade(tmp_path / "in", "--out", out, *(["--duplicates", policy] if policy != "highest" else []))
+    _grade(tmp_path / "in", "--out", out, *(["--duplicates", policy] * (policy == "latest")))
     rows = _rows(out)
     assert rows[str(old)]["score"] == str(FULL) and rows[str(new)]["score"] == str(FULL - 2)
     counts, left = (old, new) if policy == "highest" else (new, old)

@@ -78,7 +78,8 @@ def test_items_csv_holds_what_the_grades_give_counted_by_hand(report):
     # three students flipped the sign, each with their own variant: three values, one hint
     assert len(hold_u["wrong_answers"].split(" | ")) == 3
     assert all(w.endswith(" N m (1)") for w in hold_u["wrong_answers"].split(" | "))
-    assert hold_u["hints"].startswith("The sign of τl is flipped") and hold_u["hints"].endswith("(3)")
+    assert hold_u["hints"].startswith("The sign of τl is flipped")
+    assert hold_u["hints"].endswith("(3)")
     assert by["02_twist_under_load", "hold_twist"]["hints"].startswith("That looks like degrees")
     assert by["02_twist_under_load", "balanced_peak"]["unanswered"] == "2"
     assert repr(fakegrade.HOSTILE) in by["02_twist_under_load", "stiff_effect"]["wrong_answers"]
