@@ -444,7 +444,7 @@ def write_report(grades: Path, out: Path, progress=None) -> list[SheetStats]:
         An unreadable grades file, one without the columns ``submission``, ``sheet``
         and ``score``, or `out` that is a file.
     """
-    text = read_text(grades, "GRADES", bom=True)
+    text = read_text(grades, "GRADES")
     reader = csv.DictReader(io.StringIO(text))
     try:
         raw = list(reader)
