@@ -117,7 +117,11 @@ class JsonLines:
     def __init__(self, path: Path):
         self.path = path
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._fh = open(self.path, "a", encoding="ascii")  # noqa: SIM115 (closed by close)
+        self._fh = open(self.path, "a+b")  # noqa: SIM115 (closed by close)
+        if self._fh.tell():
+            self._fh.seek(-1, os.SEEK_END)
+            if self._fh.read(1) != b"\n":
+                self._fh.write(b"\n")  # end the line a killed batch cut short: the next is whole
         #: Lines appended by this batch.
         self.count = 0
 
@@ -129,7 +133,7 @@ class JsonLines:
         item : dict
             Anything :func:`json.dumps` writes without NaN or infinity; written as ASCII.
         """
-        self._fh.write(self.line(item))
+        self._fh.write(self.line(item).encode("ascii"))
         self._fh.flush()
         self.count += 1
 

@@ -304,11 +304,14 @@ class AnswerStore(JsonLines):
             Every row of the CSV (records of other submissions are dropped).
         write : bool, default True
             False when the batch failed before it graded anything: the file is
-            then rewritten only if this batch appended records.
+            then rewritten only if this batch appended records (and removed if
+            it is empty).
         """
         self.close()
         if write or self.count:
             write_answers(self.path, {k: r for k, r in _records(self.path).items() if k in rows})
+        elif not self.path.stat().st_size:
+            self.path.unlink(missing_ok=True)
 
 
 def write_answers(path: Path, records: dict) -> None:

@@ -141,3 +141,41 @@ def test_bad_identity_options_are_one_line_exit_2(tmp_path, capsys, args, words)
     err = capsys.readouterr().err
     assert words in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "g.csv").exists()
+
+
+def test_the_answer_store_survives_a_batch_that_was_killed(tmp_path, ran):
+    from flexjoint.grading.results import journal_path
+    from flexjoint.grading.store import answers_path, read_answers
+
+    subs = [fakegrade.write(fakegrade.answered(SID, {"hold_u": x}), tmp_path / "subs" / f"{i}.ipynb")
+            for i, x in enumerate((0.5, -0.5, ...))]
+    out = tmp_path / "grades.csv"
+    _grade(subs[0], "--out", out)
+    row = _rows(out)[str(subs[0])]
+    # killed while grading subs[1]: its row never reached the journal, its record was cut short
+    out.unlink()
+    journal_path(out).write_text(__import__("json").dumps(row) + "\n")
+    store = answers_path(out)
+    store.write_text(store.read_text() + store.read_text()[:200])
+    ran.clear()
+    _grade(*subs, "--out", out)
+    assert ran == subs[1:]  # the row the killed batch finished is kept, with its answers
+    records = read_answers(out)
+    assert set(records) == set(_rows(out)) == {str(p) for p in subs}
+    assert [line[:7] for line in store.read_text().splitlines()] == ['{"v":1,'] * 3
+    assert not journal_path(out).exists()
+    assert records[str(subs[1])]["result"]["values"]["hold_u"] == {"t": "num", "v": -0.5}
+
+
+def test_a_batch_that_fails_before_grading_leaves_no_answer_store(tmp_path, monkeypatch):
+    from flexjoint.grading import batch
+    from flexjoint.grading.store import answers_path
+
+    def no_sandbox(*args, **kwargs):
+        raise batch.sandbox.SandboxError("--sandbox bwrap: bwrap is not on the PATH")
+
+    monkeypatch.setattr(batch.sandbox, "resolve", no_sandbox)
+    sub = fakegrade.write(fakegrade.answered(SID), tmp_path / "a.ipynb")
+    out = tmp_path / "g.csv"
+    assert main(["grade", str(sub), "--out", str(out)]) == 2
+    assert not out.exists() and not answers_path(out).exists()
