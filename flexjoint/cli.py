@@ -33,7 +33,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "grade": ("flexjoint.grading.batch", "grade submitted sheets in fresh kernels and write a CSV"),
     "key": ("flexjoint.grading.key", "write the instructor's answer key of each student's variant"),
     "export": ("flexjoint.grading.export", "turn a grades CSV into a gradebook (Canvas or plain)"),
-    "report": ("flexjoint.grading.report", "item analysis of a grades CSV: an HTML page and a CSV per question"),
+    "report": ("flexjoint.grading.report", "item analysis of a grades CSV: an HTML report and a CSV row per question"),
     "site": ("flexjoint.site", "write the course as a static site (every panel live, no kernel)"),
     "execute": ("flexjoint.execute", "run notebooks and save them with their outputs (for strict nbval)"),
 }
