@@ -32,14 +32,18 @@ Student code is hostile input. How a batch runs:
 ``status`` is ``ok``; ``timeout: cell N did not finish within --timeout S
 s; later cells never ran``; ``error: the kernel died in cell N; answers
 before it graded``; or ``error: <reason>`` (not a notebook, unknown sheet,
-...). A notebook that ran but whose answers the grader could not read (its
+...; a notebook whose metadata was lost is graded by what its setup cell says,
+and its note says so). A notebook that ran but whose answers the grader could not read (its
 printing broken, the kernel dead or silent while the grader read, another
 program driving the kernel, the worker failing, ...) is **not graded**: its
 status is ``error: <reason>`` + :data:`flexjoint.grading.scoring.NOT_GRADED`,
 its ``score`` and question columns are blank (never a 0 that looks like the
 student's), and the batch's last lines list it with the command that grades
 it again. Every file of a submitted folder gets a row; two submissions of one
-student and sheet get a ``note``. Each finished submission's row is appended
+student and sheet get a ``note``, and so does a submission that looks like
+another student's (the same file, identical answer-cell code, identical number
+answers not all right: :mod:`flexjoint.grading.similarity`, a hint, never a
+change of score; the batch's last lines list them). Each finished submission's row is appended
 (and flushed) to ``--out``'s journal, ``grades.csv.partial``; the CSV is
 written once, atomically, when the batch ends (the cost per submission does
 not grow with the class). Rows already in ``--out``, or in the journal of a
@@ -64,7 +68,7 @@ from pathlib import Path
 from ..core.validate import UsageError
 from ..exercises.sheets import light_imports, read_roster
 from ..view.progress import Progress
-from . import sandbox
+from . import sandbox, similarity
 from .escape import path_text, shell_word, terminal_text
 from .feedback import write_feedback
 from .freeze import changed_files, freeze, key_of
@@ -75,6 +79,7 @@ from .runner import GRADER_CELL_TIMEOUT, STARTUP_ALLOWANCE, Runner, new_rundir, 
 from .scoring import NOT_GRADED, grade_one
 from .store import AnswerStore, make_record, read_answers
 from .submission import (
+    RECOVERED,
     Submission,
     against_roster,
     expand,
@@ -202,6 +207,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
         for i in range(max(1, jobs)):
             slots.put(i)
         running = set()
+        prints = {}  # submission -> what similarity.mark compares it by
 
         def one(sub: Submission):
             if sub.problem:
@@ -236,6 +242,8 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                                           "score": None if sheet else 0,
                                           "max_score": None, "verdicts": {}}, {}
                     row["submission"] = key = plan.keys[origin[id(sub)]]
+                    if sub.recovered:
+                        row["note"] = RECOVERED
                     ran = str(sub.path)
                     suspects = sorted({ran} | running)
                     running.discard(ran)
@@ -254,6 +262,9 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                             "with --sandbox bwrap; rows graded before are kept in the CSV")
                     rows[key] = row
                     journal.add(row)
+                    prints[key] = similarity.fingerprint(
+                        sub.sheet, sub.student or key, sub.digest, sub.cells,
+                        graded.get("verdicts") if graded.get("score") is not None else None)
                     try:
                         record = make_record(
                             sub, raw, row, graded, timeout=timeout, feedback=feedback,
@@ -281,6 +292,15 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
             except GradingStopped:
                 runner.stop()
                 raise
+        try:
+            for p in paths:  # the batch's files graded before: their code, read again
+                k = plan.keys[p]
+                if k in rows and k not in prints:
+                    prints[k] = similarity.kept_print(p, k, rows[k])
+            similarity.mark(rows, prints)
+        except Exception as exc:  # a hint, never the batch
+            if log:
+                log(f"similarity hints not written ({type(exc).__name__}: {exc})")
         finished = True
     finally:
         if meter is not None:
@@ -432,6 +452,8 @@ def run(args) -> int:
     if plan.changed:
         _say("graded again, changed since they were graded: "
              + ", ".join(str(p) for p in plan.changed))
+    for line in similarity.flagged(rows, list(first)):
+        _say(line)
     if again:
         _say("not graded (the grader could not read their answers; their score is blank, not 0): "
              + ", ".join(str(p) for p in again))

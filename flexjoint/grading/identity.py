@@ -7,7 +7,8 @@ so the grader matches files to rows by :func:`where`: the file's folder with
 every link and ``..`` resolved, and the file's own name (a link *to a file* is
 its own entry; :func:`flexjoint.grading.submission.same_files` deals with it).
 The answer store (:mod:`flexjoint.grading.store`) keeps each row's ``where`` and
-the SHA-256 of the bytes graded (:func:`flexjoint.grading.submission.content_hash`),
+the SHA-256 of the bytes graded (``Submission.digest``, read again by
+:func:`flexjoint.grading.submission.code_cells`),
 so :func:`resume` tells a file already graded (kept: not run again) from one that
 changed since (graded again, under its row's name).
 """
@@ -19,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .escape import path_text
-from .submission import content_hash
+from .submission import code_cells
 
 __all__ = ["where", "mtime", "Plan", "resume"]
 
@@ -140,7 +141,7 @@ def resume(paths, rows: dict, records: dict, regrade: bool = False, unhashed=())
             plan.todo.append(p)
             continue
         rec = records.get(old)
-        now = None if p in unhashed else content_hash(p)
+        now = "" if p in unhashed else code_cells(p)[0]
         if regrade or (rec is not None and now != rec.get("sha256")):
             plan.todo.append(p)
             if not regrade:

@@ -147,7 +147,7 @@ def _submission(record: dict, sheet) -> Submission:
     return Submission(Path(record["path"]), sheet=sheet, seed=record.get("seed"),
                       student=record.get("student"), cells=record.get("cells") or [],
                       sources=_sources(record), problem=record.get("problem"),
-                      issued=record.get("issued"), sha256=record.get("sha256"))
+                      issued=record.get("issued"), digest=record.get("sha256") or "")
 
 
 def rescore(out: Path, feedback: Path | None = None, only=None, duplicates: str = "highest",

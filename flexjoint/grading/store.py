@@ -237,7 +237,7 @@ def make_record(sub, raw, row: dict, graded: dict, *, timeout: float, keys=None,
     qids = [q.id for q in sheet.questions] if sheet is not None else []
     rec = {
         "v": VERSION, "submission": row["submission"], "path": os.fspath(sub.path),
-        "where": where(source), "sha256": sub.sha256, "mtime": mtime(source),
+        "where": where(source), "sha256": sub.digest, "mtime": mtime(source),
         "graded_at": time.time(),
         "sheet": sheet.id if sheet is not None else None, "seed": sub.seed,
         "issued": sub.issued, "graded_seed": graded_seed(sub), "student": sub.student,

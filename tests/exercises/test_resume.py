@@ -1,4 +1,4 @@
-"""Which submission a file is: resolved path and content hash, and which duplicate counts.
+"""Which submission a file is (resolved path and content hash), and which duplicate counts.
 
 A rerun of ``grade`` with another spelling of the paths (relative instead of
 absolute, ``./x/../x``) used to grade every file again and add a duplicate row

@@ -3,7 +3,10 @@
 Errors are the largest twist error over the whole run, not the error at one
 instant: at one instant the error passes through zero as the phase of the
 oscillation changes, so a ratio of two such errors can say almost anything;
-the largest error over the run gives RK4's order, 4.0–4.1, for every variant.
+the largest error over the run gives RK4's order, 4.0–4.1, for every variant
+(a variant draws the inertias too, its stiffness scaled so that ωn spans what it
+does with the course inertias: the order depends on ωn h; the run's length stays
+0.1 s, since with another the largest error's phase can put the order below 4).
 Measured this way it is 4.009 at the least, so the order is checked to 4
 significant figures: the textbook 4 is accepted only where it is what is
 measured, and elsewhere gets the hint to measure it.
@@ -18,7 +21,7 @@ import numpy as np
 from ...core.exact import solve
 from ...core.model import Joint
 from ...core.numeric import simulate
-from .base import Hint, Question, Sheet
+from .base import INERTIA_RANGES, Hint, Question, Sheet
 
 
 def _joint(p):
@@ -66,7 +69,8 @@ SHEET = Sheet(
     lesson="notebooks/06_numerical_check.ipynb",
     defaults=dict(k=8.0, theta0=0.1, duration=0.1, h=0.01, h_fine=0.0001, tolerance=1e-7,
                   Jm=0.02, Jl=0.08),
-    ranges=dict(k=(5.0, 16.0, 0.5), theta0=(0.05, 0.15, 0.01)),
+    ranges=dict(k=(5.0, 16.0, 0.1), theta0=(0.05, 0.15, 0.001), **INERTIA_RANGES),
+    scaled=("k",),
     info=dict(k=("N m/rad", "stiffness"), theta0=("rad", "initial twist (q0 = 0, both at rest)"),
               Jm=("kg m²", "motor inertia, joint side"), Jl=("kg m²", "load inertia"),
               duration=("s", "length of the run"), h=("s", "coarse RK4 step"),
