@@ -113,10 +113,12 @@ def test_a_kernel_another_program_drove_is_not_graded_and_is_listed_for_a_regrad
         assert row["max_score"] == str(SHEETS["04_damping"].max_score)
         assert all(row[q.id] == "" for q in SHEETS["04_damping"].questions), row
     # the summary lists both for a regrade, with the command to do it
-    summary = stdout.strip().splitlines()[-3:]
-    assert summary[0] == f"2 submissions, 0 ok, 2 not graded; grades in {out}", stdout
-    assert str(a) in summary[1] and str(b) in summary[1], summary
-    assert summary[2] == (f"grade them again: python -m flexjoint grade {a} {b} --out {out} "
+    lines = stdout.strip().splitlines()
+    assert f"2 submissions, 0 ok, 2 not graded; grades in {out}" in lines, stdout
+    summary = lines[-2:]   # after the summary and any similarity hints: the two to regrade
+    assert summary[0].startswith("not graded"), summary
+    assert str(a) in summary[0] and str(b) in summary[0], summary
+    assert summary[1] == (f"grade them again: python -m flexjoint grade {a} {b} --out {out} "
                           "--regrade --timeout 30"), summary
 
 
