@@ -131,13 +131,15 @@ class DelayProxy:
         await sender
 
     async def _client(self, reader, writer):
+        # A connection's task must end normally even when stop() cancels it: asyncio's stream
+        # callback asks a finished client task for its exception, which for a cancelled task
+        # prints a CancelledError traceback.
         try:
             up_reader, up_writer = await asyncio.open_connection("127.0.0.1", self.target)
-        except OSError:
+            await asyncio.gather(self._pump(reader, up_writer), self._pump(up_reader, writer),
+                                 return_exceptions=True)
+        except (OSError, asyncio.CancelledError):
             writer.close()
-            return
-        await asyncio.gather(self._pump(reader, up_writer), self._pump(up_reader, writer),
-                             return_exceptions=True)
 
     def stop(self):
         self.loop.call_soon_threadsafe(self.serving.cancel)
