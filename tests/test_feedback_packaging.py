@@ -24,6 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.mark.parametrize("line, verdict, colour", [
     ("✓ correct", "correct", "#0b5d1e"),
+    ("◐ coupling_torque: partly right, 1/2 points — 1 of 2 parts right", "partial", "#6b4300"),
     ("✗ not yet — the load torque enters with a minus sign", "not-yet", "#8a1c00"),
     ("… not answered yet", "unanswered", "#3b3b3b"),
     ("something else", "note", "#3b3b3b"),

@@ -17,6 +17,7 @@ An encoded value is a dict with a type tag ``"t"``:
 ``list``   ``v``: the items, encoded (lists, tuples, arrays)
 ``none``, ``ellipsis``
 ``function``  ``name``
+``figure``  ``png``: the PNG of a figure, base64 (only from :func:`encode_manual`)
 ``other``  ``type`` and ``repr`` (cut short), for anything else or too large
 ========== ==================================================================
 
@@ -34,6 +35,14 @@ MAX_TEXT = 200
 MAX_ITEMS = 1000
 #: Deepest nesting of lists kept.
 MAX_DEPTH = 32
+#: Longest text kept of an answer a person marks (:func:`encode_manual`).
+MANUAL_TEXT = 5000
+#: Most characters (base64) of a figure's PNG kept, unless the grader asks for fewer.
+FIGURE_TEXT = 256 * 1024
+#: Longest side of a figure's PNG, pixels.
+FIGURE_PIXELS = 1000
+#: The first bytes of every PNG file.
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
 def _float(x):
@@ -118,6 +127,65 @@ def encode(v, _budget=None, _depth=0):
     except Exception:
         pass
     return _other(v)
+
+
+def encode_manual(v, form, limit=None):
+    """The answer to a question a person marks: its text, or its figure as a PNG.
+
+    Parameters
+    ----------
+    v : object
+        The value the notebook holds under the question's name.
+    form : {"text", "figure"}
+        What the question asks for.
+    limit : int, optional
+        Most characters kept: of the text (default :data:`MANUAL_TEXT`), or of the
+        figure's base64 PNG (default :data:`FIGURE_TEXT`).
+
+    Returns
+    -------
+    dict
+        ``str`` (``v`` cut to `limit`, ``n`` the full length) for a text;
+        ``figure`` (``png``) for anything with a ``savefig`` method (a matplotlib
+        figure, ``plt``) or a ``figure`` that has one (axes), drawn at most
+        :data:`FIGURE_PIXELS` pixels wide and high; ``other`` when the figure cannot
+        be drawn or is too large; otherwise as :func:`encode`. Never raises.
+    """
+    try:
+        if form == "text" and isinstance(v, str):
+            keep = MANUAL_TEXT if limit is None else limit
+            return {"t": "str", "v": str.__getitem__(v, slice(0, keep)), "n": str.__len__(v)}
+        if form == "figure" and v is not None and v is not Ellipsis:
+            fig = v if callable(getattr(v, "savefig", None)) else getattr(v, "figure", None)
+            if callable(getattr(fig, "savefig", None)):
+                return _figure(fig, FIGURE_TEXT if limit is None else limit)
+    except Exception:
+        return {"t": "other", "type": "figure", "repr": "the figure could not be drawn"}
+    return encode(v)
+
+
+def _figure(fig, limit):
+    """A figure drawn as a PNG, base64 (or why it is not kept)."""
+    import base64
+    import io
+
+    dpi = 100.0
+    try:
+        width, height = (float(x) for x in fig.get_size_inches())
+        dpi = min(dpi, FIGURE_PIXELS / max(width, height))
+    except Exception:  # no size to read (plt itself): its default size at 100 dpi
+        pass
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
+    data = buf.getvalue()
+    if not isinstance(data, bytes) or data[:8] != PNG_SIGNATURE:
+        return {"t": "other", "type": "figure", "repr": "the figure did not draw as a PNG"}
+    text = base64.b64encode(data).decode("ascii")
+    if len(text) > limit:
+        return {"t": "other", "type": "figure",
+                "repr": "a PNG of %d KB, more than the grader keeps (%d KB)"
+                        % (len(data) >> 10, (limit * 3 // 4) >> 10)}
+    return {"t": "figure", "png": text}
 
 
 def _text(s):

@@ -20,7 +20,7 @@ __all__ = ["FIELDS", "describe_bank", "Question", "Sheet", "keyless", "load"]
 
 #: What a keyless question keeps of a :class:`flexjoint.exercises.questions.Question`.
 FIELDS = ("id", "kind", "points", "unit", "choices", "synonyms", "signature", "returns",
-          "frequency")
+          "frequency", "manual")
 
 
 def describe_bank(sheets) -> str:
@@ -52,6 +52,7 @@ class Question:
     signature: str = ""
     returns: str = ""
     frequency: bool = False
+    manual: str = ""
 
 
 @dataclass(frozen=True)

@@ -18,13 +18,16 @@ value, never an exception.
 
 from __future__ import annotations
 
+import base64
+import binascii
 import math
+import re
 from dataclasses import dataclass
 
 from . import _encode
 
-__all__ = ["MISSING", "Raised", "Opaque", "Function", "decode", "plain", "as_number",
-           "as_vector", "describe", "number_text"]
+__all__ = ["MISSING", "Raised", "Opaque", "Function", "Text", "Figure", "decode", "decode_manual",
+           "plain", "as_number", "as_vector", "describe", "number_text"]
 
 
 class _Missing:
@@ -96,6 +99,39 @@ class Function:
         return f"Function({self.__name__!r})"
 
 
+class Text(str):
+    """A text answer as the grader keeps it (at most ``MANUAL_TEXT`` characters, see
+    :mod:`flexjoint.exercises._encode`).
+
+    Parameters
+    ----------
+    text : str
+        The text kept.
+    length : int, optional
+        How long the student's text was (``len(text)`` by default).
+    """
+
+    def __new__(cls, text: str, length: int | None = None):
+        self = super().__new__(cls, text)
+        self.length = max(len(self), length if type(length) is int else 0)
+        return self
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A figure the student made, as the grader keeps it.
+
+    Parameters
+    ----------
+    png : str
+        The PNG file, base64 (checked: only base64 characters, a PNG signature).
+    """
+
+    png: str
+
+
+_BASE64 = re.compile(r"(?:[A-Za-z0-9+/]{4})*(?:[A-Za-z0-9+/]{2}==|[A-Za-z0-9+/]{3}=)?")
+
 _WORDS = {"nan": math.nan, "inf": math.inf, "-inf": -math.inf}
 
 
@@ -156,6 +192,41 @@ def _decode(e, depth: int, budget: list):
     return Opaque("invalid", "an answer the grader could not read")
 
 
+def decode_manual(e, form: str):
+    """The plain value of an answer a person marks, as it came from a kernel.
+
+    Parameters
+    ----------
+    e : object
+        Parsed JSON of :func:`flexjoint.exercises._encode.encode_manual`'s output (not trusted).
+    form : {"text", "figure"}
+        What the question asks for.
+
+    Returns
+    -------
+    object
+        A :class:`Text` (at most ``MANUAL_TEXT`` characters) for a text, a
+        :class:`Figure` for a readable PNG, an :class:`Opaque` ``figure`` for a figure
+        that was not kept (its ``repr`` says why), else as :func:`decode`. Never raises.
+    """
+    if not isinstance(e, dict):
+        return decode(e)
+    if form == "text" and e.get("t") == "str" and isinstance(e.get("v"), str):
+        return Text(e["v"][:_encode.MANUAL_TEXT], e.get("n"))
+    if form == "figure" and e.get("t") == "figure":
+        png = e.get("png")
+        try:
+            if (isinstance(png, str) and len(png) <= _encode.FIGURE_TEXT and _BASE64.fullmatch(png)
+                    and base64.b64decode(png[:16])[:8] == _encode.PNG_SIGNATURE):
+                return Figure(png)
+        except (binascii.Error, ValueError):
+            pass
+        return Opaque("figure", "a figure the grader could not read")
+    if form == "figure" and e.get("t") == "other" and e.get("type") == "figure":
+        return Opaque("figure", str(e.get("repr", ""))[:100])
+    return decode(e)
+
+
 def plain(value):
     """The plain value the grader would see for `value` (the round trip through the encoding).
 
@@ -170,7 +241,7 @@ def plain(value):
         As :func:`decode`; :data:`MISSING`, :class:`Raised`, :class:`Opaque`
         and :class:`Function` pass through unchanged.
     """
-    if value is MISSING or isinstance(value, (Raised, Opaque, Function)):
+    if value is MISSING or isinstance(value, (Raised, Opaque, Function, Text, Figure)):
         return value
     return decode(_encode.encode(value))
 
@@ -234,6 +305,8 @@ def describe(value) -> str:
         return f"{_a(value.type)}: {value.repr[:60]}" if value.type != "array" else value.repr
     if isinstance(value, Function):
         return f"a function {value.__name__}"
+    if isinstance(value, Figure):
+        return "a figure"
     if isinstance(value, str):
         return repr(value[:60])
     if isinstance(value, bool):

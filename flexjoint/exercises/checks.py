@@ -38,9 +38,11 @@ import re
 import sys
 import weakref
 from dataclasses import dataclass
+from fractions import Fraction
 
 from .answers import (
     MISSING,
+    Figure,
     Function,
     Opaque,
     Raised,
@@ -51,15 +53,20 @@ from .answers import (
 )
 from .answers import number_text as _num
 from .calls import CALL_LIMIT, call_outputs, timeout_text
-from .questions import Question
+from .questions import PER_CALL, Question
 from .questions import sheet as _sheet
 
 __all__ = ["Verdict", "Key", "make_key", "Raised", "Opaque", "MISSING", "NEAR", "evaluate",
-           "form_verdict", "describe", "Checker", "FEEDBACK"]
+           "form_verdict", "describe", "Checker", "FEEDBACK", "STATES", "round_points",
+           "points_text"]
 
 #: States of a verdict. ``recorded``: the answer is well formed and is graded at hand-in
-#: (what ``check()`` says where it gives no verdict, see :class:`Checker`).
+#: (what ``check()`` says where it gives no verdict, see :class:`Checker`). ``partial``:
+#: partly right, for part of the points (:attr:`Question.partial`). ``manual``: an answer a
+#: person marks (a ``manual`` question), not scored here.
 CORRECT, WRONG, UNANSWERED, RECORDED = "correct", "wrong", "unanswered", "recorded"
+PARTIAL, MANUAL = "partial", "manual"
+STATES = (CORRECT, PARTIAL, WRONG, UNANSWERED, RECORDED, MANUAL)
 
 #: What :class:`Checker` gives: ``"full"`` (a verdict with hints, for practice; choice
 #: questions are only recorded) or ``"form"`` (only whether each answer is well formed).
@@ -70,15 +77,56 @@ FEEDBACK = ("full", "form")
 NEAR = 0.02
 
 
+def round_points(x):
+    """Points as the grades show them: an int when whole, else rounded to 0.01.
+
+    Parameters
+    ----------
+    x : int, float or Fraction
+
+    Returns
+    -------
+    int or float
+
+    Examples
+    --------
+    >>> round_points(2.0), round_points(0.1 + 0.2), round_points(Fraction(4, 3))
+    (2, 0.3, 1.33)
+    """
+    y = round(float(x), 2)
+    return int(y) if y.is_integer() else y
+
+
+def points_text(x) -> str:
+    """Points as text: ``"2"``, ``"1.5"``, ``"1.33"``.
+
+    Parameters
+    ----------
+    x : int, float or Fraction
+
+    Returns
+    -------
+    str
+    """
+    return str(round_points(x))
+
+
+def _share(points, right: int, n: int):
+    """``points · right / n`` rounded down to 0.01 point (exactly, in fractions)."""
+    return round_points(Fraction(math.floor(Fraction(points) * right * 100 / n), 100))
+
+
 @dataclass(frozen=True)
 class Verdict:
     """The outcome of checking one answer.
 
     Attributes
     ----------
-    state : {"correct", "wrong", "unanswered", "recorded"}
-    points : int
-        Points earned (the question's points when correct, else 0).
+    state : {"correct", "partial", "wrong", "unanswered", "recorded", "manual"}
+    points : int or float
+        Points earned: the question's points when correct, part of them when partly
+        right (:attr:`Question.partial`, to 0.01 point), else 0 (also for an answer
+        a person marks: the grader leaves it to mark).
     max_points : int
     message : str
         The reason, in one sentence: a hint, or what was wrong with the value.
@@ -103,11 +151,16 @@ class Verdict:
         Returns
         -------
         str
-            ``"✓ qid: correct (...)"``, ``"✗ qid: not yet — ..."`` or
-            ``"… qid: not answered yet — ..."``.
+            ``"✓ qid: correct (...)"``, ``"◐ qid: partly right, 1.6/2 points — ..."``,
+            ``"✗ qid: not yet — ..."`` or ``"… qid: not answered yet — ..."``.
         """
         if self.state == CORRECT:
             return f"✓ {qid}: correct ({self.shown})"
+        if self.state == PARTIAL:
+            return (f"◐ {qid}: partly right, {points_text(self.points)}/{self.max_points} "
+                    f"point{'s' if self.max_points != 1 else ''} — {self.message}")
+        if self.state == MANUAL:
+            return f"• {qid}: marked by hand ({self.shown}) — {self.message}"
         if self.state == UNANSWERED:
             return f"… {qid}: not answered yet — {self.message}"
         if self.state == RECORDED:
@@ -161,8 +214,8 @@ def _round_figures(x: float, n: int) -> float:
 
 
 def _auto_hints(q: Question, expected: float):
-    """Mistakes recognised for every number question: degrees, Hz (frequencies only), the
-    sign, and the answer rounded to 2 or 3 significant figures."""
+    """Mistakes recognised for every number question: degrees, Hz (frequencies only) and
+    the sign (the answer rounded to 2 or 3 significant figures is :func:`_rounded`)."""
     out = []
     if q.unit == "rad":
         out.append((expected * 180.0 / math.pi,
@@ -174,11 +227,6 @@ def _auto_hints(q: Question, expected: float):
                     "is 2π times the frequency in Hz."))
     out.append((-expected, "The sign is flipped; check the sign conventions "
                            "(docs/conventions.md)."))
-    if q.rtol > 0 and expected != 0.0:
-        for n in (3, 2):
-            if n < q.figures:
-                out.append((_round_figures(expected, n),
-                            f"close — give more digits; this answer is checked {q.precision}"))
     return out
 
 
@@ -194,6 +242,14 @@ def _reference(value):
     if problem:
         raise ValueError(f"reference value {describe(v)}: {problem}")
     return x
+
+
+def _rounded(q: Question, expected: float) -> tuple:
+    """The answer rounded to 2 or 3 significant figures, where the question asks for more:
+    answers the check calls close (they get "close — give more digits")."""
+    if q.rtol <= 0 or expected == 0.0:
+        return ()
+    return tuple(_round_figures(expected, n) for n in (3, 2) if n < q.figures)
 
 
 @dataclass(frozen=True)
@@ -217,12 +273,20 @@ class Key:
         The classic mistakes, in the order they are tried: the wrong answer
         (like `expected`; for a function, one output per input, None where the
         mistaken formula does not apply) and the sentence the student reads.
+    close : tuple of float
+        A number question's answer rounded to 2 or 3 significant figures (where it
+        asks for more), tried after the hints: "close — give more digits".
+    parts : tuple of Part
+        The parts a function question's calls are scored in
+        (:meth:`Question.parts`; empty: all or nothing).
     """
 
     qid: str
     expected: object
     inputs: tuple = ()
     hints: tuple = ()
+    close: tuple = ()
+    parts: tuple = ()
 
 
 def make_key(q: Question, params: dict) -> Key:
@@ -255,7 +319,9 @@ def make_key(q: Question, params: dict) -> Key:
                 continue
             hints.append((w, _fmt_hint(h.message, params)))
         hints += _auto_hints(q, expected)
-        return Key(q.id, expected, (), tuple(hints))
+        return Key(q.id, expected, (), tuple(hints), _rounded(q, expected))
+    if q.kind == "manual":  # the model answer the marker reads
+        return Key(q.id, str(q.expected(params)))
     if q.kind == "choice":
         hints = tuple((wrong_of(h), _fmt_hint(h.message, params)) for h in q.hints)
         return Key(q.id, q.expected(params), (), hints)
@@ -272,7 +338,7 @@ def make_key(q: Question, params: dict) -> Key:
             except Exception:
                 outs.append(None)
         hints.append((tuple(outs), _fmt_hint(h.message, params)))
-    return Key(q.id, expected, inputs, tuple(hints))
+    return Key(q.id, expected, inputs, tuple(hints), parts=q.parts(len(inputs)))
 
 
 def _shown_outputs(outputs) -> str:
@@ -290,49 +356,117 @@ def _args_text(args) -> str:
                      for a in args)
 
 
+def _call_problem(q, key, i, out):
+    """Why call `i` of a function question is wrong (a sentence), or None when it is right."""
+    args, want = key.inputs[i], key.expected[i]
+    call = f"{q.id}({_args_text(args)})"
+    if isinstance(out, Raised):
+        return f"{call} raised {out.text}"
+    got, problem = as_vector(out, len(want)) if isinstance(want, list) else as_number(out)
+    if problem:
+        return f"{call}: {problem}"
+    if _close(got, want, q):
+        return None
+    for wrong, message in key.hints:
+        if wrong[i] is not None and _close(got, wrong[i], q):
+            return f"{call} returned {describe(out)}: {message}"
+    return f"{call} returned {describe(out)}{_unit(q)}, which is not right"
+
+
 def _evaluate_function(q, key, value, outputs):
+    """(state, message, points) of a function answer: every checked call, scored by part."""
     if value is MISSING:
-        return UNANSWERED, f"define the function {q.signature}"
+        return UNANSWERED, f"define the function {q.signature}", 0
     if outputs is None:
         if value is None or value is Ellipsis:
-            return UNANSWERED, f"define the function {q.signature}"
+            return UNANSWERED, f"define the function {q.signature}", 0
         if isinstance(value, Function):
-            return WRONG, "the grader got no output from this function"
-        return WRONG, f"{q.id} should be a function {q.signature}, got {describe(value)}"
+            return WRONG, "the grader got no output from this function", 0
+        return WRONG, f"{q.id} should be a function {q.signature}, got {describe(value)}", 0
     if len(outputs) != len(key.inputs):
-        return WRONG, "the grader got no output for some calls of this function"
+        return WRONG, "the grader got no output for some calls of this function", 0
     if all(o is None or o is Ellipsis for o in outputs):
-        return UNANSWERED, "the function returns nothing yet; write its body"
-    for i, (args, want, out) in enumerate(zip(key.inputs, key.expected, outputs)):
-        call = f"{q.id}({_args_text(args)})"
-        if isinstance(out, Raised):
-            return WRONG, f"{call} raised {out.text}"
-        got, problem = as_vector(out, len(want)) if isinstance(want, list) else as_number(out)
-        if problem:
-            return WRONG, f"{call}: {problem}"
-        if _close(got, want, q):
-            continue
-        for wrong, message in key.hints:
-            if wrong[i] is not None and _close(got, wrong[i], q):
-                return WRONG, f"{call} returned {describe(out)}: {message}"
-        return WRONG, f"{call} returned {describe(out)}{_unit(q)}, which is not right"
-    return CORRECT, ""
+        return UNANSWERED, "the function returns nothing yet; write its body", 0
+    wrong = {}
+    for i, out in enumerate(outputs):
+        problem = _call_problem(q, key, i, out)
+        if problem is not None:
+            wrong[i] = problem
+            if not key.parts:  # all or nothing: the first wrong call says why
+                break
+    if not wrong:
+        return CORRECT, "", q.points
+    first = wrong[min(wrong)]
+    n = len(key.inputs)
+    if not key.parts or len(wrong) == n:
+        return WRONG, first, 0
+    more = len(wrong) - 1
+    tail = f" (and {more} more wrong call{'s' if more != 1 else ''})" if more else ""
+    if q.partial == PER_CALL:
+        return (PARTIAL, f"{n - len(wrong)} of {n} calls right; wrong: {first}{tail}",
+                _share(q.points, n - len(wrong), n))
+    right = [part for part in key.parts if not wrong.keys() & set(part.calls)]
+    if not right:
+        return WRONG, first, 0
+    failed = next(part for part in key.parts if part not in right)
+    problem = wrong[min(wrong.keys() & set(failed.calls))]
+    return (PARTIAL, f"{len(right)} of {len(key.parts)} parts right ("
+            + "; ".join(part.name for part in right) + f"); wrong: {failed.name}: {problem}",
+            round_points(sum(part.points for part in right)))
 
 
 def _evaluate_number(q, key, value):
+    """(state, message, shown, points) of a number answer."""
     x, problem = as_number(value)
     if problem:
-        return WRONG, problem, describe(value)
+        return WRONG, problem, describe(value), 0
     shown = f"{_num(x)}{_unit(q)}"
     if _close(x, key.expected, q):
-        return CORRECT, "", shown
+        return CORRECT, "", shown, q.points
     for wrong, text in key.hints:
         if not _close(wrong, key.expected, q) and _close(x, wrong, q):
-            return WRONG, f"{shown}: {text}", shown
-    if q.rtol > 0 and abs(x - key.expected) <= q.atol + NEAR * abs(key.expected):
-        return WRONG, (f"{shown}: close — give more digits; this answer is checked "
-                       f"{q.precision}"), shown
-    return WRONG, f"{shown} is not right", shown
+            return WRONG, f"{shown}: {text}", shown, 0
+    if any(_close(x, r, q) for r in key.close) or (
+            q.rtol > 0 and abs(x - key.expected) <= q.atol + NEAR * abs(key.expected)):
+        text = f"{shown}: close — give more digits; this answer is checked {q.precision}"
+        if q.partial:
+            earns = (f"{text}; a close answer earns {points_text(q.partial)} of {q.points} "
+                     f"point{'s' if q.points != 1 else ''}")
+            return PARTIAL, earns, shown, round_points(q.partial)
+        return WRONG, text, shown, 0
+    return WRONG, f"{shown} is not right", shown, 0
+
+
+def _is_figure(value) -> bool:
+    """Whether a (live or kept) answer is a figure: a :class:`Figure`, or has ``savefig``."""
+    if isinstance(value, Figure):
+        return True
+    return callable(getattr(value, "savefig", None)) or \
+        callable(getattr(getattr(value, "figure", None), "savefig", None))
+
+
+def _evaluate_manual(q, value):
+    """(state, message, shown) of an answer a person marks: left to mark when it is one."""
+    if value is MISSING or value is None or value is Ellipsis or \
+            (isinstance(value, str) and not value.strip()):
+        what = "your answer in quotes" if q.manual == "text" else "your figure"
+        return (UNANSWERED, (f"{q.id} is not defined; " if value is MISSING else "")
+                + f"replace the ... with {what}", "not answered")
+    if q.manual == "text":
+        if isinstance(value, str):
+            n = getattr(value, "length", len(value))
+            return (MANUAL, f"a text of {n} character{'s' if n != 1 else ''}; a person marks it",
+                    describe(value))
+        return (WRONG, f"{q.id} should be your answer as text in quotes, got {describe(value)}",
+                describe(value))
+    if _is_figure(value):
+        return MANUAL, "a figure; a person marks it", "a figure"
+    if isinstance(value, Opaque) and value.type == "figure":  # the grader could not keep it
+        why = (f"a figure the grader could not keep ({value.repr}); a person marks it from "
+               "the notebook")
+        return MANUAL, why, "a figure, not kept"
+    why = f"{q.id} should be a matplotlib figure (fig, ax = plt.subplots() … {q.id} = fig)"
+    return WRONG, f"{why}, got {describe(value)}", describe(value)
 
 
 def evaluate(q: Question, params: dict, value, outputs=None, key: Key | None = None) -> Verdict:
@@ -358,8 +492,13 @@ def evaluate(q: Question, params: dict, value, outputs=None, key: Key | None = N
     -------
     Verdict
     """
+    points = 0
     try:
         key = key if key is not None else make_key(q, params)
+        if q.kind == "manual":
+            state, msg, shown = _evaluate_manual(
+                q, value if _is_figure(value) or isinstance(value, str) else plain(value))
+            return Verdict(state, 0, q.points, msg, shown)
         if q.kind == "function" and outputs is None and callable(value) \
                 and not isinstance(value, Function):
             outputs = call_outputs(key.inputs, value)
@@ -368,7 +507,7 @@ def evaluate(q: Question, params: dict, value, outputs=None, key: Key | None = N
             outputs = [o if isinstance(o, Raised) else plain(o) for o in outputs]
         shown = describe(value)
         if q.kind == "function":
-            state, msg = _evaluate_function(q, key, value, outputs)
+            state, msg, points = _evaluate_function(q, key, value, outputs)
             if outputs is not None and value is not MISSING:
                 shown = _shown_outputs(outputs)
         elif value is MISSING or value is None or value is Ellipsis:
@@ -382,19 +521,19 @@ def evaluate(q: Question, params: dict, value, outputs=None, key: Key | None = N
                 state, msg = WRONG, (f"{shown} is not one of the options: "
                                      + ", ".join(repr(c) for c in q.choices))
             elif choice == key.expected:
-                state, msg = CORRECT, ""
+                state, msg, points = CORRECT, "", q.points
             else:
                 state = WRONG
                 msg = next((text for wrong, text in key.hints if wrong == choice),
                            f"{choice!r} is not the answer")
         else:
-            state, msg, shown = _evaluate_number(q, key, value)
+            state, msg, shown, points = _evaluate_number(q, key, value)
     except Exception as exc:  # a bug or a hostile value: still one line
         state, msg, shown = WRONG, f"could not check this answer ({type(exc).__name__}: {exc})", "?"
+        points = 0
     if state == UNANSWERED and value is not MISSING:
         shown = "not answered"
-    points = q.points if state == CORRECT else 0
-    return Verdict(state, points, q.points, msg, shown)
+    return Verdict(state, points if state in (CORRECT, PARTIAL) else 0, q.points, msg, shown)
 
 
 def _arity(signature: str) -> int:
@@ -421,6 +560,16 @@ def form_verdict(q, value) -> Verdict:
     """
     later = "it is graded when you hand the sheet in"
     try:
+        if q.kind == "manual":
+            state, msg, shown = _evaluate_manual(
+                q, value if _is_figure(value) or isinstance(value, str) else plain(value))
+            if state == MANUAL:
+                n = len(value) if isinstance(value, str) else 0
+                shown = (f"a text of {n} character{'s' if n != 1 else ''}"
+                         if q.manual == "text" else "a figure")
+                return Verdict(RECORDED, 0, q.points, "a person marks it after you hand the "
+                               "sheet in", shown)
+            return Verdict(state, 0, q.points, msg, shown)
         if q.kind == "function":
             if value is MISSING or value is None or value is Ellipsis:
                 return Verdict(UNANSWERED, 0, q.points, f"define the function {q.signature}",
@@ -610,7 +759,7 @@ class Checker:
     def _shown(self, qid, *value, namespace=None) -> Verdict:
         """What the student sees: a choice question's answer is only recorded."""
         q = self.sheet.question(qid)
-        if q.kind == "choice" and self.feedback == "full":
+        if q.kind in ("choice", "manual") and self.feedback == "full":
             return form_verdict(q, value[0] if value else namespace.get(qid, MISSING))
         return self.verdict(qid, *value, namespace=namespace)
 
@@ -625,10 +774,10 @@ class Checker:
                 later += q.points
                 _show(v.line(q.id), f"?/{q.points}  ")
             else:
-                _show(v.line(q.id), f"{v.points}/{q.points}  ")
+                _show(v.line(q.id), f"{points_text(v.points)}/{q.points}  ")
         rest = (f" (and {later} point{'' if later == 1 else 's'} graded at hand-in)"
                 if later else "")
-        print(f"Score so far: {total}/{self.sheet.max_score}{rest}")
+        print(f"Score so far: {points_text(total)}/{self.sheet.max_score}{rest}")
 
 
 def _in_kernel() -> bool:

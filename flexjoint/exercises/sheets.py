@@ -165,6 +165,10 @@ def how_it_works(sheet: Sheet, feedback: str = "full") -> str:
                    "precision gets *close — give more digits*.")
     out.append("Questions marked *Predict* ask for your expectation before the computation: "
                "write it down first, then check it.")
+    if sheet.manual:
+        out.append("Questions *marked by hand* (an explanation in your own words, a figure you "
+                   "make) are marked by a person after you hand the sheet in; their check only "
+                   "says *recorded*.")
     if feedback != "form":
         out.append(f"Each call of a function you write may take {CALL_LIMIT:g} s in a check.")
     names = list(banned(sheet.id))
@@ -200,8 +204,13 @@ def placeholder(q: Question) -> str:
     -------
     str
         A stub ``def`` for a function question, else ``"<id> = ...  # your
-        answer, in <unit>"`` (or the list of choices).
+        answer, in <unit>"`` (or the list of choices, or what a question marked
+        by hand asks for).
     """
+    if q.kind == "manual" and q.manual == "figure":
+        return f"{q.id} = ...  # your answer: the matplotlib figure you made (e.g. fig)"
+    if q.kind == "manual":
+        return f'{q.id} = ...  # your answer: a few sentences in quotes, "..."'
     if q.kind == "function":
         return (f"def {q.signature}:\n"
                 f'    """Return {q.returns}."""\n'

@@ -9,7 +9,7 @@ looks for. Nothing here imports the package inside the kernel.
 
 from __future__ import annotations
 
-__all__ = ["values_cell", "call_cell"]
+__all__ = ["FIGURE_SECONDS", "values_cell", "call_cell"]
 
 
 def _prelude(encoder: str) -> str:
@@ -24,11 +24,16 @@ def _prelude(encoder: str) -> str:
 '''
 
 
-def values_cell(token: str, names: list[str], encoder: str) -> str:
+#: Seconds a figure answer may take to draw itself as a PNG (other answers get 1 s).
+FIGURE_SECONDS = 3.0
+
+
+def values_cell(token: str, names: list[str], encoder: str, manual: dict | None = None,
+                figure_text: int | None = None) -> str:
     """Source of the grader's cell that reads each answer by name and prints it behind `token`.
 
     Each answer gets at most 1 s to describe itself (a hostile ``__float__``
-    costs only itself).
+    costs only itself); a figure :data:`FIGURE_SECONDS` to draw itself.
 
     Parameters
     ----------
@@ -38,12 +43,18 @@ def values_cell(token: str, names: list[str], encoder: str) -> str:
         The question ids: the variables (and functions) to read.
     encoder : str
         Source text of :mod:`flexjoint.exercises._encode`, run in a private namespace.
+    manual : dict, optional
+        Question id -> ``"text"`` or ``"figure"`` for the questions a person marks:
+        read with ``encode_manual`` (a longer text, a figure as a PNG).
+    figure_text : int, optional
+        Most base64 characters of each figure's PNG (the encoder's default when None).
 
     Returns
     -------
     str
         Python source for one cell.
     """
+    manual = dict(manual or {})
     return f'''
 def __fj_grader_values():
 {_prelude(encoder)}    g = globals()
@@ -54,11 +65,16 @@ def __fj_grader_values():
             if name not in g:
                 out[name] = {{"t": "missing"}}
                 continue
+            form = {manual!r}.get(name)
+            limit = {FIGURE_SECONDS!r} if form == "figure" else 1.0
             try:
-                signal.setitimer(signal.ITIMER_REAL, 1.0)
-                out[name] = ns["encode"](g[name])
+                signal.setitimer(signal.ITIMER_REAL, limit)
+                out[name] = (ns["encode_manual"](g[name], form, {figure_text!r} if form == "figure"
+                                                 else None)
+                             if form else ns["encode"](g[name]))
             except TimeUp:
-                out[name] = {{"t": "other", "type": "?", "repr": "took more than 1 s to read"}}
+                out[name] = {{"t": "other", "type": "figure" if form == "figure" else "?",
+                             "repr": "took more than %g s to read" % limit}}
             finally:
                 signal.setitimer(signal.ITIMER_REAL, 0)
     finally:

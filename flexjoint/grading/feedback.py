@@ -1,8 +1,9 @@
 """One Markdown feedback report per submission (``grade --feedback DIR``).
 
-Per question: the points, the student's value and the reason or hint; above
-them, how the run went (a kernel that died, a cell that did not finish, cells
-that raised).
+Per question: the points (part of them where an answer is partly right), the
+student's value and the reason or hint -- or, for a question a person marks, that
+it is still to mark (or the mark and the marker's comment); above them, how the
+run went (a kernel that died, a cell that did not finish, cells that raised).
 
 Every text the student controls -- the file name, the student id, an
 exception message, a value's ``repr``, a line of source, a status that quotes
@@ -19,6 +20,7 @@ import re
 import unicodedata
 from pathlib import Path
 
+from ..exercises.checks import MANUAL, PARTIAL, points_text
 from .escape import markdown_text as md
 from .escape import path_text
 from .submission import Submission, graded_seed
@@ -94,10 +96,14 @@ def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
         head.append(f"- variant: graded as issued by the roster (seed {sub.issued}); the "
                     f"notebook's metadata says seed {sub.seed}")
     max_score = graded.get("max_score")
+    pending = sum(v.max_points for v in (graded.get("verdicts") or {}).values()
+                  if v.state == MANUAL)
     head += [f"- status: {md(graded['status'])}",
              "- score: none, not graded (the grader could not read the answers; the notebook will "
              "be graded again)" if graded.get("score") is None else
-             f"- score: {graded['score']}" + (f" / {max_score}" if max_score else "")]
+             f"- score: {points_text(graded['score'])}" + (f" / {max_score}" if max_score else "")
+             + (f" ({pending} point{'s' if pending != 1 else ''} still to mark by hand)"
+                if pending else "")]
     printed = result.get("output_bytes") or 0
     if printed > OUTPUT_NOTE:
         head.append(f"- output: the notebook printed {printed / (1 << 20):.1f} MB; the grader "
@@ -130,10 +136,13 @@ def write_feedback(sub: Submission, graded: dict, result: dict, folder: Path):
         lines += ["| question | points | your value | reason |", "|---|---|---|---|"]
         for q in sheet.questions:
             v = graded["verdicts"][q.id]
-            reason = "correct" if v.state == "correct" else (
+            reason = "correct" if v.state == "correct" and not v.message else (
                 ("not answered: " if v.state == "unanswered" and not
-                 v.message.startswith("never ran") else "") + v.message)
-            lines.append(f"| `{q.id}` | {v.points} / {v.max_points} | {md(v.shown)} | "
+                 v.message.startswith("never ran") else "")
+                + ("partly right: " if v.state == PARTIAL else "")
+                + ("marked by hand, still to mark: " if v.state == MANUAL else "") + v.message)
+            got = "to mark" if v.state == MANUAL else points_text(v.points)
+            lines.append(f"| `{q.id}` | {got} / {v.max_points} | {md(v.shown)} | "
                          f"{md(reason)} |")
     text = "\n".join(lines) + "\n"
     target = folder / feedback_name(sub.path)

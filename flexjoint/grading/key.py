@@ -13,7 +13,8 @@ roster is read by :func:`flexjoint.exercises.roster.read_roster`, as
 ``ID`` column is the student id), so each row's ``seed`` is the variant the
 student was issued. Numbers are written with ``repr`` (they read back as
 the same float), a choice as its option text, a function question as JSON: a
-list of pairs ``[inputs, expected output]``, one per call the grader makes.
+list of pairs ``[inputs, expected output]``, one per call the grader makes; a
+question marked by hand as the model answer its marker reads.
 Without a roster the key is the standard variant (seed 0) and the ``student``
 column is empty.
 """
@@ -121,19 +122,21 @@ def key_row(entry: KeyEntry) -> list:
     -------
     list
         ``expected`` is ``repr`` of the float for a number question, the option
-        text for a choice, and for a function question JSON text: a list of
-        ``[inputs, expected output]`` pairs. ``rtol`` and ``atol`` (``repr``)
-        are blank for a choice question.
+        text for a choice, for a function question JSON text: a list of
+        ``[inputs, expected output]`` pairs, and for a question marked by hand the
+        model answer. ``rtol`` and ``atol`` (``repr``) are blank for a choice and
+        a question marked by hand.
     """
     q, key = entry.question, entry.key
     if q.kind == "function":
         pairs = [[list(args), out] for args, out in zip(key.inputs, key.expected)]
         expected = json.dumps(pairs, default=_json_default)
-    elif q.kind == "choice":
+    elif q.kind in ("choice", "manual"):
         expected = str(key.expected)
     else:
         expected = _full(float(key.expected))
-    tol = ["", ""] if q.kind == "choice" else [_full(float(q.rtol)), _full(float(q.atol))]
+    tol = ["", ""] if q.kind in ("choice", "manual") else [_full(float(q.rtol)),
+                                                           _full(float(q.atol))]
     return [entry.student, entry.sheet, entry.seed, q.id, q.points, expected, q.unit, *tol]
 
 
@@ -155,6 +158,9 @@ def _shown(entry: KeyEntry) -> str:
         args = ", ".join(_short(a) for a in key.inputs[0])
         return (f"{n} checked call{'s' if n != 1 else ''}; first: {q.id}({args}) -> "
                 f"{_short(key.expected[0])}")
+    if q.kind == "manual":
+        text = str(key.expected)
+        return "marked by hand: " + (text if len(text) <= 60 else text[:59] + "…")
     return _short(key.expected)
 
 
@@ -178,7 +184,7 @@ def key_table(entries) -> str:
     cells = {}
     for e in entries:
         q = e.question
-        tol = ["", ""] if q.kind == "choice" else [f"{q.rtol:g}", f"{q.atol:g}"]
+        tol = ["", ""] if q.kind in ("choice", "manual") else [f"{q.rtol:g}", f"{q.atol:g}"]
         cells[id(e)] = [q.id, str(q.points), q.unit, *tol, _shown(e)]
     widths = [max([len(h)] + [len(c[i]) for c in cells.values()]) for i, h in enumerate(head)]
 

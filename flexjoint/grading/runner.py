@@ -24,8 +24,8 @@ from .cells import call_cell, values_cell
 from .freeze import Frozen
 from .submission import Submission, graded_seed
 
-__all__ = ["GRADER_CELL_TIMEOUT", "STARTUP_ALLOWANCE", "MAX_PAYLOAD", "MAX_RESULT", "ATTEMPTS",
-           "Runner", "kill_group", "remove", "new_rundir"]
+__all__ = ["GRADER_CELL_TIMEOUT", "STARTUP_ALLOWANCE", "MAX_PAYLOAD", "FIGURE_SHARE", "MAX_RESULT",
+           "ATTEMPTS", "Runner", "kill_group", "remove", "new_rundir"]
 
 
 #: Seconds each of the grader's own cells may take (beyond ``--timeout``).
@@ -34,6 +34,9 @@ GRADER_CELL_TIMEOUT = 10
 STARTUP_ALLOWANCE = 30
 #: Most bytes of the grader's payload per grader cell.
 MAX_PAYLOAD = 1 << 20
+#: Most bytes of the values payload the figures of one sheet may take together (base64); the
+#: rest of :data:`MAX_PAYLOAD` is for the other answers.
+FIGURE_SHARE = MAX_PAYLOAD // 2
 #: Most bytes read back from a worker.
 MAX_RESULT = 16 << 20
 #: Kernels started for one submission at most (the worker's own MAX_ATTEMPTS).
@@ -85,6 +88,8 @@ class Runner:
         keys = self.frozen.keys[(sheet.id, seed)]
         token = "FJGRADE-" + secrets.token_hex(16) + ":"
         names = [q.id for q in sheet.questions]
+        manual = {q.id: q.manual for q in sheet.manual}
+        figures = sum(form == "figure" for form in manual.values())
         calls = {q.id: call_cell(token, q.id, [list(a) for a in keys[q.id].inputs], CALL_LIMIT,
                                   self.frozen.encoder)
                  for q in sheet.questions if q.kind == "function"}
@@ -94,7 +99,9 @@ class Runner:
         argv, env, cwd = self.box.kernel_command(work, snapshot, slot)
         spec = {
             "cells": sub.cells, "n_cells": len(sub.sources), "timeout": self.timeout,
-            "token": token, "values_cell": values_cell(token, names, self.frozen.encoder),
+            "token": token,
+            "values_cell": values_cell(token, names, self.frozen.encoder, manual,
+                                       FIGURE_SHARE // figures if figures else None),
             "call_cells": calls, "grader_cell_timeout": GRADER_CELL_TIMEOUT,
             "payload_cap": MAX_PAYLOAD, "kernel_uid": uid,
             "kernel": {"argv": argv, "env": env, "cwd": cwd, "job": str(work)},

@@ -12,14 +12,14 @@ import re
 from dataclasses import replace
 
 from ..exercises import answers, lookups
-from ..exercises.checks import Raised, Verdict, evaluate, make_key
+from ..exercises.checks import MANUAL, Raised, Verdict, evaluate, make_key, round_points
 from ..exercises.sheets import defined_names
 from .freeze import Frozen
 from .runner import GRADER_CELL_TIMEOUT
 from .submission import Submission, graded_seed
 
 __all__ = ["MISMATCH", "NOT_GRADED", "clean", "score", "status_of", "never_ran", "no_lookups",
-           "grade_one"]
+           "grade_one", "total"]
 
 
 #: Appended to the status when ``--roster`` issued another variant than the notebook claims.
@@ -120,8 +120,9 @@ def score(sheet, seed: int, result: dict, keys: dict | None = None) -> dict:
     Returns
     -------
     dict
-        ``status``, ``score``, ``max_score``, ``points`` (question id -> int)
-        and ``verdicts`` (question id -> :class:`flexjoint.checks.Verdict`).
+        ``status``, ``score``, ``max_score``, ``points`` (question id -> points,
+        an int or a float to 0.01; ``""`` for an answer a person marks, which the
+        score leaves out) and ``verdicts`` (question id -> :class:`flexjoint.checks.Verdict`).
     """
     values = result.get("values")
     params = sheet.params(seed)
@@ -132,15 +133,38 @@ def score(sheet, seed: int, result: dict, keys: dict | None = None) -> dict:
         if values is None:
             verdicts[q.id] = Verdict("wrong", 0, q.points, "not graded: " + result["status"], "—")
             continue
-        value = answers.decode(values.get(q.id, {"t": "missing"}))
+        raw = values.get(q.id, {"t": "missing"})
+        value = answers.decode_manual(raw, q.manual) if q.kind == "manual" else answers.decode(raw)
         outputs = None
         if q.kind == "function" and isinstance(value, answers.Function):
             outputs = _outputs((result.get("calls") or {}).get(q.id), len(keys[q.id].inputs),
                                q.id, result.get("deaths") or [])
         verdicts[q.id] = evaluate(q, params, value, outputs, key=keys[q.id])
-    points = {qid: v.points for qid, v in verdicts.items()}
-    return {"status": result["status"], "score": sum(points.values()),
+    points = _points(verdicts)
+    return {"status": result["status"], "score": total(points.values()),
             "max_score": sheet.max_score, "points": points, "verdicts": verdicts}
+
+
+def _points(verdicts: dict) -> dict:
+    """Question id -> points of each verdict; blank for an answer a person is to mark."""
+    return {qid: "" if v.state == MANUAL else round_points(v.points)
+            for qid, v in verdicts.items()}
+
+
+def total(points) -> int | float:
+    """The score of a row's question points: their sum, the blank ones (to mark) left out.
+
+    Parameters
+    ----------
+    points : iterable
+        Points of the questions: numbers, text that is a number (a CSV cell), or blank.
+
+    Returns
+    -------
+    int or float
+        Rounded to 0.01 (:func:`flexjoint.exercises.checks.round_points`).
+    """
+    return round_points(sum(float(x) for x in points if str(x).strip() != ""))
 
 
 #: How the status names a kernel's end: it died, or its messages became unreadable.
@@ -254,8 +278,8 @@ def no_lookups(graded: dict, sub: Submission, result: dict) -> None:
             message=f"look-ups do not score: the notebook uses {where}, which {hand} you this "
                     f"answer; work it out from the model ({advice})")
     if "points" in graded:
-        graded["points"] = {qid: v.points for qid, v in graded["verdicts"].items()}
-        graded["score"] = sum(graded["points"].values())
+        graded["points"] = _points(graded["verdicts"])
+        graded["score"] = total(graded["points"].values())
 
 
 def grade_one(sub: Submission, result: dict, frozen: Frozen, timeout: float):

@@ -1,12 +1,12 @@
 """How a sheet's check line looks: coloured HTML in a notebook, the same words as text.
 
 :func:`feedback` turns the one line that ``check(...)`` prints today
-(``✓ correct``, ``✗ not yet — <hint>``, ``… not answered yet``, ``close —
-give more digits``) into an object that displays as a small coloured block
--- green for correct, red for not yet, grey for not answered -- with the
-sign kept, so the colour is never the only cue. Its ``text/plain`` (and
-``repr``/``str``) is the line unchanged, so strict nbval and the grader see
-exactly the words they see now.
+(``✓ correct``, ``◐ partly right``, ``✗ not yet — <hint>``, ``… not answered
+yet``, ``close — give more digits``) into an object that displays as a small
+coloured block -- green for correct, amber for partly right, red for not yet,
+grey for not answered -- with the sign kept, so the colour is never the only
+cue. Its ``text/plain`` (and ``repr``/``str``) is the line unchanged, so strict
+nbval and the grader see exactly the words they see now.
 
 Presentation only: it imports nothing of the exercises layer, and
 :mod:`flexjoint.checks` may call it (``return feedback(line)`` instead of
@@ -25,6 +25,7 @@ __all__ = ["Feedback", "feedback", "VERDICT_STYLES"]
 #: at least 4.5:1 contrast on their background; the border carries the Okabe-Ito hue.
 VERDICT_STYLES = (
     ("✓", "correct", "#0b5d1e", "#e8f5ec", OKABE_ITO["bluish_green"]),
+    ("◐", "partial", "#6b4300", "#fdf3dc", OKABE_ITO["orange"]),
     ("✗", "not-yet", "#8a1c00", "#fdece6", OKABE_ITO["vermillion"]),
     ("…", "unanswered", "#3b3b3b", "#f1f1f1", "#767676"),
 )
@@ -36,7 +37,7 @@ class Feedback:
     Parameters
     ----------
     line : str
-        The verdict line as ``check(...)`` prints it, starting with ``✓``,
+        The verdict line as ``check(...)`` prints it, starting with ``✓``, ``◐``,
         ``✗`` or ``…`` (anything else is shown as a grey note).
     prefix : str, optional
         Text before the line, e.g. the points ``"1/1  "`` of a summary row.
@@ -46,7 +47,7 @@ class Feedback:
     line : str
         The prefix and the line, as text.
     verdict : str
-        ``"correct"``, ``"not-yet"``, ``"unanswered"`` or ``"note"``.
+        ``"correct"``, ``"partial"``, ``"not-yet"``, ``"unanswered"`` or ``"note"``.
     """
 
     def __init__(self, line: str, prefix: str = ""):
@@ -57,7 +58,7 @@ class Feedback:
         start = verdict_line.lstrip()[:1]
         style = next((s for s in VERDICT_STYLES if s[0] == start), None)
         self.verdict = style[1] if style else "note"
-        self._colours = style[2:] if style else VERDICT_STYLES[2][2:]
+        self._colours = (style or next(s for s in VERDICT_STYLES if s[0] == "…"))[2:]
 
     def __repr__(self) -> str:
         return self.line

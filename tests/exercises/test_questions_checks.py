@@ -19,7 +19,7 @@ import pytest
 
 from flexjoint.exercises.calls import time_limit
 from flexjoint.exercises.checks import MISSING, Checker, Raised, evaluate
-from flexjoint.exercises.questions import SHEETS, seed_for, sheet
+from flexjoint.exercises.questions import KINDS, SHEETS, seed_for, sheet
 from flexjoint.exercises.questions.base import inertia_scale
 from flexjoint.exercises.questions.damping import CRITICAL_K
 
@@ -72,7 +72,7 @@ def test_every_sheet_has_three_questions_and_the_mix():
         assert len(s.questions) >= 3
         kinds |= {q.kind for q in s.questions}
         assert all(q.points > 0 for q in s.questions)
-    assert kinds == {"number", "choice", "function"}
+    assert kinds == set(KINDS)
 
 
 @pytest.mark.parametrize("sid", list(SHEETS))
@@ -190,16 +190,19 @@ C1 = sheet("01_coupling")
 FQ = C1.question("coupling_torque")
 
 
+# coupling_torque scores in parts (the spring alone, with the damper): a function right on
+# one part is partly right, and the message still quotes the first wrong call's hint
 @pytest.mark.parametrize("func, state, words", [
     (lambda k, c, d, r: k * d + c * r, "correct", ""),
-    (lambda k, c, d, r: k * d - c * r, "wrong", "damper's sign is flipped"),
-    (lambda k, c, d, r: k * d, "wrong", "damper term"),
+    (lambda k, c, d, r: k * d - c * r, "partial", "damper's sign is flipped"),
+    (lambda k, c, d, r: k * d, "partial", "damper term"),
     (lambda k, c, d, r: 1 / 0, "wrong", "raised ZeroDivisionError"),
     (lambda k, c, d, r: "0.2", "wrong", "text"),
     (lambda k, c, d, r: None, "unanswered", "returns nothing"),
     (lambda k, c: 0.0, "wrong", "raised TypeError"),
     (lambda k, c, d, r: np.array([k * d + c * r]), "correct", ""),
-    (lambda k, c, d, r: k * d + c * r if k != 12.0 else 0.0, "wrong", "coupling_torque(12, 0, -0.03, 2)"),
+    (lambda k, c, d, r: k * d + c * r if k != 12.0 else 0.0, "partial", "coupling_torque(12, 0, -0.03, 2)"),
+    (lambda k, c, d, r: -(k * d + c * r), "wrong", "torque on the motor"),
 ])
 def test_function_questions_are_checked_on_several_inputs(func, state, words):
     v = evaluate(FQ, C1.params(), func)
@@ -354,7 +357,9 @@ def test_a_near_miss_is_told_to_give_more_digits(sid, qid, near):
     expected = q.expected(s.params())
     assert 1e-3 < abs(near - expected) / abs(expected) < 0.02  # outside tolerance, within 2 %
     v = evaluate(q, s.params(), near)
-    assert v.state == "wrong" and "close — give more digits" in v.message
+    # a close answer is wrong, or partly right where the bank declares partial points for it
+    assert v.state == ("partial" if q.partial else "wrong") and "close — give more digits" in v.message
+    assert v.points == (q.partial or 0)
     assert "4 significant figures" in v.message
     far = evaluate(q, s.params(), expected * 1.05)
     assert "close" not in far.message and "is not right" in far.message
@@ -376,7 +381,9 @@ def test_damping_ratio_with_the_total_inertia_gets_its_hint():
     s = sheet("04_damping")
     v = evaluate(s.question("damping_ratio"), s.params(),
                  lambda k, c, Jm, Jl: c / (2 * math.sqrt(k * (Jm + Jl))))
-    assert v.state == "wrong" and "total inertia J = Jm + Jl" in v.message
+    # right only on the undamped call (ζ = 0 whatever the inertia): partly right, per call
+    assert v.state == "partial" and "total inertia J = Jm + Jl" in v.message
+    assert "1 of 5 calls right" in v.message
 
 
 def test_units_are_written_as_in_the_conventions():

@@ -100,7 +100,19 @@ def answers_03(s, expm_state):
         "twist_eq": s.Jl * s.u / (J * s.k), "common_acc": s.u / J,
         "twist_eq_both": (s.Jl * s.u + s.Jm * s.load) / (J * s.k),
         "modal_angles": lambda a, d, Jm, Jl: [a + Jl / (Jm + Jl) * d, a - Jm / (Jm + Jl) * d],
+        # marked by hand: any text, any figure is left to the marker
+        "why_lag": "The spring must push the load along; that torque needs a twist, less for a "
+                   "stiffer spring.",
+        "release_plot": _figure(),
     }
+
+
+def _figure():
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(4, 2))
+    fig.add_subplot().plot([0.0, 1.0], [0.0, 1.0])
+    return fig
 
 
 def answers_04(s, expm_state):
@@ -343,8 +355,10 @@ def class_answers(expm_reference):
 def test_the_reference_student_scores_full_marks_in_every_variant(class_answers, sid):
     assert set(class_answers[sid][0][1]) == {q.id for q in SHEETS[sid].questions}, \
         "the reference student answers every question"
+    kind = {q.id: q.kind for q in SHEETS[sid].questions}
     wrong = [(seed, qid, v.message) for seed, _, verdicts in class_answers[sid]
-             for qid, v in verdicts.items() if v.state != "correct"]
+             for qid, v in verdicts.items()
+             if v.state != ("manual" if kind[qid] == "manual" else "correct")]
     assert not wrong, wrong[:5]
 
 

@@ -44,9 +44,9 @@ from . import (
     shaping,
     twist,
 )
-from .base import KINDS, Hint, Question, Sheet, seed_for
+from .base import KINDS, PER_CALL, Hint, Part, Question, Sheet, seed_for
 
-__all__ = ["Hint", "Question", "Sheet", "SHEETS", "sheet", "seed_for", "KINDS"]
+__all__ = ["Hint", "Part", "Question", "Sheet", "SHEETS", "sheet", "seed_for", "KINDS", "PER_CALL"]
 
 #: Every sheet, by id, in lesson order.
 SHEETS: dict[str, Sheet] = {m.SHEET.id: m.SHEET

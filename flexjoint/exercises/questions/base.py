@@ -24,12 +24,20 @@ from typing import Any, Callable
 
 import numpy as np
 
-__all__ = ["Hint", "Question", "Sheet", "seed_for", "KINDS", "DATA_FIGURES", "flipped",
-           "doubled", "TOTAL_NOT_REDUCED", "COURSE_INERTIAS", "INERTIA_RANGES", "same_dynamics",
-           "inertia_scale"]
+__all__ = ["Hint", "Part", "Question", "Sheet", "seed_for", "KINDS", "MANUAL_FORMS", "PER_CALL",
+           "DATA_FIGURES", "flipped", "doubled", "TOTAL_NOT_REDUCED", "COURSE_INERTIAS",
+           "INERTIA_RANGES", "same_dynamics", "inertia_scale"]
 
-#: The kinds of answer a question takes.
-KINDS = ("number", "choice", "function")
+#: The kinds of answer a question takes. ``manual``: marked by a person (free text, or a
+#: figure the student makes); the automatic grade leaves it to mark.
+KINDS = ("number", "choice", "function", "manual")
+
+#: What the student hands in for a ``manual`` question (:attr:`Question.manual`).
+MANUAL_FORMS = ("text", "figure")
+
+#: :attr:`Question.partial` of a function question whose points are split evenly over its
+#: checked calls.
+PER_CALL = "calls"
 
 #: Significant figures of measured data in a setup cell (a sheet's :attr:`Sheet.data`).
 DATA_FIGURES = 6
@@ -63,6 +71,28 @@ class Hint:
 
 
 @dataclass(frozen=True)
+class Part:
+    """A part of a function question: some of its checked calls, worth points of their own.
+
+    The part earns its points when the student's function is right on every one of its
+    calls (see :attr:`Question.partial`).
+
+    Attributes
+    ----------
+    name : str
+        What the part checks, as the student reads it (``"the spring alone (c·δ̇ = 0)"``).
+    calls : tuple of int
+        Indices (0-based) into the question's ``inputs(params)``.
+    points : float
+        Points of the part; a question's parts add up to its points.
+    """
+
+    name: str
+    calls: tuple
+    points: float
+
+
+@dataclass(frozen=True)
 class Question:
     """One graded question.
 
@@ -73,8 +103,10 @@ class Question:
         the student's answer in the notebook. Kept once published:
         gradebooks refer to it.
     points : int
-        Points for a correct answer (all or nothing; the feedback says why).
-    kind : {"number", "choice", "function"}
+        Points for a correct answer (all or nothing unless `partial` says otherwise; the
+        feedback says why).
+    kind : {"number", "choice", "function", "manual"}
+        ``manual``: marked by a person (``python -m flexjoint manual``); see `manual`.
     text : str or callable
         Markdown template, formatted with the sheet's parameters
         (``str.format(**params)``), or ``text(params) -> str`` when the
@@ -82,7 +114,8 @@ class Question:
         only, never typed in.
     expected : callable
         ``expected(params)``: the answer -- a float (number), one of `choices`
-        (choice) or a reference function (function).
+        (choice), a reference function (function), or for a manual question the
+        model answer the marker reads (a rubric, text).
     unit : str
         SI unit of a number answer or of a function's return value ("" for
         dimensionless).
@@ -105,6 +138,18 @@ class Question:
     inputs : callable
         ``inputs(params)`` -> list of argument tuples a function question is
         checked on (JSON-friendly numbers and lists only).
+    partial : None, str, tuple of Part or float
+        Partial credit; None (the default): all or nothing. A function question:
+        :data:`PER_CALL` splits its points evenly over the checked calls (right on 4
+        of 5 calls earns 4/5 of them, rounded down to 0.01 point), or a tuple of
+        :class:`Part` gives each part's points when every call of the part is right
+        (the parts cover every call once). A number question: the points (fewer than
+        `points`) an answer in the "close" band earns -- outside the tolerance but
+        within :data:`flexjoint.exercises.checks.NEAR`, or the answer rounded to 2-3
+        figures: the answers the check calls "close -- give more digits".
+    manual : {"", "text", "figure"}
+        What the student hands in for a ``manual`` question: text in quotes, or a
+        matplotlib figure (the grader keeps it as a PNG).
     """
 
     id: str
@@ -122,6 +167,8 @@ class Question:
     signature: str = ""
     returns: str = ""
     inputs: Callable[[dict], list] | None = None
+    partial: Any = None
+    manual: str = ""
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -135,6 +182,61 @@ class Question:
             raise ValueError(f"choice question {self.id} needs choices")
         if any(option not in self.choices for _, option in self.synonyms):
             raise ValueError(f"question {self.id}: a synonym names an option it does not have")
+        if (self.kind == "manual") != bool(self.manual) or \
+                (self.manual and self.manual not in MANUAL_FORMS):
+            raise ValueError(f"question {self.id}: a manual question needs manual= one of "
+                             f"{MANUAL_FORMS}, and only a manual question has it")
+        self._check_partial()
+
+    def _check_partial(self):
+        """Refuse a `partial` that does not fit the question's kind or its points."""
+        p = self.partial
+        if p is None:
+            return
+        if self.kind == "function":
+            if p == PER_CALL:
+                return
+            if (isinstance(p, tuple) and p and all(isinstance(x, Part) for x in p)
+                    and all(x.points > 0 and x.calls for x in p)
+                    and math.isclose(sum(x.points for x in p), self.points)):
+                return
+            raise ValueError(f"question {self.id}: partial must be {PER_CALL!r} or Parts whose "
+                             f"points add up to {self.points}")
+        if self.kind == "number" and isinstance(p, (int, float)) and not isinstance(p, bool) \
+                and 0 < p < self.points and self.rtol > 0:
+            return
+        raise ValueError(f"question {self.id}: partial credit is for function questions "
+                         "(per call or per part) and number questions with a relative "
+                         "tolerance (points for a close answer, fewer than the question's)")
+
+    def parts(self, n_calls: int) -> tuple:
+        """The parts a function question's calls are scored in (empty: all or nothing).
+
+        Parameters
+        ----------
+        n_calls : int
+            How many calls the question is checked on (``len(call_inputs(params))``).
+
+        Returns
+        -------
+        tuple of Part
+            With :data:`PER_CALL`, one part per call worth ``points / n_calls``.
+
+        Raises
+        ------
+        ValueError
+            Declared parts that do not cover each of the `n_calls` calls exactly once.
+        """
+        if self.kind != "function" or self.partial is None:
+            return ()
+        if self.partial == PER_CALL:
+            return tuple(Part(f"call {i + 1}", (i,), self.points / n_calls)
+                         for i in range(n_calls))
+        covered = sorted(i for part in self.partial for i in part.calls)
+        if covered != list(range(n_calls)):
+            raise ValueError(f"question {self.id}: its parts must cover each of its {n_calls} "
+                             f"calls once, they cover {covered}")
+        return self.partial
 
     @property
     def precision(self) -> str:
@@ -197,7 +299,16 @@ class Question:
         """
         unit = f", {self.unit}" if self.unit and self.kind == "number" else ""
         pts = f"{self.points} point{'s' if self.points != 1 else ''}"
-        if self.kind == "function":
+        if self.kind == "manual":
+            pts += ", marked by hand"
+        if self.kind == "manual" and self.manual == "figure":
+            where = (f"Make the figure with matplotlib and store it in `{self.id}` (e.g. `fig, "
+                     f"ax = plt.subplots()` … `{self.id} = fig`); a person marks it after you "
+                     "hand the sheet in")
+        elif self.kind == "manual":
+            where = (f"Write your answer as text in quotes in `{self.id}` (a few sentences); a "
+                     "person marks it after you hand the sheet in")
+        elif self.kind == "function":
             where = f"Write the function `{self.signature}`"
             if self.unit:
                 where += f"; it returns {self.unit}"
@@ -397,8 +508,13 @@ class Sheet:
 
     @property
     def max_score(self) -> int:
-        """Sum of the questions' points."""
+        """Sum of the questions' points (those a person marks too)."""
         return sum(q.points for q in self.questions)
+
+    @property
+    def manual(self) -> tuple:
+        """The questions a person marks (``kind == "manual"``), in order."""
+        return tuple(q for q in self.questions if q.kind == "manual")
 
 
 def seed_for(student: str) -> int:

@@ -8,7 +8,7 @@ import math
 from ...core.control import characteristic_polynomial, pd_gains, pd_loop
 from ...core.model import Joint
 from ...core.stability import critical_bandwidth, held_load
-from .base import INERTIA_RANGES, Hint, Question, Sheet
+from .base import INERTIA_RANGES, Hint, Part, Question, Sheet
 
 
 def _joint(p):
@@ -110,6 +110,9 @@ SHEET = Sheet(
             lambda p: _polynomial, signature="loop_polynomial(k, c, Jm, Jl, Kp, Kd, on_load)",
             unit="", returns="[a4, a3, a2, a1, a0], the coefficients of s⁴ … s⁰",
             inputs=_inputs, rtol=1e-9, atol=1e-12,
+            # each encoder's polynomial on its own: calls 1 and 4 read θ, the others q
+            partial=(Part("the motor encoder, on_load = 0", (0, 3), 1),
+                     Part("the load encoder, on_load = 1", (1, 2, 4), 1)),
             hints=(Hint(lambda p: _wrong_zeros,
                         "Those are the other encoder's zeros: the motor encoder has "
                         "N_θ = Jl s² + c s + k, the load encoder N_q = c s + k."),

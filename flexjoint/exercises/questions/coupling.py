@@ -9,7 +9,7 @@ from ...core.model import (
     reflect_rotor_inertia,
     rotor_angle,
 )
-from .base import Hint, Question, Sheet, flipped
+from .base import Hint, Part, Question, Sheet, flipped
 
 
 def _jm(p):
@@ -110,7 +110,7 @@ SHEET = Sheet(
             "theta_ddot", 1, "number",
             "With no motor torque and no load (u = τl = 0), what is the motor's acceleration "
             "θ̈ at this instant? Its inertia is the reflected Jm of your first answer.",
-            lambda p: -_tau(p) / p["Jm"], unit="rad/s²",
+            lambda p: -_tau(p) / p["Jm"], unit="rad/s²", partial=0.5,
             hints=(Hint(lambda p: -_tau(p) / p["Jl"], "You divided by Jl: the motor equation "
                                                       "is Jm θ̈ = u − τs."),
                    Hint(lambda p: -_tau(p) / p["J_rotor"],
@@ -121,7 +121,7 @@ SHEET = Sheet(
         Question(
             "q_ddot", 1, "number",
             "And the load's acceleration q̈, with Jl = {Jl:g} kg m²?",
-            lambda p: _tau(p) / p["Jl"], unit="rad/s²",
+            lambda p: _tau(p) / p["Jl"], unit="rad/s²", partial=0.5,
             hints=(Hint(lambda p: _tau(p) / p["Jm"], "You divided by Jm: the load equation is "
                                                      "Jl q̈ = τs − τl."),
                    Hint(lambda p: -_tau(p) / p["Jl"], "The sign is flipped: the coupling torque "
@@ -159,6 +159,10 @@ SHEET = Sheet(
             unit="N m", signature="coupling_torque(k, c, twist, twist_rate)",
             returns="the torque the coupling applies to the load, in N m",
             inputs=_coupling_inputs,
+            # the spring part is right on its own: a student who drops (or flips) the damper
+            # term earns it (calls 3 and 5 have c·δ̇ = 0)
+            partial=(Part("the spring alone, c·δ̇ = 0", (2, 4), 1),
+                     Part("with the damper", (0, 1, 3), 1)),
             hints=(Hint(lambda p: (lambda k, c, d, r: k * d - c * r),
                         "The damper's sign is flipped: τs = k·twist + c·twist_rate."),
                    Hint(lambda p: (lambda k, c, d, r: k * d),

@@ -15,7 +15,15 @@ import math
 
 from ...core.exact import solve
 from ...core.model import Joint
-from .base import COURSE_INERTIAS, INERTIA_RANGES, TOTAL_NOT_REDUCED, Hint, Question, Sheet
+from .base import (
+    COURSE_INERTIAS,
+    INERTIA_RANGES,
+    PER_CALL,
+    TOTAL_NOT_REDUCED,
+    Hint,
+    Question,
+    Sheet,
+)
 
 REGIMES = ("undamped", "underdamped", "critical", "overdamped")
 
@@ -138,6 +146,7 @@ SHEET = Sheet(
             signature="damping_ratio(k, c, Jm, Jl)", returns="zeta, dimensionless",
             inputs=lambda p: [(p["k"], p["c"], p["Jm"], p["Jl"]), (8.0, 0.2, 0.02, 0.08),
                               (16.0, 1.0, 0.05, 0.05), (2.0, 0.0, 0.1, 0.3), (9.0, 3.0, 0.01, 0.2)],
+            partial=PER_CALL,
             hints=(Hint(lambda p: (lambda k, c, Jm, Jl: c / math.sqrt(k * Jm * Jl / (Jm + Jl))),
                         "The factor 2 is missing: ζ = c / (2√(kμ))."),
                    Hint(lambda p: (lambda k, c, Jm, Jl: c / (2 * math.sqrt(k * Jm))),

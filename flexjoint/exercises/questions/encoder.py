@@ -14,7 +14,7 @@ import numpy as np
 
 from ...core.frequency import frequency_response
 from ...core.model import Joint
-from .base import TOTAL_NOT_REDUCED, Hint, Question, Sheet
+from .base import PER_CALL, TOTAL_NOT_REDUCED, Hint, Question, Sheet
 
 
 def _joint(p):
@@ -153,6 +153,7 @@ SHEET = Sheet(
             inputs=lambda p: [(p["omega_probe"], p["k"], p["c"], p["Jm"], p["Jl"]),
                               (10.0, 8.0, 0.2, 0.02, 0.08), (22.0, 8.0, 0.05, 0.02, 0.08),
                               (3.0, 12.0, 0.5, 0.05, 0.01), (50.0, 5.0, 0.0, 0.02, 0.2)],
+            partial=PER_CALL,
             rtol=1e-6, atol=1e-15,
             hints=(Hint(lambda p: (lambda w, k, c, Jm, Jl: abs(
                 (c * 1j * w + k) / ((1j * w) ** 2 * (Jm * Jl * (1j * w) ** 2

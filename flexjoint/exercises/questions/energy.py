@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from ...core.exact import solve
 from ...core.model import Joint
-from .base import Hint, Question, Sheet, doubled
+from .base import PER_CALL, Hint, Question, Sheet, doubled
 
 
 def _joint(p):
@@ -106,6 +106,7 @@ SHEET = Sheet(
             inputs=lambda p: [(p["Jm"], p["Jl"], p["k"], 0.0, 0.0, p["theta0"]),
                               (0.02, 0.08, 8.0, 1.0, -0.5, 0.1),
                               (0.05, 0.01, 12.0, -2.0, 3.0, -0.04), (0.02, 0.08, 8.0, 2.0, 2.0, 0.0)],
+            partial=PER_CALL,
             hints=(Hint(lambda p: (lambda Jm, Jl, k, a, b, d: Jm * a ** 2 + Jl * b ** 2 + k * d ** 2),
                         "Each term is missing its factor ½."),
                    Hint(lambda p: (lambda Jm, Jl, k, a, b, d: 0.5 * (Jm * a ** 2 + Jl * b ** 2)),
@@ -115,7 +116,7 @@ SHEET = Sheet(
             "The 'accelerate' experiment, with this sheet's k = {k:g} N m/rad and c = {c:g} "
             "N m s/rad: start untwisted at rest, motor torque u = {u:g} N m, no load. How much "
             "work has the motor done after {time2:g} s?",
-            lambda p: float(_accel(p).motor_work), unit="J",
+            lambda p: float(_accel(p).motor_work), unit="J", partial=0.5,
             hints=(Hint(lambda p: p["u"] * float(_accel(p).q),
                         "You used the load angle; motor work is u times the motor "
                         "coordinate's travel θ − θ0."),

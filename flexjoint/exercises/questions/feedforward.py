@@ -8,7 +8,7 @@ import numpy as np
 
 from ...core.feedforward import PATH, flat_feedforward, rigid_feedforward
 from ...core.model import Joint
-from .base import Hint, Question, Sheet
+from .base import PER_CALL, Hint, Question, Sheet
 
 _P = np.polynomial.polynomial
 
@@ -172,7 +172,7 @@ SHEET = Sheet(
             "Write the flexible feedforward torque of a move by D in T along the lesson's path, "
             "at a time t inside the move.",
             lambda p: _FLAT, signature="flat_torque(t, D, T, k, c, Jm, Jl)", unit="N m",
-            returns="the motor torque u at t, N m", inputs=_torque_inputs,
+            returns="the motor torque u at t, N m", inputs=_torque_inputs, partial=PER_CALL,
             hints=(Hint(lambda p: _torque(lambda J, k, c, Jm, Jl, y2, y3, y4: J * y2),
                         "That is the rigid feedforward J ÿ; add (cJ/k) y⃛ + (Jm Jl/k) y⁽⁴⁾."),
                    Hint(lambda p: _torque(lambda J, k, c, Jm, Jl, y2, y3, y4:

@@ -2,7 +2,9 @@
 
 The lesson's Exercise 2 (release the spring: questions ``release_theta_ddot``
 … ``half_q``), then what stays fixed, the relative equilibrium under a motor
-torque and a load, and rebuilding the two angles from the two modes.
+torque and a load (and, marked by hand, why the load lags), rebuilding the two
+angles from the two modes, and a plot of the release made with them (marked by
+hand).
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ import numpy as np
 
 from ...core.exact import solve
 from ...core.model import Joint, initial_accelerations
-from .base import INERTIA_RANGES, TOTAL_NOT_REDUCED, Hint, Question, Sheet, doubled
+from .base import INERTIA_RANGES, PER_CALL, TOTAL_NOT_REDUCED, Hint, Question, Sheet, doubled
 
 
 def _joint(p):
@@ -67,6 +69,34 @@ def _scenario(p, rng):
 
 def _twist_eq(p, u, load):
     return float(_forced(p, 0.0, u, load).relative_equilibrium_twist)
+
+
+def _lag_rubric(p):
+    """What a full answer to ``why_lag`` says, with this variant's numbers."""
+    J = p["Jm"] + p["Jl"]
+    tau = p["Jl"] * p["u"] / J
+    return ("Only the spring pushes the load, so it must carry the torque that gives Jl its "
+            f"share of the common acceleration: τs = Jl u/(Jm + Jl) = {tau:.4g} N m. A spring "
+            "transmits torque only when it is twisted, so the motor runs ahead of the load by "
+            f"δ_eq = τs/k = {_twist_eq(p, p['u'], 0.0):.4g} rad. A stiffer spring needs less "
+            "twist for the same torque: the lag shrinks as 1/k (a heavier load takes a larger "
+            "share of u and lags more). 2 points: the spring must accelerate the load, torque "
+            "needs twist, and the lag goes as 1/k; 1 point: one of these, or the right "
+            "direction without the reason.")
+
+
+def _plot_rubric(p):
+    """What a full answer to ``release_plot`` shows, with this variant's numbers."""
+    J = p["Jm"] + p["Jl"]
+    alpha = p["Jm"] * p["theta0"] / J
+    swing_theta, swing_q = p["Jl"] / J * p["theta0"], p["Jm"] / J * p["theta0"]
+    return (f"θ and q oscillate in antiphase about the constant mean angle α = Jm θ0/(Jm + Jl) "
+            f"= {alpha:.4g} rad with the period {_joint(p).period:.4g} s: θ between "
+            f"{alpha - swing_theta:.4g} and {alpha + swing_theta:.4g} rad, q between "
+            f"{alpha - swing_q:.4g} and {alpha + swing_q:.4g} rad (the light motor swings "
+            f"Jl/Jm = {p['Jl'] / p['Jm']:.3g} times as far as the load); two periods shown, axes "
+            "labelled with units, a legend. 2 points: the curves right and labelled; 1 point: "
+            "the curves right but unlabelled, or labelled with the weights swapped.")
 
 
 SHEET = Sheet(
@@ -125,7 +155,7 @@ SHEET = Sheet(
         Question(
             "period", 1, "number",
             "What is the period of the elastic oscillation?",
-            lambda p: _joint(p).period, unit="s",
+            lambda p: _joint(p).period, unit="s", partial=0.5,
             hints=(Hint(lambda p: 1.0 / _joint(p).natural_frequency,
                         "That is 1/ωn; the period is 2π/ωn (ωn is in rad/s)."),
                    Hint(lambda p: _joint(p).natural_frequency_hz,
@@ -177,6 +207,12 @@ SHEET = Sheet(
                    Hint(lambda p: p["u"] * (p["Jm"] + p["Jl"]) / (p["Jm"] * p["Jl"]),
                         "You divided by μ; the mean angle moves with the total inertia Jm + Jl."))),
         Question(
+            "why_lag", 2, "manual",
+            "Explain in two or three sentences: while the motor torque u = {u:g} N m "
+            "accelerates the joint, why does the load lag the motor by the twist δ_eq you "
+            "found? Would a stiffer spring make the lag larger or smaller?",
+            _lag_rubric, manual="text"),
+        Question(
             "twist_eq_both", 1, "number",
             "Keep u = {u:g} N m and add the load τl = {load:g} N m. About which twist does the "
             "joint oscillate now?",
@@ -205,7 +241,7 @@ SHEET = Sheet(
             inputs=lambda p: [(p["theta0"] * p["Jm"] / (p["Jm"] + p["Jl"]), -p["theta0"],
                                p["Jm"], p["Jl"]),
                               (0.02, -0.1, 0.02, 0.08), (0.5, 0.2, 0.05, 0.05),
-                              (-1.0, 0.03, 0.1, 0.3)],
+                              (-1.0, 0.03, 0.1, 0.3)], partial=PER_CALL,
             hints=(Hint(lambda p: (lambda a, d, Jm, Jl: [a + Jm / (Jm + Jl) * d,
                                                          a - Jl / (Jm + Jl) * d]),
                         "The weights are swapped: θ = α + Jl/(Jm + Jl)·δ, q = α − Jm/(Jm + Jl)·δ "
@@ -213,5 +249,12 @@ SHEET = Sheet(
                    Hint(lambda p: (lambda a, d, Jm, Jl: [a + d / 2, a - d / 2]),
                         "Equal halves hold only for equal inertias; weight by Jl/(Jm + Jl) and "
                         "Jm/(Jm + Jl)."))),
+        Question(
+            "release_plot", 2, "manual",
+            "Use your `modal_angles` to plot the release (θ = {theta0:g} rad, q = 0, both at "
+            "rest, no damping) over two elastic periods: the motor coordinate θ(t), the load "
+            "angle q(t) and the mean angle α, with the twist δ(t) = θ0 cos ωn t. Label the axes "
+            "with their units and add a legend.",
+            _plot_rubric, manual="figure"),
     ),
 )

@@ -21,7 +21,7 @@ import numpy as np
 from ...core.exact import solve
 from ...core.model import Joint
 from ...core.numeric import simulate
-from .base import INERTIA_RANGES, Hint, Question, Sheet
+from .base import INERTIA_RANGES, Hint, Part, Question, Sheet
 
 
 def _joint(p):
@@ -98,6 +98,8 @@ SHEET = Sheet(
                               (8.0, 0.2, [0.1, 0.0, 0.0, 0.0], 0.01),
                               (12.0, 0.5, [0.3, -0.1, 1.0, -2.0], 0.005),
                               (5.0, 0.0, [0.0, 0.0, 1.0, 1.0], 0.02)],
+            # the undamped step is the RK4 scheme itself; the damper is one more term
+            partial=(Part("no damping, c = 0", (0, 3), 1), Part("with damping", (1, 2), 1)),
             hints=(Hint(_euler,
                         "That is one explicit Euler step; RK4 averages four slopes with "
                         "weights 1, 2, 2, 1 (divided by 6)."),)),

@@ -26,7 +26,7 @@ import numpy as np
 from ...core.exact import solve
 from ...core.identify import identify_ringdown
 from ...core.model import Joint
-from .base import INERTIA_RANGES, Hint, Question, Sheet
+from .base import INERTIA_RANGES, PER_CALL, Hint, Question, Sheet
 
 #: Samples in a trace (the setup cell lists them).
 SAMPLES = 400
@@ -153,6 +153,7 @@ SHEET = Sheet(
             signature="log_decrement_of(peaks)", returns="delta_log, dimensionless",
             inputs=lambda p: [([0.1, 0.08, 0.064],), ([1.0, 0.5],),
                               ([0.2, 0.15, 0.11, 0.085, 0.062],), ([0.05, 0.049, 0.048, 0.047],)],
+            partial=PER_CALL,
             hints=(Hint(lambda p: lambda peaks: math.log(peaks[0] / peaks[-1]),
                         "Divide by the number of periods between the first and last peak, "
                         "len(peaks) − 1."),

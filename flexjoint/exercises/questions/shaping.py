@@ -6,7 +6,7 @@ import math
 
 from ...core.model import Joint
 from ...core.shaping import shaper, shaper_sensitivity
-from .base import Hint, Question, Sheet
+from .base import PER_CALL, Hint, Question, Sheet
 
 
 def _joint(p):
@@ -102,6 +102,7 @@ SHEET = Sheet(
             unit="1, 1, s", returns="[A1, A2, t2]: the two shares and the second time, s",
             inputs=lambda p: [(_joint(p).damping_ratio, _joint(p).damped_frequency),
                               (0.279508, 21.469455), (0.0, 10.0), (0.05, 30.0), (0.5, 5.0)],
+            partial=PER_CALL,
             hints=(Hint(lambda p: (lambda z, w: [0.5, 0.5, math.pi / w]),
                         "Equal halves cancel an undamped mode only: A1 = 1/(1 + K), "
                         "A2 = K/(1 + K), K = exp(−ζπ/√(1 − ζ²))."),

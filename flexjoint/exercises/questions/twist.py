@@ -11,7 +11,7 @@ import math
 
 from ...core.exact import solve
 from ...core.model import Joint, static_hold
-from .base import Hint, Question, Sheet, doubled
+from .base import PER_CALL, Hint, Question, Sheet, doubled
 
 
 def _joint(p, k=None):
@@ -148,7 +148,7 @@ SHEET = Sheet(
             unit="N m, rad, J", signature="hold(load, k)",
             returns="[u, twist, spring_energy] in N m, rad and J",
             inputs=lambda p: [(p["load"], p["k"]), (0.5, 8.0), (-0.3, 12.0), (0.8, 5.5),
-                              (0.0, 10.0)],
+                              (0.0, 10.0)], partial=PER_CALL,
             hints=(Hint(lambda p: (lambda load, k: [-load, -load / k, load * load / (2 * k)]),
                         "The sign of τl is flipped: u = τl and δ = τl / k."),
                    Hint(lambda p: (lambda load, k: [load, load / k, load * load / k]),
