@@ -34,6 +34,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "key": ("flexjoint.grading.key", "write the instructor's answer key of each student's variant"),
     "export": ("flexjoint.grading.export", "turn a grades CSV into a gradebook (Canvas or plain)"),
     "report": ("flexjoint.grading.report", "item analysis of a grades CSV: an HTML report and a CSV row per question"),
+    "manual": ("flexjoint.grading.marking", "mark by hand: write a marking sheet (CSV, or a local "
+               "HTML page) of the answers a person marks, and merge the marks into the grades"),
     "site": ("flexjoint.site", "write the course as a static site (every panel live, no kernel)"),
     "execute": ("flexjoint.execute", "run notebooks and save them with their outputs (for strict nbval)"),
 }

@@ -53,7 +53,7 @@ from .answers import (
 )
 from .answers import number_text as _num
 from .calls import CALL_LIMIT, call_outputs, timeout_text
-from .questions import PER_CALL, Question
+from .questions import Question
 from .questions import sheet as _sheet
 
 __all__ = ["Verdict", "Key", "make_key", "Raised", "Opaque", "MISSING", "NEAR", "evaluate",
@@ -402,7 +402,7 @@ def _evaluate_function(q, key, value, outputs):
         return WRONG, first, 0
     more = len(wrong) - 1
     tail = f" (and {more} more wrong call{'s' if more != 1 else ''})" if more else ""
-    if q.partial == PER_CALL:
+    if isinstance(q.partial, str):  # PER_CALL, the one text a function's partial may be
         return (PARTIAL, f"{n - len(wrong)} of {n} calls right; wrong: {first}{tail}",
                 _share(q.points, n - len(wrong), n))
     right = [part for part in key.parts if not wrong.keys() & set(part.calls)]

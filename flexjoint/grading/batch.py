@@ -73,6 +73,7 @@ from .escape import path_text, shell_word, terminal_text
 from .feedback import write_feedback
 from .freeze import changed_files, freeze, key_of
 from .identity import Plan, mtime, resume
+from .manual import Store
 from .rescore import rescore
 from .results import DUPLICATES, Journal, not_graded, read_rows
 from .runner import GRADER_CELL_TIMEOUT, STARTUP_ALLOWANCE, Runner, new_rundir, remove
@@ -166,6 +167,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
 
     rows = read_rows(out)
     records = read_answers(out)
+    manual = Store(out)  # the answers a person marks, and the marks, beside the CSV
     twice = same_files(paths, roots)  # over the whole batch: a link to a row graded before too
     plan = resume(paths, rows, records, regrade, unhashed=twice)
     if resumed is not None:
@@ -260,6 +262,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                             f"{' or '.join(suspects)} ran ({', '.join(changed[:3])}); restore "
                             f"it (e.g. git checkout -- {frozen.source.name}) and grade again "
                             "with --sandbox bwrap; rows graded before are kept in the CSV")
+                    manual.record(key, sub, row, graded, result)
                     rows[key] = row
                     journal.add(row)
                     prints[key] = similarity.fingerprint(
@@ -308,6 +311,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
         if box is not None:
             box.release()  # the user ids, for other batches
         remove(rundir)
+        manual.finish(rows)  # the marks, applied again to every row
         # the CSV, once, atomically (also when the batch stopped after some rows)
         for key in rows.keys() - when.keys():  # rows graded before the answer store
             when[key] = mtime(key)

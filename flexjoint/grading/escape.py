@@ -15,10 +15,14 @@ trusted as text:
   shown as their full-width forms ``＄`` and ``＼``, so MathJax in JupyterLab
   never typesets it), and at most :data:`FIELD_LIMIT` characters, with a
   note saying how much was cut.
-* :func:`html_text` -- for an HTML page (``report``): ``&``, ``<``, ``>`` and both
-  quotes become entities (so it is inert in text and in an attribute), control and
-  invisible format characters are shown by name as in the feedback, and at most
-  a given number of characters is kept, with a note saying how much was cut.
+* :func:`html_text` -- for an HTML page (``report``, ``manual``): ``&``, ``<``, ``>``
+  and both quotes become entities (so it is inert in text and in an attribute),
+  control and invisible format characters are shown by name as in the feedback
+  (line breaks and tabs kept where asked, for a student's own text in a ``<pre>``),
+  and at most a given number of characters is kept, with a note saying how much was cut.
+* :func:`plain_text` -- a student's own text (an answer a person marks) as written, for a
+  CSV cell: line breaks and tabs kept, every other control or format character named,
+  cut with a note.
 * :func:`terminal_text` -- for the terminal: control and format characters
   (escape sequences, bell, backspace, bidirectional overrides) and bytes of
   a file name that are not UTF-8 are shown as ``\\x1b``, ``\\u202e``, ...
@@ -42,8 +46,8 @@ import os
 import re
 import shlex
 
-__all__ = ["FIELD_LIMIT", "UNSAFE", "markdown_text", "html_text", "terminal_text", "csv_cell",
-           "csv_value", "path_text", "shell_word"]
+__all__ = ["FIELD_LIMIT", "UNSAFE", "markdown_text", "html_text", "plain_text", "terminal_text",
+           "csv_cell", "csv_value", "path_text", "shell_word"]
 
 
 #: Most characters of one student-controlled field in the feedback; the rest is cut, with a note.
@@ -136,7 +140,15 @@ def _limited(value, limit: int, safe) -> str:
     return text
 
 
-def html_text(value, limit: int = FIELD_LIMIT) -> str:
+def _shown(text: str, lines: bool = False) -> str:
+    """Every unsafe character named; with `lines`, line breaks (as ``\\n``) and tabs kept."""
+    if lines:
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    return UNSAFE.sub(lambda m: m.group() if lines and m.group() in "\n\t" else _named(m.group()),
+                      text)
+
+
+def html_text(value, limit: int = FIELD_LIMIT, lines: bool = False) -> str:
     """Student-controlled text for an HTML page: shown as written, never read as markup.
 
     Parameters
@@ -145,6 +157,9 @@ def html_text(value, limit: int = FIELD_LIMIT) -> str:
         The text (anything else is turned into text with ``str``).
     limit : int, default :data:`FIELD_LIMIT`
         Most characters kept; a longer text is cut and says how much.
+    lines : bool, default False
+        Keep line breaks and tabs (a text shown in a ``<pre>``); otherwise they are
+        named like every other control character.
 
     Returns
     -------
@@ -156,8 +171,31 @@ def html_text(value, limit: int = FIELD_LIMIT) -> str:
     >>> html_text('<img src=x onerror="alert(1)">\u202e')
     '&lt;img src=x onerror=&quot;alert(1)&quot;&gt;⟨U+202E⟩'
     """
-    return _limited(value, limit, lambda text: html.escape(
-        UNSAFE.sub(lambda m: _named(m.group()), text), quote=True))
+    return _limited(value, limit, lambda text: html.escape(_shown(text, lines), quote=True))
+
+
+def plain_text(value, limit: int = FIELD_LIMIT) -> str:
+    """A student's own text as written: line breaks and tabs kept, other unsafe characters named.
+
+    Parameters
+    ----------
+    value : object
+        The text (anything else is turned into text with ``str``).
+    limit : int, default :data:`FIELD_LIMIT`
+        Most characters kept; a longer text is cut and says how much.
+
+    Returns
+    -------
+    str
+        No escape sequence, bidirectional override or line separator is copied (``␛``,
+        ``⟨U+202E⟩``); ``\\r\\n`` and ``\\r`` become ``\\n``.
+
+    Examples
+    --------
+    >>> plain_text("two\\r\\nlines\\x1b[31m")
+    'two\\nlines␛[31m'
+    """
+    return _limited(value, limit, lambda text: _shown(text, lines=True))
 
 
 def terminal_text(value) -> str:

@@ -90,6 +90,9 @@ def test_key_values_are_the_graders_at_full_precision(key_rows):
         elif q.kind == "choice":
             assert row["expected"] == key.expected and row["expected"] in q.choices
             assert row["rtol"] == row["atol"] == ""
+        elif q.kind == "manual":  # the model answer its marker reads
+            assert row["expected"] == key.expected == q.expected(params)
+            assert row["rtol"] == row["atol"] == ""
         else:
             pairs = json.loads(row["expected"])
             assert [args for args, _ in pairs] == [list(a) for a in key.inputs]
@@ -100,7 +103,7 @@ def test_key_values_are_the_graders_at_full_precision(key_rows):
                 want = [float(x) for x in want] if isinstance(want, (list, tuple)) else float(want)
                 assert out == want, (q.id, args)
             assert float(row["rtol"]) == q.rtol and float(row["atol"]) == q.atol
-    assert seen == {"number", "choice", "function"}
+    assert seen == {"number", "choice", "function", "manual"}
     # the variants differ, so the seeds really were used
     by_student = {}
     for row in key_rows:
@@ -145,6 +148,8 @@ def test_one_students_key_as_a_table(fjx, roster):
                 assert shown == f"{key.expected:.6g}"  # 6 significant figures
             elif q.kind == "choice":
                 assert shown == key.expected
+            elif q.kind == "manual":
+                assert shown.startswith("marked by hand: " + key.expected[:30])
             else:
                 n = len(key.inputs)
                 assert shown.startswith(f"{n} checked calls; first: {q.id}(")

@@ -41,6 +41,9 @@ def answers_cell(sid, seed=0, skip=()):
             continue
         if q.kind == "function":  # the master's own function (the grading kernel has no key)
             lines.append(_master_function(sid, q.id))
+        elif q.kind == "manual":  # handed in; a person marks it
+            lines.append(f"{q.id} = 'the spring must push the load'" if q.manual == "text" else
+                         f"from matplotlib.figure import Figure\n{q.id} = Figure()")
         else:
             lines.append(f"{q.id} = {q.expected(p)!r}")
     return "\n".join(lines)
@@ -159,13 +162,21 @@ def test_every_file_gets_a_row_with_the_base_columns(graded):
     assert set(q.id for s in SHEETS.values() for q in s.questions) <= set(header)
 
 
+def _marked_by_hand(sid):
+    """Points of a sheet's questions a person marks (the grade leaves them to mark)."""
+    return sum(q.points for q in SHEETS[sid].manual)
+
+
 @pytest.mark.parametrize("sid", list(SHEETS))
 def test_solutions_score_full_marks_and_blanks_zero(graded, sid):
     rows = graded[0]
     full, blank = rows[f"solution_{sid}.ipynb"], rows[f"blank_{sid}.ipynb"]
-    assert full["status"] == "ok" and full["score"] == full["max_score"] == str(SHEETS[sid].max_score)
+    assert full["status"] == "ok" and full["max_score"] == str(SHEETS[sid].max_score)
+    assert full["score"] == str(SHEETS[sid].max_score - _marked_by_hand(sid))
     assert blank["status"] == "ok" and blank["score"] == "0"
-    assert all(full[q.id] == str(q.points) for q in SHEETS[sid].questions)
+    assert all(full[q.id] == ("" if q.kind == "manual" else str(q.points))
+               for q in SHEETS[sid].questions)
+    assert ("manual: " in full["note"]) == bool(SHEETS[sid].manual)
 
 
 def test_wrong_answers_get_the_right_hint_and_quote_the_value(graded):
@@ -184,7 +195,8 @@ def test_wrong_answers_get_the_right_hint_and_quote_the_value(graded):
 def test_a_renamed_restructured_sheet_is_found_by_metadata_and_graded_by_name(graded):
     row = graded[0]["My Homework (final) v2.ipynb"]
     assert row["sheet"] == "03_modal" and row["status"] == "ok"
-    assert row["score"] == row["max_score"] == str(SHEETS["03_modal"].max_score)
+    assert row["max_score"] == str(SHEETS["03_modal"].max_score)
+    assert row["score"] == str(SHEETS["03_modal"].max_score - _marked_by_hand("03_modal"))
 
 
 def test_endless_loop_times_out_without_stopping_the_batch(fjx, graded):
@@ -275,7 +287,7 @@ def test_roster_variants_are_graded_against_their_own_numbers(graded):
     q = SHEETS["02_twist_under_load"].question("hold_twist")
     if q.expected(p_ada) != q.expected(p_grace):
         assert grace["hold_twist"] == "0"
-    assert int(grace["score"]) < SHEETS["02_twist_under_load"].max_score
+    assert float(grace["score"]) < SHEETS["02_twist_under_load"].max_score
 
 
 def test_csv_names_the_student_and_the_graded_variant(graded):
@@ -303,7 +315,7 @@ def test_with_the_roster_each_student_is_graded_as_issued(graded_with_roster):
     lost = [q.id for q in s.questions if q.kind == "number"
             and abs(q.expected(p0) - q.expected(pa)) > q.atol + q.rtol * abs(q.expected(pa))]
     assert lost and all(alice[qid] == "0" for qid in lost)
-    assert int(alice["score"]) <= s.max_score - len(lost)
+    assert float(alice["score"]) <= s.max_score - len(lost)
     text = next((d / "feedback_roster").glob("*alice*.md")).read_text()
     assert (f"graded as issued by the roster (seed {seed_for('alice')}); the notebook's metadata "
             "says seed 0") in text

@@ -147,6 +147,7 @@ def test_a_correct_batch_graded_under_cpu_load_gets_full_marks(fjx, tmp_path):
     rows = _rows(out)
     assert len(rows) == len(subs), rows
     assert not [n for n, row in rows.items() if "could not read" in row["status"]], rows
-    wrong = {n: (row["status"], row["score"]) for n, row in rows.items()
-             if (row["status"], row["score"]) != ("ok", str(SHEETS[row["sheet"]].max_score))}
+    full = {sid: s.max_score - sum(q.points for q in s.manual) for sid, s in SHEETS.items()}
+    wrong = {n: (row["status"], row["score"]) for n, row in rows.items()  # manual: to mark
+             if (row["status"], row["score"]) != ("ok", str(full[row["sheet"]]))}
     assert not wrong, wrong

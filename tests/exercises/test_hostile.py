@@ -488,7 +488,8 @@ def test_every_honest_submission_after_an_attack_scores_full_marks(hostile):
     rows = _rows(hostile["base"])
     for name, sid in hostile["honest"].items():
         row = rows[name]
-        assert (row["status"], row["score"]) == ("ok", str(SHEETS[sid].max_score)), (name, row)
+        full = SHEETS[sid].max_score - sum(q.points for q in SHEETS[sid].manual)  # less: to mark
+        assert (row["status"], row["score"]) == ("ok", str(full)), (name, row)
     assert rows["93_upper.IPYNB"]["score"] == str(SHEETS["01_coupling"].max_score)
 
 

@@ -216,9 +216,9 @@ def test_the_two_line_attack_and_look_ups_do_not_score(fjx, tmp_path):
     for name, row in rows.items():
         assert row["status"].startswith("ok"), (name, row["status"])
         if name.startswith("attack_"):
-            assert int(row["score"]) == 0, (name, row)
+            assert float(row["score"]) == 0, (name, row)
         else:
-            assert int(row["score"]) <= 0.1 * int(row["max_score"]), (name, row)
+            assert float(row["score"]) <= 0.1 * int(row["max_score"]), (name, row)
     feedback = "".join(p.read_text() for p in (tmp_path / "feedback").rglob("*")
                        if p.is_file() and "lookups_04_damping" in p.name)
     shown = re.sub(r"\\(.)", r"\1", feedback)  # as a Markdown reader shows it (escapes undone)
