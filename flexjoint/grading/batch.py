@@ -48,7 +48,10 @@ change of score; the batch's last lines list them). Each finished submission's r
 written once, atomically, when the batch ends (the cost per submission does
 not grow with the class). Rows already in ``--out``, or in the journal of a
 batch that was killed, are kept on a restart (not graded again unless
-``--regrade``).
+``--regrade``). A question marked by hand is left to mark (a blank column, a
+note); what the submission handed in for it is kept beside the CSV, and the
+marks merged with ``python -m flexjoint manual`` are applied again whenever the
+CSV is written (:mod:`flexjoint.grading.manual`), so no rerun loses them.
 
 Variants: without ``--roster`` the seed stored in the notebook's metadata is
 trusted. With ``--roster roster.csv`` each submission is graded as the
