@@ -5,7 +5,7 @@ blank, not 0, and the row's note says what is left to mark. What the student han
 is kept beside the CSV, ``grades.csv`` -> ``grades.manual.jsonl`` (:class:`Store`: one
 JSON line per graded submission, appended and flushed as each one finishes, so a killed
 batch keeps them; compacted when the batch ends). The marks are the instructor's, in
-``grades.marks.csv`` (:func:`marks_path`): ``python -m flexjoint manual --merge`` writes
+``grades.marks.csv`` (:func:`beside`): ``python -m flexjoint manual --merge`` writes
 it, ``grade`` never does.
 
 Whenever ``grade`` writes the CSV it applies the marks again (:func:`apply`): a mark
@@ -38,7 +38,7 @@ from .results import not_graded
 from .scoring import total
 
 __all__ = ["ANSWERS_SUFFIX", "MARKS_SUFFIX", "MARK_COLUMNS", "Answer", "Mark", "Store",
-           "answers_path", "marks_path", "answers_of", "digest", "read_answers", "read_marks",
+           "beside", "answers_of", "digest", "read_answers", "read_marks",
            "write_marks", "mark_graded", "apply", "pending_note"]
 
 #: ``grades.csv`` -> ``grades`` + this: the answers kept for marking.
@@ -50,39 +50,22 @@ MARK_COLUMNS = ["submission", "sheet", "student", "question", "max_points", "poi
                 "answer_digest"]
 
 
-def _beside(out: Path, suffix: str) -> Path:
+def beside(out, suffix: str) -> Path:
+    """A file kept beside the grades CSV `out`: ``grades.csv`` -> ``grades`` + `suffix`.
+
+    Parameters
+    ----------
+    out : str or Path
+        The grades CSV.
+    suffix : str
+        :data:`ANSWERS_SUFFIX` (the answers to mark) or :data:`MARKS_SUFFIX` (the marks).
+
+    Returns
+    -------
+    Path
+    """
     out = Path(out)
     return out.with_name((out.stem if out.suffix.lower() == ".csv" else out.name) + suffix)
-
-
-def answers_path(out) -> Path:
-    """Where the answers to mark of the grades CSV `out` are kept: ``grades.manual.jsonl``.
-
-    Parameters
-    ----------
-    out : str or Path
-        The grades CSV.
-
-    Returns
-    -------
-    Path
-    """
-    return _beside(out, ANSWERS_SUFFIX)
-
-
-def marks_path(out) -> Path:
-    """Where the marks of the grades CSV `out` are kept: ``grades.marks.csv``.
-
-    Parameters
-    ----------
-    out : str or Path
-        The grades CSV.
-
-    Returns
-    -------
-    Path
-    """
-    return _beside(out, MARKS_SUFFIX)
 
 
 @dataclass(frozen=True)
@@ -191,7 +174,7 @@ def read_answers(path, figures: bool = True) -> dict:
     Parameters
     ----------
     path : str or Path
-        The answers file (:func:`answers_path`); a missing file has none.
+        The answers file (:func:`beside` the grades); a missing file has none.
     figures : bool, default True
         Keep the figures' PNGs (False: only what :func:`apply` needs).
 
@@ -248,8 +231,8 @@ class Store:
 
     def __init__(self, out: Path):
         self.out = Path(out)
-        self.path = answers_path(out)
-        self.marks = read_marks(marks_path(out))
+        self.path = beside(out, ANSWERS_SUFFIX)
+        self.marks = read_marks(beside(out, MARKS_SUFFIX))
         self.digests = {k: {qid: a.digest for qid, a in e["answers"].items()}
                         for k, e in read_answers(self.path, figures=False).items()}
         self._fh = None
@@ -305,7 +288,7 @@ class Store:
             self._fh.close()
             self._fh = None
         try:
-            self.marks = read_marks(marks_path(self.out))
+            self.marks = read_marks(beside(self.out, MARKS_SUFFIX))
         except UsageError:
             pass  # unreadable now: the marks read when the batch started
         apply(rows, self.marks, self.digests)
@@ -367,7 +350,7 @@ def read_marks(path) -> dict:
     Parameters
     ----------
     path : str or Path
-        ``grades.marks.csv`` (:func:`marks_path`).
+        ``grades.marks.csv`` (:func:`beside` the grades).
 
     Returns
     -------

@@ -48,11 +48,12 @@ from ..exercises.questions import SHEETS
 from .escape import csv_value, html_text, path_text, plain_text, shell_word, terminal_text
 from .files import distinct_output, read_text, sheet_ids, write_csv
 from .manual import (
+    ANSWERS_SUFFIX,
     MARK_COLUMNS,
+    MARKS_SUFFIX,
     Mark,
-    answers_path,
     apply,
-    marks_path,
+    beside,
     read_answers,
     read_marks,
     write_marks,
@@ -133,11 +134,11 @@ def items(grades, sheets=None) -> list[Item]:
         file cannot be read.
     """
     rows = _grades(grades)
-    store = answers_path(grades)
+    store = beside(grades, ANSWERS_SUFFIX)
     if not store.exists():
         raise UsageError(f"GRADES: no answers to mark are kept beside {terminal_text(grades)} "
                          f"({store.name} is missing); grade the class again with --regrade")
-    kept, marks = read_answers(store), read_marks(marks_path(grades))
+    kept, marks = read_answers(store), read_marks(beside(grades, MARKS_SUFFIX))
     out = []
     for key, e in kept.items():
         row = rows.get(key)
@@ -329,8 +330,8 @@ def merge(grades, filled, warn=None) -> tuple[int, int, int]:
     warn = warn or (lambda line: None)
     rows = _grades(grades)
     kept = {k: {qid: a.digest for qid, a in e["answers"].items()}
-            for k, e in read_answers(answers_path(grades), figures=False).items()}
-    marks = read_marks(marks_path(grades))
+            for k, e in read_answers(beside(grades, ANSWERS_SUFFIX), False).items()}
+    marks = read_marks(beside(grades, MARKS_SUFFIX))
     text = read_text(filled, "--merge", bom=True)
     reader = csv.DictReader(io.StringIO(text))
     new = {}
@@ -388,12 +389,12 @@ def merge(grades, filled, warn=None) -> tuple[int, int, int]:
         if m.points is None and old is not None:  # a comment alone keeps the points marked
             m = replace(m, points=old.points if old.digest == m.digest else None)
         marks[k] = m
-    write_marks(marks_path(grades), marks)
+    write_marks(beside(grades, MARKS_SUFFIX), marks)
     left = apply(rows, marks, kept)
     if journal_path(Path(grades)).exists():
         warn(f"warning: a grade batch is running on {terminal_text(grades)} (or was stopped: "
              f"{journal_path(Path(grades)).name} exists); the marks are saved in "
-             f"{marks_path(grades).name} and grade applies them when it writes the CSV")
+             f"{beside(grades, MARKS_SUFFIX).name} and grade applies them when it writes the CSV")
     else:
         write_rows(Path(grades), rows, columns(rows))
     return len(new), changed, left
@@ -449,11 +450,11 @@ def run(args) -> int:
             raise UsageError("--sheet is for --out; --merge merges every row of its file")
         n, changed, left = merge(grades, args.merge, lambda line: say(line, sys.stderr))
         say(f"merged {n} mark{'s' if n != 1 else ''} from {args.merge} into "
-            f"{marks_path(grades)}" + (f" ({changed} changed)" if changed else "")
+            f"{beside(grades, MARKS_SUFFIX)}" + (f" ({changed} changed)" if changed else "")
             + f"; {left} question{'s' if left != 1 else ''} still to mark in {grades}")
         return 0
     out = distinct_output(args.out, GRADES=grades)
-    if out.resolve() in (marks_path(grades).resolve(), answers_path(grades).resolve()):
+    if out.resolve() in {beside(grades, x).resolve() for x in (MARKS_SUFFIX, ANSWERS_SUFFIX)}:
         raise UsageError(f"--out {args.out} is where the marks and answers are kept; write the "
                          "sheet somewhere else")
     kind = out.suffix.lower()
