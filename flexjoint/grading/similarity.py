@@ -168,7 +168,7 @@ def fingerprint(sheet, person: str, digest: str, cells, verdicts=None) -> Print:
     if sheet is not None and verdicts:
         answered = [(q.id, verdicts[q.id]) for q in sheet.questions
                     if q.kind == "number" and q.id in verdicts
-                    and verdicts[q.id].state in ("correct", "wrong")
+                    and verdicts[q.id].state in ("correct", "partial", "wrong")
                     and not verdicts[q.id].message.startswith("not graded")]
         if len(answered) >= MIN_ANSWERS:
             out.answers = tuple((qid, v.shown) for qid, v in answered)

@@ -164,3 +164,20 @@ def test_ten_thousand_submissions_cost_a_pass_not_every_pair():
     lines = flagged(rows, list(rows))
     assert lines[0].startswith(f"{n} submissions look like another student's")
     assert len(lines) == 12 and "more" in lines[-1]
+
+
+def test_close_answers_with_partial_credit_count_as_answers_not_all_right():
+    s1 = SHEETS["01_coupling"]
+    close = right_values(s1, 0)
+    declared = [q.id for q in s1.questions if q.kind == "number" and q.partial]
+    assert declared  # theta_ddot, q_ddot: half a point for a close answer
+    close.update({qid: close[qid] * 1.01 for qid in declared})
+    found = verdicts(s1, 0, close)
+    assert {found[qid].state for qid in declared} == {"partial"}
+    prints = {"a.ipynb": fingerprint(s1, "a", "", [], found),
+              "b.ipynb": fingerprint(s1, "b", "", [], verdicts(s1, 0, close))}
+    rows = rows_for(prints)
+    assert mark(rows, prints) == ["a.ipynb", "b.ipynb"]
+    n = sum(q.kind == "number" for q in s1.questions)
+    assert rows["a.ipynb"]["note"] == (f"similar to b.ipynb: the same answers to {n} number "
+                                       "questions, not all right")
