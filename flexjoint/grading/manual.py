@@ -364,7 +364,7 @@ def read_marks(path) -> dict:
     path = Path(path)
     if not path.exists():
         return {}
-    text = read_text(path, "the marks file", bom=True)
+    text = read_text(path, "the marks file")
     out = {}
     try:
         reader = csv.DictReader(io.StringIO(text))

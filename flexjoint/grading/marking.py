@@ -106,7 +106,7 @@ def _seed(text) -> int:
 
 def _grades(path) -> dict:
     """The rows of the grades CSV, refused in one line when it is missing or unreadable."""
-    read_text(path, "GRADES", bom=True)
+    read_text(path, "GRADES")
     try:
         return read_rows(Path(path))
     except UsageError as exc:
@@ -332,7 +332,7 @@ def merge(grades, filled, warn=None) -> tuple[int, int, int]:
     kept = {k: {qid: a.digest for qid, a in e["answers"].items()}
             for k, e in read_answers(beside(grades, ANSWERS_SUFFIX), False).items()}
     marks = read_marks(beside(grades, MARKS_SUFFIX))
-    text = read_text(filled, "--merge", bom=True)
+    text = read_text(filled, "--merge")
     reader = csv.DictReader(io.StringIO(text))
     new = {}
     try:

@@ -258,6 +258,7 @@ def test_partial_points_reach_the_feedback_the_csv_and_the_gradebook(tmp_path):
     roster = tmp_path / "roster.csv"
     roster.write_text("student\nada\n")
     grades = export.read_grades(out)
-    book = export.gradebook(grades, export.read_class(roster), [s.id])
-    table = export.gradebook_table(book, export.read_class(roster), [s.id], "plain")
+    students = export.read_class(roster).students
+    book = export.gradebook(grades, students, [s.id])
+    table = export.gradebook_table(book, students, [s.id], "plain")
     assert table[1][1] == back["score"] and "." in table[1][1]  # Canvas takes 7.5
