@@ -256,7 +256,11 @@ class Store:
         sheet = sub.sheet
         if sheet is None or not sheet.manual or graded.get("score") is None:
             return
-        found = answers_of(sheet, graded, result)
+        try:
+            found = answers_of(sheet, graded, result)
+        except Exception:  # a grader bug must not stop the batch: the row says "not kept"
+            self.digests.pop(key, None)
+            return
         entry = {"submission": key, "sheet": sheet.id, "student": sub.student or "",
                  "seed": row.get("seed", ""),
                  "answers": {qid: {"form": a.form, "text": a.text, "length": a.length,

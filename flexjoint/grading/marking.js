@@ -1,8 +1,10 @@
 // The marking page of python -m flexjoint manual: type points and comments, save a marks CSV.
 // Runs from a local file with no server. It reads only the page's own JSON (the answers'
 // keys), never puts text into the page as HTML, and keeps what is typed in this browser's
-// local storage, so a reload does not lose it. "Save marks CSV" downloads the file that
-// python -m flexjoint manual GRADES --merge FILE reads.
+// local storage, so a reload does not lose it: by submission, question and the answer's
+// digest, and only while the page shows the marks it showed when they were typed (a page
+// written again after a merge shows the merged marks). "Save marks CSV" downloads the file
+// that python -m flexjoint manual GRADES --merge FILE reads.
 (function () {
   "use strict";
   var data = JSON.parse(document.getElementById("fj-marks-data").textContent);
@@ -37,11 +39,15 @@
     count.textContent = done.length + " of " + cards.length + " marked";
   }
 
+  function key(row) {
+    return [row.submission, row.question, row.digest].join("\u0000");
+  }
+
   function remember() {
-    var out = {};
+    var out = saved;
     cards.forEach(function (card) {
-      var f = fields(card);
-      out[card.dataset.i] = [f.points.value, f.comment.value];
+      var row = data.rows[Number(card.dataset.i)], f = fields(card);
+      out[key(row)] = [f.points.value, f.comment.value, row.points, row.comment];
     });
     try {
       window.localStorage.setItem(store, JSON.stringify(out));
@@ -69,8 +75,8 @@
   }
 
   cards.forEach(function (card) {
-    var f = fields(card), kept = saved[card.dataset.i];
-    if (kept && kept.length === 2) {
+    var row = data.rows[Number(card.dataset.i)], f = fields(card), kept = saved[key(row)];
+    if (kept && kept.length === 4 && kept[2] === row.points && kept[3] === row.comment) {
       f.points.value = kept[0];
       f.comment.value = kept[1];
     }

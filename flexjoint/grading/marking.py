@@ -196,6 +196,11 @@ def _script_json(value) -> str:
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 
+def _shown_points(mark) -> str:
+    """A mark's points as the page shows them (blank: still to mark)."""
+    return "" if mark is None or mark.points is None else str(round_points(mark.points))
+
+
 def _bank_html(text: str) -> str:
     """A question's text or model answer (the bank's, not a student's) as HTML: escaped, its
     `code` spans shown as code."""
@@ -217,8 +222,7 @@ def _card(i: int, it: Item) -> str:
     stale = ('<p class="fj-flag">This answer changed since it was marked: mark it again.</p>'
              if it.stale else "")
     m = it.mark
-    points = "" if m is None or m.points is None else str(round_points(m.points))
-    comment = "" if m is None else m.comment
+    points, comment = _shown_points(m), "" if m is None else m.comment
     return (f'<article class="fj-answer" data-i="{i}">{head}{stale}{body}'
             f"<details><summary>The question and its model answer for this student's variant "
             f"(seed {it.seed})</summary><p>{_bank_html(q.body(params))}</p>"
@@ -259,7 +263,8 @@ def page(found, grades, filename: str = "marks.csv") -> str:
             "columns": MARK_COLUMNS,
             "rows": [{"submission": it.submission, "sheet": it.sheet.id, "student": it.student,
                       "question": it.question.id, "max": it.question.points,
-                      "digest": it.answer.digest} for it in found]}
+                      "digest": it.answer.digest, "points": _shown_points(it.mark),
+                      "comment": "" if it.mark is None else it.mark.comment} for it in found]}
     digest = base64.b64encode(hashlib.sha256(script.encode("utf-8")).digest()).decode("ascii")
     csp = (f"default-src 'none'; img-src data:; style-src 'unsafe-inline'; "
            f"script-src 'sha256-{digest}'; base-uri 'none'; form-action 'none'")
@@ -283,8 +288,9 @@ def page(found, grades, filename: str = "marks.csv") -> str:
             f"<h1>{title}</h1>"
             '<p class="fj-note">Type the points (blank: still to mark) and a comment for each '
             "answer, then <b>Save marks CSV</b> and merge the file: "
-            f"<code>{html_text(merge_cmd)}</code>. What you type is kept in this browser until "
-            "you save. The page holds the model answers: keep it with the answer key.</p>"
+            f"<code>{html_text(merge_cmd)}</code>. What you type is kept in this browser, so a "
+            "reload loses nothing. The page holds the model answers: keep it with the answer "
+            "key.</p>"
             + "".join(sections)
             + '<footer><button id="fj-save" type="button">Save marks CSV</button>'
             '<span id="fj-count"></span><span id="fj-status" role="status"></span></footer>'

@@ -99,6 +99,19 @@ def test_two_marks_typed_in_the_page_are_saved_and_merged(page, tmp_path):
     with open(tmp_path / "grades.marks.csv", newline="", encoding="utf-8") as fh:
         marks = {(Path(r["submission"]).stem, r["question"]): r for r in csv.DictReader(fh)}
     assert marks[("ada", "why_lag")]["comment"] == "'- say why a torque needs a twist"
-    page.reload()  # what was typed is kept in the browser until it is saved again
-    assert page.locator("article.fj-answer input.fj-points").first.input_value() == "1.5"
+    eve.locator("input.fj-points").fill("1")  # typed, not saved: kept over a reload
+    page.reload()
+    assert page.locator("article.fj-answer input.fj-points").nth(1).input_value() == "1"
+    # written again after the merge, the page shows the merged marks (not what was typed
+    # over the page before), and keeps what is typed over it
+    assert main(["manual", str(grades), "--out", str(html)]) == 0
+    page.reload()
+    points = page.locator("article.fj-answer input.fj-points")
+    assert [points.nth(i).input_value() for i in range(3)] == ["1.5", "0", ""]
+    assert page.locator("textarea.fj-comment").first.input_value() == \
+        "- say why a torque needs a twist"
+    assert page.locator("#fj-count").inner_text() == "2 of 3 marked"
+    points.nth(2).fill("2")
+    page.reload()
+    assert page.locator("article.fj-answer input.fj-points").nth(2).input_value() == "2"
     assert dialogs == [] and page.page_errors == []  # eve's script never ran
