@@ -49,9 +49,9 @@ written once, atomically, when the batch ends (the cost per submission does
 not grow with the class). Rows already in ``--out``, or in the journal of a
 batch that was killed, are kept on a restart (not graded again unless
 ``--regrade``). A question marked by hand is left to mark (a blank column, a
-note); what the submission handed in for it is kept beside the CSV, and the
-marks merged with ``python -m flexjoint manual`` are applied again whenever the
-CSV is written (:mod:`flexjoint.grading.manual`), so no rerun loses them.
+note; its answer is in the answer store), and the marks merged with ``python -m
+flexjoint manual`` are applied again whenever the CSV is written
+(:mod:`flexjoint.grading.manual`), so no rerun loses them.
 
 Variants: without ``--roster`` the seed stored in the notebook's metadata is
 trusted. With ``--roster roster.csv`` each submission is graded as the
@@ -76,7 +76,7 @@ from .escape import path_text, shell_word, terminal_text
 from .feedback import write_feedback
 from .freeze import changed_files, freeze, key_of
 from .identity import Plan, mtime, resume
-from .manual import Store
+from .manual import Marks
 from .rescore import rescore
 from .results import DUPLICATES, Journal, not_graded, read_rows
 from .runner import GRADER_CELL_TIMEOUT, STARTUP_ALLOWANCE, Runner, new_rundir, remove
@@ -170,7 +170,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
 
     rows = read_rows(out)
     records = read_answers(out)
-    manual = Store(out)  # the answers a person marks, and the marks, beside the CSV
+    marks = Marks(out, rows)  # the marks by hand, applied to every row written
     twice = same_files(paths, roots)  # over the whole batch: a link to a row graded before too
     plan = resume(paths, rows, records, regrade, unhashed=twice)
     if resumed is not None:
@@ -265,7 +265,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                             f"{' or '.join(suspects)} ran ({', '.join(changed[:3])}); restore "
                             f"it (e.g. git checkout -- {frozen.source.name}) and grade again "
                             "with --sandbox bwrap; rows graded before are kept in the CSV")
-                    manual.record(key, sub, row, graded, result)
+                    marks.record(key, sub, row, graded, result)
                     rows[key] = row
                     journal.add(row)
                     prints[key] = similarity.fingerprint(
@@ -314,7 +314,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
         if box is not None:
             box.release()  # the user ids, for other batches
         remove(rundir)
-        manual.finish(rows)  # the marks, applied again to every row
+        marks.finish(rows)  # applied again to every row (also those graded before)
         # the CSV, once, atomically (also when the batch stopped after some rows)
         for key in rows.keys() - when.keys():  # rows graded before the answer store
             when[key] = mtime(key)

@@ -1,19 +1,19 @@
-"""Questions a person marks: their answers beside the grades CSV, the marks, and applying them.
+"""Questions a person marks: their answers, the marks beside the grades CSV, and applying them.
 
 ``grade`` leaves a question marked by hand (``kind="manual"``) ungraded: its column is
 blank, not 0, and the row's note says what is left to mark. What the student handed in
-is kept beside the CSV, ``grades.csv`` -> ``grades.manual.jsonl`` (:class:`Store`: one
-JSON line per graded submission, appended and flushed as each one finishes, so a killed
-batch keeps them; compacted when the batch ends). The marks are the instructor's, in
-``grades.marks.csv`` (:func:`beside`): ``python -m flexjoint manual --merge`` writes
-it, ``grade`` never does.
+-- a text, a figure as a PNG -- is in the answer store beside the CSV, with every other
+answer (:mod:`flexjoint.grading.store`, ``grades.answers.jsonl``). The marks are the
+instructor's, in ``grades.marks.csv`` (:func:`marks_path`): ``python -m flexjoint manual
+--merge`` writes it; ``grade`` only adds to it a mark typed straight into a manual
+question's column of the grades CSV, so that a regrade does not lose it.
 
-Whenever ``grade`` writes the CSV it applies the marks again (:func:`apply`): a mark
-fills its question's column when it was given to the answer the store holds (the same
-digest of the text or the PNG), and the score is the sum of the row's question columns.
-So a rerun of ``grade`` -- resuming, or ``--regrade`` -- keeps every mark; an answer the
-student changed since it was marked goes back to "to mark", and its old mark stays in
-the marks file.
+Whenever ``grade`` (or ``grade --rescore``) writes the CSV it applies the marks again
+(:class:`Marks`, :func:`apply`): a mark fills its question's column when it was given to
+the answer the store holds (the same digest of the text or the PNG), and the score is the
+sum of the row's question columns. So a rerun -- resuming, ``--regrade``, ``--rescore`` --
+keeps every mark; an answer the student changed since it was marked goes back to "to
+mark", and its old mark stays in the marks file.
 """
 
 from __future__ import annotations
@@ -21,10 +21,7 @@ from __future__ import annotations
 import csv
 import hashlib
 import io
-import json
-import os
 import re
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -36,36 +33,38 @@ from .escape import csv_value
 from .files import read_text, write_csv
 from .results import not_graded
 from .scoring import total
+from .store import read_answers
 
-__all__ = ["ANSWERS_SUFFIX", "MARKS_SUFFIX", "MARK_COLUMNS", "Answer", "Mark", "Store",
-           "beside", "answers_of", "digest", "read_answers", "read_marks",
-           "write_marks", "mark_graded", "apply", "pending_note"]
+__all__ = ["MARKS_SUFFIX", "MARK_COLUMNS", "TYPED", "Answer", "Mark", "Marks", "marks_path",
+           "digest", "answers_of", "kept", "read_marks", "write_marks", "mark_graded", "apply",
+           "pending_note"]
 
-#: ``grades.csv`` -> ``grades`` + this: the answers kept for marking.
-ANSWERS_SUFFIX = ".manual.jsonl"
 #: ``grades.csv`` -> ``grades`` + this: the instructor's marks.
 MARKS_SUFFIX = ".marks.csv"
 #: Columns of the marks file (and of a marking sheet, which adds the answer).
 MARK_COLUMNS = ["submission", "sheet", "student", "question", "max_points", "points", "comment",
                 "answer_digest"]
+#: The comment of a mark ``grade`` found typed into the grades CSV (and kept).
+TYPED = "typed into the grades CSV"
 
 
-def beside(out, suffix: str) -> Path:
-    """A file kept beside the grades CSV `out`: ``grades.csv`` -> ``grades`` + `suffix`.
+def marks_path(out) -> Path:
+    """Where the marks of the grades CSV `out` are kept: ``grades.csv`` -> ``grades.marks.csv``.
 
     Parameters
     ----------
     out : str or Path
         The grades CSV.
-    suffix : str
-        :data:`ANSWERS_SUFFIX` (the answers to mark) or :data:`MARKS_SUFFIX` (the marks).
 
     Returns
     -------
     Path
+        ``NAME.marks.csv`` for ``NAME.csv``; for any other name the whole name and
+        ``.marks.csv``.
     """
     out = Path(out)
-    return out.with_name((out.stem if out.suffix.lower() == ".csv" else out.name) + suffix)
+    stem = out.name[:-4] if out.name.lower().endswith(".csv") else out.name
+    return out.with_name(stem + MARKS_SUFFIX)
 
 
 @dataclass(frozen=True)
@@ -114,211 +113,60 @@ def digest(form: str, content: str) -> str:
     return hashlib.sha256(data).hexdigest()[:16]
 
 
-def answers_of(sheet, graded: dict, result: dict) -> dict:
+def _answer(q, value) -> Answer:
+    """The :class:`Answer` of a (decoded) value a manual question's verdict left to mark."""
+    if isinstance(value, _answers.Figure):
+        return Answer(q.id, "figure", png=value.png, digest=digest("figure", value.png))
+    if isinstance(value, str):
+        return Answer(q.id, "text", str(value), getattr(value, "length", len(value)),
+                      digest=digest("text", value))
+    why = value.repr if isinstance(value, _answers.Opaque) else "not kept"
+    return Answer(q.id, q.manual, f"(not kept: {why})", digest=digest("none", why))
+
+
+def answers_of(sheet, states: dict, values: dict) -> dict:
     """The answers of one graded submission that are left to a person.
 
     Parameters
     ----------
     sheet : flexjoint.exercises.questions.Sheet
-    graded : dict
-        Its scores (:func:`flexjoint.grading.scoring.grade_one`): the questions whose
-        verdict is ``manual`` are the ones to mark.
-    result : dict
-        The worker's validated result (its encoded ``values``).
+    states : dict
+        Question id -> its verdict's state: the ``manual`` ones are to mark.
+    values : dict
+        Question id -> the answer as encoded (the worker's result, or the store's).
 
     Returns
     -------
     dict
         Question id -> :class:`Answer`.
     """
-    values = result.get("values") or {}
-    out = {}
-    for q in sheet.manual:
-        v = (graded.get("verdicts") or {}).get(q.id)
-        if v is None or v.state != MANUAL:
-            continue
-        value = _answers.decode_manual(values.get(q.id), q.manual)
-        if isinstance(value, _answers.Figure):
-            out[q.id] = Answer(q.id, "figure", png=value.png, digest=digest("figure", value.png))
-        elif isinstance(value, str):
-            length = getattr(value, "length", len(value))
-            out[q.id] = Answer(q.id, "text", str(value), length, digest=digest("text", value))
-        else:  # a figure the grader could not keep: the marker is told why
-            why = value.repr if isinstance(value, _answers.Opaque) else "not kept"
-            out[q.id] = Answer(q.id, q.manual, f"(not kept: {why})", digest=digest("none", why))
-    return out
+    return {q.id: _answer(q, _answers.decode_manual(values.get(q.id), q.manual))
+            for q in sheet.manual if states.get(q.id) == MANUAL}
 
 
-def _entry(line: str):
-    """One line of the answers file as (submission, entry), or None (a cut or foreign line)."""
-    try:
-        e = json.loads(line)
-    except ValueError:
-        return None
-    if not (isinstance(e, dict) and isinstance(e.get("submission"), str)
-            and isinstance(e.get("answers"), dict)):
-        return None
-    return e["submission"], e
-
-
-def _answer(qid: str, a) -> Answer | None:
-    if not isinstance(a, dict) or a.get("form") not in ("text", "figure"):
-        return None
-    return Answer(qid, a["form"], str(a.get("text", "")), int(a.get("length") or 0),
-                  str(a.get("png", "")), str(a.get("digest", "")))
-
-
-def read_answers(path, figures: bool = True) -> dict:
-    """The answers kept for marking, by submission (the last line of each wins).
+def kept(record: dict):
+    """The answers to mark in one record of the answer store.
 
     Parameters
     ----------
-    path : str or Path
-        The answers file (:func:`beside` the grades); a missing file has none.
-    figures : bool, default True
-        Keep the figures' PNGs (False: only what :func:`apply` needs).
+    record : dict
+        From :func:`flexjoint.grading.store.read_answers`.
 
     Returns
     -------
-    dict
-        Submission -> ``{"sheet", "student", "seed", "answers": {qid: Answer}}``.
-
-    Raises
-    ------
-    UsageError
-        The file exists but cannot be read.
+    dict or None
+        Question id -> :class:`Answer` (empty: nothing to mark); None when the
+        record keeps no answers (they were too large to keep).
     """
-    out = {}
-    try:
-        fh = open(path, encoding="utf-8", errors="replace")  # noqa: SIM115 (closed below)
-    except FileNotFoundError:
-        return out
-    except OSError as exc:
-        raise UsageError(f"cannot read the answers kept for marking {path} ({exc.strerror})") \
-            from None
-    with fh:
-        for line in fh:
-            found = _entry(line)
-            if found is None:
-                continue
-            key, e = found
-            kept = {}
-            for qid, a in e["answers"].items():
-                answer = _answer(str(qid), a)
-                if answer is not None:
-                    kept[answer.question] = answer if figures else Answer(
-                        answer.question, answer.form, answer.text[:200], answer.length, "",
-                        answer.digest)
-            out[key] = {"sheet": str(e.get("sheet", "")), "student": str(e.get("student", "")),
-                        "seed": e.get("seed", ""), "answers": kept}
-    return out
-
-
-class Store:
-    """The answers to mark of a batch, kept beside its grades CSV, and the marks applied to it.
-
-    Parameters
-    ----------
-    out : Path
-        The grades CSV (``--out``).
-
-    Raises
-    ------
-    UsageError
-        The marks file or the answers file exists but cannot be read (before anything
-        is graded).
-    """
-
-    def __init__(self, out: Path):
-        self.out = Path(out)
-        self.path = beside(out, ANSWERS_SUFFIX)
-        self.marks = read_marks(beside(out, MARKS_SUFFIX))
-        self.digests = {k: {qid: a.digest for qid, a in e["answers"].items()}
-                        for k, e in read_answers(self.path, figures=False).items()}
-        self._fh = None
-        self.added = 0
-
-    def record(self, key: str, sub, row: dict, graded: dict, result: dict) -> None:
-        """Keep one graded submission's answers to mark, and apply the marks it already has.
-
-        The answers are appended to the answers file (one flushed line) before this
-        returns. `row` and `graded` get the marks given to these very answers (the
-        feedback then shows them and their comments).
-
-        Parameters
-        ----------
-        key : str
-            The submission's CSV key.
-        sub : flexjoint.grading.submission.Submission
-        row, graded, result : dict
-            From :func:`flexjoint.grading.scoring.grade_one`.
-        """
-        sheet = sub.sheet
-        if sheet is None or not sheet.manual or graded.get("score") is None:
-            return
-        try:
-            found = answers_of(sheet, graded, result)
-        except Exception:  # a grader bug must not stop the batch: the row says "not kept"
-            self.digests.pop(key, None)
-            return
-        entry = {"submission": key, "sheet": sheet.id, "student": sub.student or "",
-                 "seed": row.get("seed", ""),
-                 "answers": {qid: {"form": a.form, "text": a.text, "length": a.length,
-                                   "png": a.png, "digest": a.digest} for qid, a in found.items()}}
-        try:
-            if self._fh is None:
-                self.path.parent.mkdir(parents=True, exist_ok=True)
-                self._fh = open(self.path, "a", encoding="utf-8")  # noqa: SIM115 (finish closes)
-            self._fh.write(json.dumps(entry, ensure_ascii=True) + "\n")
-            self._fh.flush()
-        except OSError:  # not kept: the row says its answers are not kept (grade it again)
-            self.digests.pop(key, None)
-            return
-        self.added += 1
-        self.digests[key] = {qid: a.digest for qid, a in found.items()}
-        mark_graded(graded, key, self.marks, self.digests[key])
-        row.update(graded["points"], score=graded["score"])
-
-    def finish(self, rows: dict) -> None:
-        """Apply the marks to every row (read again: they may have been merged meanwhile)
-        and compact the answers file to one line per submission.
-
-        Parameters
-        ----------
-        rows : dict of str to dict
-            Every row of the CSV about to be written; updated in place.
-        """
-        if self._fh is not None:
-            self._fh.close()
-            self._fh = None
-        try:
-            self.marks = read_marks(beside(self.out, MARKS_SUFFIX))
-        except UsageError:
-            pass  # unreadable now: the marks read when the batch started
-        apply(rows, self.marks, self.digests)
-        if self.added:
-            try:
-                _compact(self.path)
-            except OSError:  # the appended lines are read the same (the last one wins)
-                pass
-
-
-def _compact(path: Path) -> None:
-    """Rewrite the answers file with the last line of each submission only (atomically)."""
-    last = {}
-    with open(path, encoding="utf-8", errors="replace") as fh:
-        for n, line in enumerate(fh):
-            found = _entry(line)
-            if found is not None:
-                last[found[0]] = n
-    keep = set(last.values())
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    with os.fdopen(fd, "w", encoding="utf-8") as out, \
-            open(path, encoding="utf-8", errors="replace") as fh:
-        for n, line in enumerate(fh):
-            if n in keep:
-                out.write(line if line.endswith("\n") else line + "\n")
-    os.replace(tmp, path)
+    sheet = SHEETS.get(record.get("sheet") or "")
+    if sheet is None or not sheet.manual or record.get("problem"):
+        return {}
+    result = record.get("result")
+    if not isinstance(result, dict) or not isinstance(result.get("values"), dict):
+        return None
+    states = {qid: v.get("state") for qid, v in (record.get("verdicts") or {}).items()
+              if isinstance(v, dict)}
+    return answers_of(sheet, states, result["values"])
 
 
 @dataclass(frozen=True)
@@ -476,46 +324,64 @@ def pending_note(note, pending, changed=(), unstored=False) -> str:
     return f"{note}; {text}" if note else text
 
 
-def apply(rows: dict, marks: dict, digests: dict) -> int:
+def _typed(text, q):
+    """The points typed into a manual question's column, or None (blank, or not a mark)."""
+    try:
+        x = float(str(text).strip())
+    except ValueError:
+        return None
+    return x if 0 <= x <= q.points else None
+
+
+def apply(rows: dict, marks: dict, digests: dict) -> tuple[int, list]:
     """Fill the manual questions' columns from the marks, and each row's score and note.
 
     Only rows of sheets with manual questions that were graded change. A question
     whose kept answer has a mark with its digest gets the mark's points; one with an
-    answer kept but no such mark is blank (to mark); one with no answer kept keeps the
-    grade's own points (0: not answered, or not a text or figure). The score is the sum
-    of the row's question columns. Applying twice changes nothing.
+    answer kept but no mark at all keeps points typed into its column by hand (they
+    become its mark, see the return value), else it is blank (to mark); one with no
+    answer kept keeps the grade's own points (0: not answered, or not a text or a
+    figure). The score is the sum of the row's question columns. Applying twice
+    changes nothing.
 
     Parameters
     ----------
     rows : dict of str to dict
         Submission -> CSV row (as written, or as read back).
     marks : dict
-        (submission, question) -> :class:`Mark`.
+        (submission, question) -> :class:`Mark`; a mark typed into the CSV is added.
     digests : dict
-        Submission -> {question id: digest} of the answers kept (:class:`Store`).
+        Submission -> {question id: digest} of the answers kept, or None for a row
+        whose answers are not kept.
 
     Returns
     -------
-    int
-        Questions still to mark over all rows.
+    (int, list)
+        Questions still to mark over all rows, and the (submission, question) keys of
+        the marks found typed into the CSV (added to `marks`).
     """
-    left = 0
+    left, typed = 0, []
     for key, row in rows.items():
         sheet = SHEETS.get(str(row.get("sheet") or ""))
         if sheet is None or not sheet.manual or not_graded(row) \
                 or str(row.get("score", "")).strip() == "":
             continue
-        kept = digests.get(key)
+        found = digests.get(key)
         pending, changed = [], []
         for q in sheet.manual:
-            if kept is None:  # graded before answers were kept: blank is still to mark
+            if found is None:  # answers not kept: a blank is still to mark
                 if str(row.get(q.id, "")).strip() == "":
                     pending.append(q)
                 continue
-            if q.id not in kept:
+            if q.id not in found:
                 continue
             m = marks.get((key, q.id))
-            if m is not None and m.points is not None and m.digest == kept[q.id]:
+            if m is None and _typed(row.get(q.id, ""), q) is not None:
+                m = marks[(key, q.id)] = Mark(key, q.id, _typed(row[q.id], q), TYPED,
+                                              found[q.id], sheet.id, str(row.get("student") or ""),
+                                              q.points)
+                typed.append((key, q.id))
+            if m is not None and m.points is not None and m.digest == found[q.id]:
                 row[q.id] = round_points(m.points)
                 continue
             if m is not None and m.points is not None:
@@ -524,6 +390,88 @@ def apply(rows: dict, marks: dict, digests: dict) -> int:
             pending.append(q)
         row["score"] = total(row.get(q.id, "") for q in sheet.questions)
         row["note"] = pending_note(row.get("note"), pending, changed,
-                                   unstored=kept is None and bool(pending))
+                                   unstored=found is None and bool(pending))
         left += len(pending)
-    return left
+    return left, typed
+
+
+class Marks:
+    """The marks of one grades CSV, applied to the rows a command writes.
+
+    Parameters
+    ----------
+    out : Path
+        The grades CSV.
+    rows : dict, optional
+        Its rows as read before anything is graded: points typed into a manual
+        question's column are taken as its mark now, so grading the row again does
+        not lose them.
+
+    Raises
+    ------
+    UsageError
+        The marks file or the answer store cannot be read (before anything is graded).
+    """
+
+    def __init__(self, out: Path, rows: dict | None = None):
+        self.out = Path(out)
+        self.marks = read_marks(marks_path(out))
+        self.digests = {}
+        for key, rec in read_answers(self.out).items():
+            found = kept(rec)
+            self.digests[key] = None if found is None else {q: a.digest for q, a in found.items()}
+        self.typed = {}
+        if rows:
+            _, typed = apply({k: dict(r) for k, r in rows.items()}, self.marks, self.digests)
+            self.typed = {k: self.marks[k] for k in typed}
+
+    def record(self, key: str, sub, row: dict, graded: dict, result: dict) -> None:
+        """Note one graded submission's answers to mark, and give it the marks it has.
+
+        `row` and `graded` get the marks given to these very answers (the feedback
+        then shows them, with their comments). Never raises for a bad answer.
+
+        Parameters
+        ----------
+        key : str
+            The submission's CSV key.
+        sub : flexjoint.grading.submission.Submission
+        row, graded, result : dict
+            From :func:`flexjoint.grading.scoring.grade_one`.
+        """
+        sheet = sub.sheet
+        if sheet is None or not sheet.manual or graded.get("score") is None:
+            return
+        try:
+            states = {qid: v.state for qid, v in (graded.get("verdicts") or {}).items()}
+            found = answers_of(sheet, states, result.get("values") or {})
+        except Exception:  # a grader bug must not stop the batch: the row says "not kept"
+            self.digests[key] = None
+            return
+        self.digests[key] = {qid: a.digest for qid, a in found.items()}
+        mark_graded(graded, key, self.marks, self.digests[key])
+        row.update(graded["points"], score=graded["score"])
+
+    def finish(self, rows: dict) -> None:
+        """Apply the marks to every row about to be written (read again: some may have been
+        merged meanwhile), and keep the marks found typed into the CSV in the marks file.
+
+        Parameters
+        ----------
+        rows : dict of str to dict
+            Every row of the CSV about to be written; updated in place.
+        """
+        try:
+            self.marks = read_marks(marks_path(self.out))
+        except UsageError:
+            pass  # unreadable now: the marks read when the command started
+        for k, m in self.typed.items():
+            self.marks.setdefault(k, m)
+        _, typed = apply(rows, self.marks, self.digests)
+        keep = {k: self.marks[k] for k in typed} | self.typed
+        if keep:
+            try:
+                marks = read_marks(marks_path(self.out))
+                write_marks(marks_path(self.out), {**keep, **marks})  # never over a merged mark
+            except (UsageError, OSError):
+                pass  # the grades CSV still holds them; the next run tries again

@@ -6,8 +6,9 @@
     python -m flexjoint manual grades.csv --out marks.csv                    # or a CSV to fill
     python -m flexjoint manual grades.csv --merge marks.csv                  # the marks, merged
 
-``--out`` writes a marking sheet of the answers ``grade`` kept for the questions a
-person marks (:mod:`flexjoint.grading.manual`): one row per answer -- the submission,
+``--out`` writes a marking sheet of the answers to the questions a person marks, as
+``grade`` kept them in the answer store (:mod:`flexjoint.grading.store`,
+:mod:`flexjoint.grading.manual`): one row per answer -- the submission,
 student, question, the most points, the points and comment so far, the answer's digest
 and the answer itself. As ``.csv`` it is a file to fill in a spreadsheet (a figure is
 only named there); as ``.html`` it is one self-contained page, opened from disk with no
@@ -45,20 +46,19 @@ from ..core.validate import UsageError
 from ..exercises._encode import MANUAL_TEXT
 from ..exercises.checks import round_points
 from ..exercises.questions import SHEETS
-from .escape import csv_value, html_text, path_text, plain_text, shell_word, terminal_text
-from .files import distinct_output, read_text, sheet_ids, write_csv
-from .manual import (
-    ANSWERS_SUFFIX,
-    MARK_COLUMNS,
-    MARKS_SUFFIX,
-    Mark,
-    apply,
-    beside,
-    read_answers,
-    read_marks,
-    write_marks,
+from .escape import (
+    csv_value,
+    html_text,
+    path_text,
+    plain_text,
+    shell_word,
+    terminal_text,
 )
+from .files import distinct_output, read_text, sheet_ids, write_csv
+from .identity import mtime
+from .manual import MARK_COLUMNS, Mark, apply, kept, marks_path, read_marks, write_marks
 from .results import columns, journal_path, read_rows, write_rows
+from .store import answers_path, read_answers
 
 __all__ = ["SHEET_COLUMNS", "Item", "items", "sheet_rows", "page", "merge", "add_arguments",
            "run"]
@@ -119,7 +119,8 @@ def items(grades, sheets=None) -> list[Item]:
     Parameters
     ----------
     grades : str or Path
-        The grades CSV (the answers and marks are read from beside it).
+        The grades CSV (the answers are read from its answer store, the marks from
+        beside it).
     sheets : list of str, optional
         Only these sheets (every sheet by default).
 
@@ -130,34 +131,38 @@ def items(grades, sheets=None) -> list[Item]:
     Raises
     ------
     UsageError
-        No answers were kept beside `grades` (it was graded before they were), or a
-        file cannot be read.
+        No answer store beside `grades`, or a file cannot be read.
     """
     rows = _grades(grades)
-    store = beside(grades, ANSWERS_SUFFIX)
-    if not store.exists():
-        raise UsageError(f"GRADES: no answers to mark are kept beside {terminal_text(grades)} "
-                         f"({store.name} is missing); grade the class again with --regrade")
-    kept, marks = read_answers(store), read_marks(beside(grades, MARKS_SUFFIX))
+    if not answers_path(Path(grades)).exists():
+        raise UsageError(f"GRADES: no answers are kept beside {terminal_text(grades)} "
+                         f"({answers_path(Path(grades)).name} is missing); grade the class "
+                         "again with --regrade")
+    marks = read_marks(marks_path(grades))
     out = []
-    for key, e in kept.items():
-        row = rows.get(key)
-        sheet = SHEETS.get(e["sheet"])
+    for key, rec in read_answers(Path(grades)).items():
+        row, sheet = rows.get(key), SHEETS.get(rec.get("sheet") or "")
         if row is None or sheet is None or (sheets and sheet.id not in sheets):
             continue
-        for q in sheet.manual:
-            a = e["answers"].get(q.id)
-            if a is None:
-                continue
-            m = marks.get((key, q.id))
+        for qid, a in (kept(rec) or {}).items():
+            m = marks.get((key, qid))
             fits = m is not None and m.digest == a.digest
-            out.append(Item(key, sheet, e["student"] or str(row.get("student") or ""),
-                            _seed(row.get("seed", e["seed"])), q, a, m if fits else None,
-                            m is not None and not fits and m.points is not None))
+            out.append(Item(key, sheet, str(rec.get("student") or row.get("student") or ""),
+                            _seed(rec.get("graded_seed", row.get("seed"))), sheet.question(qid), a,
+                            m if fits else None, m is not None and not fits and m.points is not None))
     order = {q.id: i for s in SHEETS.values() for i, q in enumerate(s.questions)}
     sheet_order = {sid: i for i, sid in enumerate(SHEETS)}
     return sorted(out, key=lambda it: (sheet_order[it.sheet.id], order[it.question.id],
                                        it.student, it.submission))
+
+
+def _digests(records: dict) -> dict:
+    """Submission -> {question id: digest} of the answers to mark kept (None: not kept)."""
+    out = {}
+    for key, rec in records.items():
+        found = kept(rec)
+        out[key] = None if found is None else {q: a.digest for q, a in found.items()}
+    return out
 
 
 def _answer_text(item: Item) -> str:
@@ -196,6 +201,12 @@ def _script_json(value) -> str:
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 
+#: Most characters of the bank's own texts on the page (a question, a model answer).
+_BANK_TEXT = 10_000
+#: Most characters of a path or a command on the page.
+_LINE = 2000
+
+
 def _shown_points(mark) -> str:
     """A mark's points as the page shows them (blank: still to mark)."""
     return "" if mark is None or mark.points is None else str(round_points(mark.points))
@@ -204,7 +215,7 @@ def _shown_points(mark) -> str:
 def _bank_html(text: str) -> str:
     """A question's text or model answer (the bank's, not a student's) as HTML: escaped, its
     `code` spans shown as code."""
-    return re.sub(r"`([^`<>]+)`", r"<code>\1</code>", html_text(text))
+    return re.sub(r"`([^`<>]+)`", r"<code>\1</code>", html_text(text, _BANK_TEXT))
 
 
 def _card(i: int, it: Item) -> str:
@@ -217,7 +228,7 @@ def _card(i: int, it: Item) -> str:
     else:
         cut = (f'<p class="fj-note">The student\'s text has {a.length} characters; the first '
                f'{len(a.text)} are shown.</p>' if a.length > len(a.text) else "")
-        body = f'<pre class="fj-text">{html_text(a.text, MANUAL_TEXT)}</pre>{cut}'
+        body = f'<pre class="fj-text">{html_text(a.text, MANUAL_TEXT, lines=True)}</pre>{cut}'
     params = it.sheet.params(it.seed)
     stale = ('<p class="fj-flag">This answer changed since it was marked: mark it again.</p>'
              if it.stale else "")
@@ -228,10 +239,11 @@ def _card(i: int, it: Item) -> str:
             f"(seed {it.seed})</summary><p>{_bank_html(q.body(params))}</p>"
             f"<p><b>Model answer:</b> {_bank_html(q.expected(params))}</p></details>"
             f'<div class="fj-fields"><label>Points (0–{q.points})<input class="fj-points" '
-            f'type="text" inputmode="decimal" autocomplete="off" value="{html_text(points)}" '
+            f'type="text" inputmode="decimal" autocomplete="off" value="{html_text(points, 20)}" '
             f'aria-label="points for {who}, {q.id}"></label>'
             f'<label>Comment<textarea class="fj-comment" aria-label="comment for {who}, '
-            f'{q.id}">{html_text(comment)}</textarea></label></div></article>')
+            f'{q.id}">{html_text(comment, MANUAL_TEXT, lines=True)}</textarea></label></div>'
+            "</article>")
 
 
 def page(found, grades, filename: str = "marks.csv") -> str:
@@ -280,15 +292,15 @@ def page(found, grades, filename: str = "marks.csv") -> str:
         sections.append(_card(i, it))
     if not found:
         sections.append("<p>No answers to mark.</p>")
-    title = f"Marking by hand: {html_text(path_text(grades))}"
+    title = f"Marking by hand: {html_text(path_text(grades), _LINE)}"
     return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-            f'<meta http-equiv="Content-Security-Policy" content="{html_text(csp)}">'
+            f'<meta http-equiv="Content-Security-Policy" content="{html_text(csp, _LINE)}">'
             f'<meta name="viewport" content="width=device-width, initial-scale=1">'
             f"<title>{title}</title><style>{style}</style></head><body>"
             f"<h1>{title}</h1>"
             '<p class="fj-note">Type the points (blank: still to mark) and a comment for each '
             "answer, then <b>Save marks CSV</b> and merge the file: "
-            f"<code>{html_text(merge_cmd)}</code>. What you type is kept in this browser, so a "
+            f"<code>{html_text(merge_cmd, _LINE)}</code>. What you type is kept in this browser, so a "
             "reload loses nothing. The page holds the model answers: keep it with the answer "
             "key.</p>"
             + "".join(sections)
@@ -335,9 +347,9 @@ def merge(grades, filled, warn=None) -> tuple[int, int, int]:
     """
     warn = warn or (lambda line: None)
     rows = _grades(grades)
-    kept = {k: {qid: a.digest for qid, a in e["answers"].items()}
-            for k, e in read_answers(beside(grades, ANSWERS_SUFFIX), False).items()}
-    marks = read_marks(beside(grades, MARKS_SUFFIX))
+    records = read_answers(Path(grades))
+    digests = _digests(records)
+    marks = read_marks(marks_path(grades))
     text = read_text(filled, "--merge")
     reader = csv.DictReader(io.StringIO(text))
     new = {}
@@ -373,7 +385,7 @@ def merge(grades, filled, warn=None) -> tuple[int, int, int]:
             comment = r.get("comment", "") or ""
             if points is None and not comment.strip():
                 continue  # still to mark
-            now = kept.get(key, {}).get(qid)
+            now = (digests.get(key) or {}).get(qid)
             if now is None and points is not None:
                 raise UsageError(f"{where}: {terminal_text(key[:120])!r} has no answer to mark "
                                  f"for {qid} (not answered, or graded before answers were "
@@ -395,14 +407,16 @@ def merge(grades, filled, warn=None) -> tuple[int, int, int]:
         if m.points is None and old is not None:  # a comment alone keeps the points marked
             m = replace(m, points=old.points if old.digest == m.digest else None)
         marks[k] = m
-    write_marks(beside(grades, MARKS_SUFFIX), marks)
-    left = apply(rows, marks, kept)
+    left, _ = apply(rows, marks, digests)  # a mark typed into the CSV is kept too
+    write_marks(marks_path(grades), marks)
     if journal_path(Path(grades)).exists():
         warn(f"warning: a grade batch is running on {terminal_text(grades)} (or was stopped: "
              f"{journal_path(Path(grades)).name} exists); the marks are saved in "
-             f"{beside(grades, MARKS_SUFFIX).name} and grade applies them when it writes the CSV")
-    else:
-        write_rows(Path(grades), rows, columns(rows))
+             f"{marks_path(grades).name} and grade applies them when it writes the CSV")
+    else:  # which duplicate counts stays as grade decided it (--duplicates)
+        latest = any("(latest file)" in str(r.get("note") or "") for r in rows.values())
+        when = {k: records[k].get("mtime") if k in records else mtime(k) for k in rows}
+        write_rows(Path(grades), rows, columns(rows), "latest" if latest else "highest", when)
     return len(new), changed, left
 
 
@@ -456,11 +470,11 @@ def run(args) -> int:
             raise UsageError("--sheet is for --out; --merge merges every row of its file")
         n, changed, left = merge(grades, args.merge, lambda line: say(line, sys.stderr))
         say(f"merged {n} mark{'s' if n != 1 else ''} from {args.merge} into "
-            f"{beside(grades, MARKS_SUFFIX)}" + (f" ({changed} changed)" if changed else "")
+            f"{marks_path(grades)}" + (f" ({changed} changed)" if changed else "")
             + f"; {left} question{'s' if left != 1 else ''} still to mark in {grades}")
         return 0
     out = distinct_output(args.out, GRADES=grades)
-    if out.resolve() in {beside(grades, x).resolve() for x in (MARKS_SUFFIX, ANSWERS_SUFFIX)}:
+    if out.resolve() in {marks_path(grades).resolve(), answers_path(grades).resolve()}:
         raise UsageError(f"--out {args.out} is where the marks and answers are kept; write the "
                          "sheet somewhere else")
     kind = out.suffix.lower()

@@ -31,6 +31,7 @@ from .escape import path_text
 from .feedback import write_feedback
 from .freeze import Frozen, key_of
 from .identity import mtime
+from .manual import Marks
 from .results import columns, journal_path, read_rows, write_rows
 from .scoring import grade_one
 from .store import answers_path, graded_cells, make_record, read_answers, write_answers
@@ -187,26 +188,29 @@ def rescore(out: Path, feedback: Path | None = None, only=None, duplicates: str 
         raise UsageError(f"--out: {path_text(out)} does not exist; --rescore scores the answers "
                          "of a grades file again")
     rows, records = read_rows(out), read_answers(out)
+    marks = Marks(out, rows)  # the marks by hand: the rescored rows (and feedback) keep them
     done = Rescored()
     frozen = Frozen(Path(), {}, "", "")
     todo = [k for k in sorted(rows) if only is None or k in only]
     meter = progress(len(todo)) if progress else None
     try:
         for key in todo:
-            _one(key, rows, records, frozen, feedback, done)
+            _one(key, rows, records, frozen, feedback, done, marks)
             if meter is not None:
                 meter.advance()
     finally:
         if meter is not None:
             meter.close()
     when = {k: (records[k].get("mtime") if k in records else mtime(k)) for k in rows}
+    marks.finish(rows)
     write_rows(out, rows, columns(rows), duplicates, when)
     write_answers(answers_path(out), {k: r for k, r in records.items() if k in rows})
     done.seconds = time.perf_counter() - start
     return done
 
 
-def _one(key: str, rows: dict, records: dict, frozen: Frozen, feedback, done: Rescored) -> None:
+def _one(key: str, rows: dict, records: dict, frozen: Frozen, feedback, done: Rescored,
+         marks: Marks) -> None:
     """Rescore one row in place (`rows`, `records`), saying in `done` what came of it."""
     row, rec = rows[key], records.get(key)
     if rec is None:
@@ -237,6 +241,7 @@ def _one(key: str, rows: dict, records: dict, frozen: Frozen, feedback, done: Re
     stored = rec.get("result") or {"status": rec.get("problem") or "error", "values": None}
     new, graded, result = grade_one(sub, stored, frozen, timeout)
     new["submission"] = key
+    marks.record(key, sub, new, graded, result)
     merged = {k: v for k, v in row.items() if k not in asked}  # notes, extra columns kept
     merged.update({k: "" if v is None else str(v) for k, v in new.items()})
     qids = [q.id for q in sheet.questions] if sheet is not None else []

@@ -28,7 +28,9 @@ finishes, so a killed batch loses none (a cut last line is skipped); when a
 batch ends, the file is written again, atomically, with each row's last record
 (:meth:`AnswerStore.finish`). Every record is bounded: answers are kept as the
 grader reads them (:func:`canonical`: at most what
-:func:`flexjoint.exercises.answers.decode` looks at), and a record longer than
+:func:`flexjoint.exercises.answers.decode` looks at -- for a question marked by hand,
+:func:`~flexjoint.exercises.answers.decode_manual`: its text, its figure's PNG), and a
+record longer than
 :data:`MAX_RECORD` keeps no code, or, if still too long, no answers -- its row
 then needs ``--regrade`` to be scored again.
 """
@@ -42,6 +44,8 @@ from pathlib import Path
 
 from ..exercises import answers
 from ..exercises._encode import MAX_ITEMS
+from ..exercises.checks import points_text
+from ..exercises.questions import SHEETS
 from .identity import mtime, where
 from .results import JsonLines
 from .scoring import clean
@@ -106,8 +110,12 @@ def _encoded(v) -> dict:
         return {"t": "num", "v": _float(v)}
     if isinstance(v, complex):
         return {"t": "complex", "re": _float(v.real), "im": _float(v.imag)}
+    if isinstance(v, answers.Text):  # an answer marked by hand: its full length kept too
+        return {"t": "str", "v": str(v), "n": v.length}
     if isinstance(v, str):
         return {"t": "str", "v": v}
+    if isinstance(v, answers.Figure):
+        return {"t": "figure", "png": v.png}
     if isinstance(v, list):
         return {"t": "list", "v": [_encoded(x) for x in v]}
     if isinstance(v, answers.Function):
@@ -115,13 +123,16 @@ def _encoded(v) -> dict:
     return {"t": "other", "type": v.type, "repr": v.repr}  # an Opaque
 
 
-def canonical(e) -> dict:
+def canonical(e, manual: str = "") -> dict:
     """An encoded answer as the grader reads it: bounded, and read back as the same value.
 
     Parameters
     ----------
     e : object
         An answer as a kernel sent it (parsed JSON, not trusted).
+    manual : {"", "text", "figure"}
+        The form of a question marked by hand, read as
+        :func:`~flexjoint.exercises.answers.decode_manual` reads it.
 
     Returns
     -------
@@ -136,8 +147,10 @@ def canonical(e) -> dict:
     True
     >>> canonical({"t": "num", "v": 0.5, "junk": [1] * 9})
     {'t': 'num', 'v': 0.5}
+    >>> len(canonical({"t": "str", "v": "x" * 500, "n": 900}, "text")["v"])
+    500
     """
-    return _encoded(answers.decode(e))
+    return _encoded(answers.decode_manual(e, manual) if manual else answers.decode(e))
 
 
 def _outputs(raw):
@@ -161,9 +174,9 @@ def _result(raw, sheet) -> dict:
         result = clean(raw)
     except ValueError as exc:
         return {"status": f"error: {exc}", "values": None}
-    qids = [q.id for q in sheet.questions] if sheet is not None else []
+    forms = {q.id: q.manual for q in sheet.questions} if sheet is not None else {}
     if isinstance(result.get("values"), dict):
-        result["values"] = {q: canonical(result["values"][q]) for q in qids
+        result["values"] = {q: canonical(result["values"][q], form) for q, form in forms.items()
                             if q in result["values"]}
     calls = result.get("calls") or {}
     result["calls"] = {q.id: _outputs(calls[q.id]) for q in (sheet.questions if sheet else ())
@@ -184,9 +197,20 @@ def graded_cells(row: dict, qids) -> dict:
     Returns
     -------
     dict of str to str
+        A question marked by hand is left out, and the score is without its points:
+        its mark is the instructor's (``python -m flexjoint manual``), not the grader's.
     """
-    names = ["status", "score", "max_score", *qids]
-    return {k: "" if row.get(k) is None else str(row.get(k)) for k in names}
+    sheet = SHEETS.get(str(row.get("sheet") or ""))
+    hand = [q.id for q in sheet.manual] if sheet is not None else []
+    names = ["status", "score", "max_score", *(q for q in qids if q not in hand)]
+    out = {k: "" if row.get(k) is None else str(row.get(k)) for k in names}
+    marked = [str(row.get(q) or "").strip() for q in hand]
+    if any(marked):
+        try:
+            out["score"] = points_text(float(out["score"]) - sum(float(x) for x in marked if x))
+        except ValueError:
+            pass  # not a number: compared as it is
+    return out
 
 
 def _verdicts(graded: dict, keys) -> dict:

@@ -28,9 +28,10 @@ def _class(folder: Path) -> Path:
     from matplotlib.figure import Figure
 
     from flexjoint.grading import results
-    from flexjoint.grading.freeze import freeze
-    from flexjoint.grading.manual import Store
+    from flexjoint.grading.freeze import freeze, key_of
+    from flexjoint.grading.manual import Marks
     from flexjoint.grading.scoring import grade_one
+    from flexjoint.grading.store import AnswerStore, make_record
     from flexjoint.grading.submission import Submission
 
     fig = Figure(figsize=(4, 2.5))
@@ -39,16 +40,20 @@ def _class(folder: Path) -> Path:
                        "release_plot": _encode.encode_manual(fig, "figure")},
                "eve": {"why_lag": "</textarea><script>alert(1)</script> =HYPERLINK(\"x\")"}}
     out = folder / "grades.csv"
-    store, rows, frozen = Store(out), {}, freeze()
+    marks, store, rows, frozen = Marks(out), AnswerStore(out), {}, freeze()
+    key_of(frozen, S, 0)
     for who, given in answers.items():
         values = {q.id: ({"t": "missing"} if q.id not in given else given[q.id]
                          if isinstance(given[q.id], dict) else _encode.encode_manual(given[q.id],
                                                                                      "text"))
                   for q in S.questions}
         sub = Submission(Path(f"subs/{who}.ipynb"), sheet=S, seed=0, student=who, sources=["x"])
-        row, graded, result = grade_one(sub, {"status": "ok", "values": values}, frozen, 60)
-        store.record(row["submission"], sub, row, graded, result)
+        raw = {"status": "ok", "values": values}
+        row, graded, result = grade_one(sub, raw, frozen, 60)
+        marks.record(row["submission"], sub, row, graded, result)
         rows[row["submission"]] = row
+        store.add(make_record(sub, raw, row, graded, timeout=60))  # as grade keeps it
+    marks.finish(rows)
     store.finish(rows)
     results.write_rows(out, rows, results.columns(rows))
     return out

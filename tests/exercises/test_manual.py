@@ -134,8 +134,8 @@ def test_marks_fill_their_columns_only_for_the_answer_they_were_given_to():
     marks = {("a", "why_lag"): manual.Mark("a", "why_lag", 1.5, "ok", "d1"),
              ("b", "why_lag"): manual.Mark("b", "why_lag", 2, "", "old")}
     for _ in range(2):  # applying twice changes nothing
-        left = manual.apply(rows, marks, digests)
-        assert left == 3
+        left, typed = manual.apply(rows, marks, digests)
+        assert left == 3 and typed == []
         assert rows["a"]["why_lag"] == 1.5 and rows["a"]["release_plot"] == ""
         assert rows["a"]["score"] == auto + 1.5
         assert rows["a"]["note"] == "manual: 1 question to mark (2 points pending: release_plot)"
@@ -310,6 +310,10 @@ def test_marks_merge_into_the_grades_and_survive_every_rerun(fjx, graded, tmp_pa
     text = next((d / "feedback2").glob("*bob*.md")).read_text()
     assert "| `why_lag` | 1.5 / 2 |" in text and "marked by hand: - say why torque needs twist" \
         in text
+    r = fjx.flexjoint("grade", "--out", "grades.csv", "--rescore", cwd=d)  # no notebook runs
+    assert r.returncode == 0, r.stderr
+    assert "edited by hand" not in r.stdout and "0 changed" in r.stdout, r.stdout  # a mark is not
+    check()
     # bob changes his text and hands in again: back to "to mark", his old mark kept
     nb = fjx.read(d / "subs" / "bob.ipynb")
     nb.cells = [c for c in nb.cells if not c.source.startswith("why_lag =")]
@@ -320,6 +324,32 @@ def test_marks_merge_into_the_grades_and_survive_every_rerun(fjx, graded, tmp_pa
     rows = _rows(d / "grades.csv")
     assert rows["bob"]["why_lag"] == "" and "changed since it was marked" in rows["bob"]["note"]
     assert (d / "grades.marks.csv").read_text(encoding="utf-8") == marks
+
+
+@pytest.mark.slow
+def test_a_mark_typed_into_the_grades_csv_is_kept_as_a_mark(fjx, graded, tmp_path):
+    import shutil
+
+    d = tmp_path / "class"
+    shutil.copytree(graded, d)
+    with open(d / "grades.csv", newline="", encoding="utf-8") as fh:
+        rows = list(csv.DictReader(fh))
+    for r in rows:
+        if r["submission"].endswith("bob.ipynb"):
+            r["why_lag"] = "1"  # typed in a spreadsheet, not merged
+    with open(d / "grades.csv", "w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    r = fjx.flexjoint("grade", "subs/bob.ipynb", "--out", "grades.csv", "--regrade", "--timeout",
+                      TIMEOUT, cwd=d)
+    assert r.returncode == 0, r.stderr
+    bob = _rows(d / "grades.csv")["bob"]
+    assert bob["why_lag"] == "1" and float(bob["score"]) == _auto(bob) + 1
+    assert bob["note"] == "manual: 1 question to mark (2 points pending: release_plot)"
+    marks = manual.read_marks(d / "grades.marks.csv")
+    assert marks[("subs/bob.ipynb", "why_lag")].points == 1
+    assert marks[("subs/bob.ipynb", "why_lag")].comment == manual.TYPED
 
 
 @pytest.mark.slow
