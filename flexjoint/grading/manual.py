@@ -293,7 +293,7 @@ def mark_graded(graded: dict, key: str, marks: dict, digests: dict) -> None:
 _NOTE = re.compile(r"manual: [^;]*(; )?")
 
 
-def pending_note(note, pending, changed=(), unstored=False) -> str:
+def pending_note(note, pending, changed=()) -> str:
     """A row's note with what is still to mark said once (the old saying replaced).
 
     Parameters
@@ -304,8 +304,6 @@ def pending_note(note, pending, changed=(), unstored=False) -> str:
         The questions still to mark.
     changed : list of str
         Those whose answer changed since they were marked.
-    unstored : bool
-        Their answers are not kept (graded before answers were kept).
 
     Returns
     -------
@@ -319,8 +317,6 @@ def pending_note(note, pending, changed=(), unstored=False) -> str:
             f"{'s' if points != 1 else ''} pending: {', '.join(q.id for q in pending)})")
     if changed:
         text += f", the answer to {', '.join(changed)} changed since it was marked"
-    if unstored:
-        text += ", answers not kept: grade it again with --regrade to mark it"
     return f"{note}; {text}" if note else text
 
 
@@ -351,8 +347,9 @@ def apply(rows: dict, marks: dict, digests: dict) -> tuple[int, list]:
     marks : dict
         (submission, question) -> :class:`Mark`; a mark typed into the CSV is added.
     digests : dict
-        Submission -> {question id: digest} of the answers kept, or None for a row
-        whose answers are not kept.
+        Submission -> {question id: digest} of the answers kept; a row without them
+        (None, or absent: graded before the answer store, or too large to keep) is
+        left as it is.
 
     Returns
     -------
@@ -367,12 +364,10 @@ def apply(rows: dict, marks: dict, digests: dict) -> tuple[int, list]:
                 or str(row.get("score", "")).strip() == "":
             continue
         found = digests.get(key)
+        if found is None:  # its answers are not kept (graded before, too large): left as it is
+            continue
         pending, changed = [], []
         for q in sheet.manual:
-            if found is None:  # answers not kept: a blank is still to mark
-                if str(row.get(q.id, "")).strip() == "":
-                    pending.append(q)
-                continue
             if q.id not in found:
                 continue
             m = marks.get((key, q.id))
@@ -389,8 +384,7 @@ def apply(rows: dict, marks: dict, digests: dict) -> tuple[int, list]:
             row[q.id] = ""
             pending.append(q)
         row["score"] = total(row.get(q.id, "") for q in sheet.questions)
-        row["note"] = pending_note(row.get("note"), pending, changed,
-                                   unstored=found is None and bool(pending))
+        row["note"] = pending_note(row.get("note"), pending, changed)
         left += len(pending)
     return left, typed
 

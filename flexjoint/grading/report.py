@@ -16,8 +16,9 @@ per sheet and question. Per sheet of the grades:
 * **similar submissions**: every row whose ``note`` has a similarity hint (a
   part that starts with ``similar``), with the note as it is.
 
-Counted are the rows of a sheet of the bank that have a score and count for
-their student: a duplicate that ``grade --duplicates`` left out is not, nor a
+A partly right answer (partial credit) counts among the wrong answers; a question
+marked by hand counts only the rows already marked. Counted are the rows of a sheet
+of the bank that have a score and count for their student: a duplicate that ``grade --duplicates`` left out is not, nor a
 row that was not graded (blank score); both are counted apart. Every text a
 student controls -- file names, student ids, answers, notes -- goes into the
 page through :func:`flexjoint.grading.escape.html_text` and into the CSV
@@ -211,25 +212,27 @@ def analyse(rows: dict, records: dict) -> list[SheetStats]:
         st.unstored = sum(1 for k, _ in use if k not in records)
         for q in sheet.questions:
             item = Item(q.id, q.kind, q.points)
-            pts, right, wrong, hints, shown = [], [], Counter(), Counter(), {}
-            for k, r in use:
+            pts, right, wrong, hints, shown, totals = [], [], Counter(), Counter(), {}, []
+            for (k, r), total in zip(use, st.scores):
                 got = _number(r.get(q.id))
+                if q.kind == "manual" and got is None:
+                    continue  # still to mark by hand: not counted yet
+                totals.append(total)
                 verdict = ((records.get(k) or {}).get("verdicts") or {}).get(q.id) or {}
                 full = verdict.get("max") if isinstance(verdict.get("max"), int) else q.points
                 pts.append(got or 0.0)
                 right.append(got is not None and got >= full > 0)
                 if verdict.get("state") == "unanswered":
                     item.unanswered += 1
-                elif verdict.get("state") == "wrong" and not right[-1]:
+                elif verdict.get("state") in ("wrong", "partial") and not right[-1]:
                     wrong[str(verdict.get("shown"))] += 1
                     if verdict.get("hint"):
                         masked = _DIGITS.sub("#", verdict["hint"])
                         hints[masked] += 1
                         shown.setdefault(masked, verdict["hint"])
-            item.counted, item.right = len(use), sum(right)
+            item.counted, item.right = len(totals), sum(right)
             item.mean_points = statistics.fmean(pts) if pts else None
-            item.discrimination = point_biserial(
-                right, [s - p for s, p in zip(st.scores, pts)])
+            item.discrimination = point_biserial(right, [s - p for s, p in zip(totals, pts)])
             item.wrong, item.hints = _top(wrong), _top(hints, shown)
             st.items.append(item)
         out.append(st)

@@ -218,7 +218,7 @@ def _verdicts(graded: dict, keys) -> dict:
     out = {}
     for qid, v in (graded.get("verdicts") or {}).items():
         hint = None
-        if v.state == "wrong" and keys and qid in keys:
+        if v.state in ("wrong", "partial") and keys and qid in keys:
             hint = next((text for _, text in keys[qid].hints if text and text in v.message), None)
         out[qid] = {"state": v.state, "points": v.points, "max": v.max_points,
                     "shown": v.shown[:MAX_TEXT], "message": v.message[:MAX_TEXT],

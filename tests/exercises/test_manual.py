@@ -396,3 +396,23 @@ def test_a_merge_names_an_unknown_submission_and_the_options_are_checked(fjx, gr
             r.stderr
     r = fjx.flexjoint("manual", tmp_path / "none.csv", "--out", tmp_path / "m.csv")
     assert r.returncode == 2 and "GRADES: cannot read" in r.stderr
+
+
+def test_the_item_analysis_counts_a_manual_question_once_marked_and_partial_answers_as_wrong():
+    from flexjoint.grading.report import analyse
+
+    auto = {q.id: q.points for q in S.questions if q.kind != "manual"}
+    rows = {}
+    for key, why_lag in (("a", 2), ("b", 1.5), ("c", "")):
+        row = {"submission": key, "sheet": S.id, "status": "ok", "note": "", **auto,
+               "why_lag": why_lag, "release_plot": ""}
+        row["score"] = sum(x for x in row.values() if isinstance(x, (int, float)))
+        rows[key] = {k: str(v) for k, v in row.items()}
+    rows["c"]["period"] = "0.5"
+    records = {"c": {"verdicts": {"period": {"state": "partial", "shown": "0.2838 s"}}}}
+    (st,) = analyse(rows, records)
+    items = {it.qid: it for it in st.items}
+    assert items["why_lag"].counted == 2 and items["why_lag"].mean_points == 1.75
+    assert items["why_lag"].right == 1
+    assert items["release_plot"].counted == 0 and items["release_plot"].mean_points is None
+    assert items["period"].counted == 3 and items["period"].wrong == [("0.2838 s", 1)]

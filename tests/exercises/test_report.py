@@ -60,7 +60,12 @@ def test_items_csv_holds_what_the_grades_give_counted_by_hand(report):
                                                              for q in s.questions]
     for i in items:
         q = SHEETS[i["sheet"]].question(i["question"])
-        mine = [r for r in rows if r["sheet"] == i["sheet"]]
+        # a question marked by hand counts the rows marked (a blank is still to mark)
+        mine = [r for r in rows if r["sheet"] == i["sheet"]
+                and (q.kind != "manual" or r[q.id].strip())]
+        if not mine:
+            assert (i["counted"], i["mean_points"]) == ("0", ""), i
+            continue
         pts = np.array([float(r[q.id]) for r in mine])
         rest = np.array([float(r["score"]) for r in mine]) - pts
         right = pts == q.points
