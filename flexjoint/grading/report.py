@@ -18,8 +18,9 @@ per sheet and question. Per sheet of the grades:
 
 A partly right answer (partial credit) counts among the wrong answers; a question
 marked by hand counts only the rows already marked. Counted are the rows of a sheet
-of the bank that have a score and count for their student: a duplicate that ``grade --duplicates`` left out is not, nor a
-row that was not graded (blank score); both are counted apart. Every text a
+of the bank that have a score and count for their student: a duplicate that ``grade
+--duplicates`` left out is not, nor a row that was not graded (blank score); both are
+counted apart. Every text a
 student controls -- file names, student ids, answers, notes -- goes into the
 page through :func:`flexjoint.grading.escape.html_text` and into the CSV
 through :func:`~flexjoint.grading.escape.csv_cell`.

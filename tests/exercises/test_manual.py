@@ -73,8 +73,8 @@ def test_a_manual_question_says_what_to_hand_in():
     assert [q.id for q in S.manual] == ["why_lag", "release_plot"]
 
 
-@pytest.mark.parametrize("kw", [dict(kind="manual"), dict(kind="number", manual="text"),
-                                dict(kind="manual", manual="essay")])
+@pytest.mark.parametrize("kw", [{"kind": "manual"}, {"kind": "number", "manual": "text"},
+                                {"kind": "manual", "manual": "essay"}])
 def test_a_manual_question_needs_its_form(kw):
     with pytest.raises(ValueError, match="manual question needs manual="):
         Question("x", 1, text="?", expected=lambda p: "", **kw)
