@@ -40,6 +40,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import re
 import sys
 from dataclasses import dataclass
 
@@ -152,7 +153,7 @@ def read_grades(path, warn=None) -> list[Grade]:
         if missing:
             raise UsageError(f"GRADES: {path} has no column(s) {', '.join(missing)}; a grades file "
                              f"of python -m flexjoint grade has {', '.join(GRADES_COLUMNS)}")
-        out = []
+        out, pending = [], []
         for raw in reader:
             n = reader.line_num
             row = {k: csv_value(v) if isinstance(v, str) else v for k, v in raw.items()}
@@ -171,12 +172,19 @@ def read_grades(path, warn=None) -> list[Grade]:
                 warn(f"warning: GRADES line {n} ({who}): sheet {sheet[:40]!r} is not in the "
                      f"question bank (known sheets: {', '.join(SHEETS)}); the row is left out")
                 continue
+            if re.search(r"(^|; )manual: \d+ questions? to mark", row.get("note") or ""):
+                pending.append(row.get("submission") or who)
             seed = (row.get("seed") or "").strip()
             out.append(Grade(n, row.get("submission") or "", student, sheet, status, score,
                              int(seed) if seed.isdigit() else None,
                              _number((row.get("max_score") or "").strip()), counted(row)))
     except csv.Error as exc:
         raise UsageError(f"GRADES: {path} line {reader.line_num} is not valid CSV ({exc})") from None
+    if pending:
+        shown = ", ".join(pending[:3]) + (", ..." if len(pending) > 3 else "")
+        warn(f"warning: {len(pending)} submission(s) still have questions to mark by hand, so "
+             f"their score counts only what is marked ({shown}): python -m flexjoint manual "
+             f"{path} --out marks.html, then --merge the marks")
     return out
 
 

@@ -102,6 +102,11 @@ def test_a_term_as_the_readme_tells_it(fjx, tmp_path):
             assert set(rows) == set(CLASS) and all(x["status"] == "ok" for x in rows.values())
             assert all(x["why_lag"] == "" and "manual:" in x["note"] for x in rows.values())
             assert len(list((tmp_path / "feedback").iterdir())) == len(CLASS)
+            # exported now, the explanations are not marked yet: export says so
+            early = fjx.flexjoint("export", "grades.csv", "--roster", "course.csv", "--out",
+                                  "early.csv", cwd=tmp_path)
+            assert early.returncode == 0, early.stderr
+            assert "2 submission(s) still have questions to mark by hand" in early.stderr
         elif argv[0] == "manual" and "--merge" not in argv:
             page = (tmp_path / "marks.html").read_text(encoding="utf-8")
             assert all(w["why_lag"] in page for w in CLASS.values())
@@ -116,6 +121,7 @@ def test_a_term_as_the_readme_tells_it(fjx, tmp_path):
             with open(tmp_path / "report" / "items.csv", newline="", encoding="utf-8") as fh:
                 items = {row["question"] for row in csv.DictReader(fh)}
             assert items == {q.id for q in SHEETS[SHEET].questions}
+    assert r.stderr == ""  # everything is marked: export warns of nothing
     canvas = parse((tmp_path / "canvas.csv").read_text(encoding="utf-8"), COURSE)
     assert canvas["columns"] == {f"{SHEETS[SHEET].title} (333)": "333"}  # no new assignment
     assert {x["user"]: float(x["cells"]["333"]) for x in canvas["rows"]} == expected
