@@ -2,7 +2,7 @@
 
 Run from the repository root::
 
-    .venv/bin/python bench/grading.py [--n 100] [--jobs 2] [--rounds 2] [--peer 10]
+    .venv/bin/python bench/grading.py [--n 100] [--jobs 2] [--rounds 2] [--peer N]
     .venv/bin/python bench/grading.py --bookkeeping [--sizes 100 5000]
 
 ``--bookkeeping`` measures the grader's own cost per submission -- everything
@@ -24,8 +24,11 @@ alternating, ``--rounds`` times each (the machine is shared: the best time
 of each is compared). The last lines print the overhead of the sandbox
 (target: at most 1.3x) and whether 100 sandboxed submissions finish in under
 3 minutes. A peer measured in the same run, bare nbclient execution of the
-same notebooks (one fresh kernel each, nothing graded), says what grading
-costs on top of running the notebooks at all.
+same notebooks (one fresh kernel each, nothing graded, one at a time; by
+default all of them, ``--peer N`` for the first N), says what grading costs
+against running the notebooks at all: the sandboxed time per submission per
+job must be at most 0.67x the peer's per notebook (warm job slots,
+:mod:`flexjoint.grading.pool`, make grading cheaper than a fresh kernel).
 """
 
 from __future__ import annotations
@@ -42,6 +45,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 TARGET_S = 180.0
 TARGET_RATIO = 1.3
+#: Grading (per submission per job, sandboxed) over plain nbclient execution of the same notebooks.
+TARGET_PEER_RATIO = 0.67
 #: The grader's own cost per submission (s), at every class size, and how much it may grow.
 TARGET_BOOKKEEPING_S = 0.020
 TARGET_FLAT = 1.5
@@ -209,7 +214,8 @@ def main() -> int:
     ap.add_argument("--n", type=int, default=100)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--rounds", type=int, default=2, help="runs of each mode (best is kept)")
-    ap.add_argument("--peer", type=int, default=10, help="notebooks in the peer measurement")
+    ap.add_argument("--peer", type=int, default=0,
+                    help="notebooks in the peer measurement (default: all of them)")
     args = ap.parse_args()
     if args.bookkeeping:
         return bookkeeping(sorted(args.sizes), args.rounds)
@@ -231,15 +237,24 @@ def main() -> int:
                 if ok != args.n:
                     print(f"FAIL: only {ok} of {args.n} graded ok", file=sys.stderr)
                     return 1
-        per_peer = peer(paths[: args.peer])
+        peer_n = args.peer or args.n
+        start = time.perf_counter()
+        per_peer = peer(paths[:peer_n])
+        peer_wall = time.perf_counter() - start
     best = {m: min(t) for m, t in times.items()}
     ratio = best["bwrap"] / best["none"]
     per_job = best["bwrap"] * args.jobs / args.n
-    print(f"per submission per job (sandboxed): {per_job:.2f} s; bare nbclient execution (peer, "
-          f"{args.peer} notebooks): {per_peer:.2f} s; ratio grader/peer = {per_job / per_peer:.2f}")
+    print(f"grading (sandboxed, --jobs {args.jobs}): {args.n} submissions in {best['bwrap']:.1f} s; "
+          f"plain nbclient execution (peer, one at a time): {peer_n} notebooks in "
+          f"{peer_wall:.1f} s")
+    per_ratio = per_job / per_peer
+    print(f"per submission per job (sandboxed): {per_job:.2f} s; plain nbclient execution (peer, "
+          f"{peer_n} notebooks): {per_peer:.2f} s per notebook; ratio grader/peer = "
+          f"{per_ratio:.2f} (target <= {TARGET_PEER_RATIO})")
     limit = TARGET_S * args.n / 100
-    passed = ratio <= TARGET_RATIO and best["bwrap"] < limit
-    print(f"{'PASS' if passed else 'FAIL'}: sandbox overhead bwrap/none = {ratio:.2f}x (target "
+    passed = ratio <= TARGET_RATIO and best["bwrap"] < limit and per_ratio <= TARGET_PEER_RATIO
+    print(f"{'PASS' if passed else 'FAIL'}: grader/peer = {per_ratio:.2f}x (target <= "
+          f"{TARGET_PEER_RATIO}x); sandbox overhead bwrap/none = {ratio:.2f}x (target "
           f"<= {TARGET_RATIO}x); {args.n} sandboxed submissions in {best['bwrap']:.1f} s (target "
           f"< {limit:.0f} s), --jobs {args.jobs}")
     return 0 if passed else 1

@@ -115,6 +115,45 @@ def _client_class():
     return BoundedClient
 
 
+def _quick_client_class():
+    """jupyter_client's kernel client, without the 0.2 s pause after the kernel is ready.
+
+    ``wait_for_ready`` ends by reading IOPub until it has been quiet for 0.2 s,
+    to drop the messages of the startup requests. The cells run next read only
+    the messages whose parent is their own request, so a short pause does.
+    """
+    from jupyter_client.asynchronous import AsyncKernelClient
+
+    class QuickClient(AsyncKernelClient):
+        async def _async_wait_for_ready(self, timeout=None):
+            end = time.monotonic() + (float("inf") if timeout is None else timeout)
+            while True:
+                self.kernel_info()
+                try:
+                    msg = await self.shell_channel.get_msg(timeout=1)
+                except Exception:  # queue.Empty: not yet
+                    msg = None
+                if isinstance(msg, dict) and msg.get("msg_type") == "kernel_info_reply":
+                    try:  # its IOPub status shows IOPub is connected
+                        await self.iopub_channel.get_msg(timeout=0.2)
+                    except Exception:
+                        pass
+                    else:
+                        self._handle_kernel_info_reply(msg)
+                        break
+                if not await self._async_is_alive():
+                    raise RuntimeError("Kernel died before replying to kernel_info")
+                if time.monotonic() > end:
+                    raise RuntimeError(f"Kernel didn't respond in {timeout:.0f} seconds")
+            while True:
+                try:
+                    await self.iopub_channel.get_msg(timeout=0.02)
+                except Exception:
+                    break
+
+    return QuickClient
+
+
 def _subreaper():
     """Adopt orphaned descendants (sandbox none), so none outlives the job."""
     try:
@@ -154,8 +193,9 @@ def _kill_descendants():
 class Job:
     """One submission: its cells, the kernel to run them in, the grader's cells."""
 
-    def __init__(self, spec):
+    def __init__(self, spec, zygote=None):
         self.spec = spec
+        self.zygote = zygote  # the slot's warm kernel server (a socket), or None: start kernels
         self.cells = spec["cells"]  # [[notebook cell number, source], ...]
         self.n_cells = spec["n_cells"]
         self.token = spec["token"]
@@ -199,18 +239,32 @@ class Job:
             os.chown(ipc, uid, uid)
             os.chmod(ipc, 0o700)
 
+        zygote = self.zygote
+
         class Manager(AsyncKernelManager):
             def format_kernel_cmd(self, extra_arguments=None):
                 if uid is not None:  # the kernel's user may read it, not change it
                     os.chmod(self.connection_file, 0o644)
                 return super().format_kernel_cmd(extra_arguments)
 
+            async def _async_launch_kernel(self, kernel_cmd, **kw):
+                if zygote is None:
+                    return await super()._async_launch_kernel(kernel_cmd, **kw)
+                # the slot's warm kernel server forks it (see _zygote.py); nothing is executed
+                kernel = ForkedKernel(zygote, f"{os.getpid()}-{attempt}")
+                kernel.spawn(self.connection_file)
+                prov = self.provisioner
+                prov.process, prov.pid, prov.pgid, prov.cwd = kernel, kernel.pid, None, k["cwd"]
+                self._reconcile_connection_info(prov.connection_info)
+
         context = self.context = zmq.asyncio.Context()
         context.setsockopt(zmq.MAXMSGSIZE, MAX_MESSAGE)
-        km = Manager(transport="ipc", ip=os.path.join(ipc, f"k{attempt}"),
-                     connection_file=os.path.join(ipc, f"kernel{attempt}.json"), context=context)
+        name = f"{k.get('name', '')}{attempt}"  # a warm slot's jobs share its folder
+        km = Manager(transport="ipc", ip=os.path.join(ipc, f"k{name}"),
+                     connection_file=os.path.join(ipc, f"kernel{name}.json"), context=context)
         km._kernel_spec = KernelSpec(argv=k["argv"], display_name="grader", language="python",
                                      interrupt_mode="message")
+        km.client_factory = _quick_client_class()
         return km
 
     def _interrupt(self, client, cell, wait=5.0):
@@ -232,7 +286,10 @@ class Job:
         import nbformat
         from nbclient.exceptions import CellTimeoutError, DeadKernelError
 
-        cell = nbformat.v4.new_code_cell(source)
+        # a code cell as nbformat.v4.new_code_cell makes it, without validating it against
+        # the notebook schema (jsonschema, ~3 ms a cell): the worker made it itself
+        cell = nbformat.from_dict({"cell_type": "code", "metadata": {}, "execution_count": None,
+                                   "source": source, "outputs": []})
         client.grader_cell, client.payload, client.payload_bytes = grader, [], 0
         client.counted = None
         client.timeout = max(1, int(timeout + 0.999))
@@ -382,19 +439,203 @@ class Job:
         return result
 
 
-def main():
-    _light_imports()
+class ForkedKernel:
+    """A kernel the slot's warm kernel server forked, as jupyter_client sees a kernel process.
+
+    ``poll``/``wait``/``kill``/``send_signal`` as :class:`subprocess.Popen`; the
+    server reports the kernel's end (every process of its job gone) on the socket.
+    """
+
+    stdin = stdout = stderr = None
+
+    def __init__(self, sock, job):
+        self.sock, self.job = sock, job
+        self.pid = self.returncode = None
+        self.buf = b""
+
+    def _send(self, **msg):
+        try:
+            self.sock.sendall(json.dumps({"job": self.job, **msg}).encode() + b"\n")
+        except OSError:
+            self.returncode = -9 if self.returncode is None else self.returncode
+
+    def _read(self, timeout):
+        import select
+
+        ready, _, _ = select.select([self.sock], [], [], timeout)
+        if not ready:
+            return
+        data = self.sock.recv(1 << 16)
+        if not data:  # the server is gone, and its jobs with it
+            self.returncode = -9 if self.returncode is None else self.returncode
+            return
+        self.buf += data
+        while b"\n" in self.buf:
+            line, self.buf = self.buf.split(b"\n", 1)
+            msg = _parse(line)
+            if not isinstance(msg, dict) or msg.get("job") != self.job:
+                continue  # a line of an earlier job's
+            if type(msg.get("pid")) is int:
+                self.pid = msg["pid"]
+            if "exit" in msg:
+                self.returncode = msg["exit"] if type(msg["exit"]) is int else -9
+
+    def spawn(self, connection_file, timeout=STARTUP_TIMEOUT):
+        self._send(op="spawn", connection_file=connection_file)
+        end = time.monotonic() + timeout
+        while self.pid is None and self.returncode is None and time.monotonic() < end:
+            self._read(0.5)
+        if self.pid is None:
+            raise RuntimeError("the warm kernel server did not fork a kernel")
+
+    def poll(self):
+        while self.returncode is None:
+            before = len(self.buf)
+            self._read(0)
+            if len(self.buf) == before and self.returncode is None:
+                break
+        return self.returncode
+
+    def wait(self, timeout=None):
+        end = None if timeout is None else time.monotonic() + timeout
+        while self.poll() is None:
+            if end is not None and time.monotonic() > end:
+                raise subprocess.TimeoutExpired("kernel", timeout)
+            self._read(0.05)
+        return self.returncode
+
+    def send_signal(self, signum):
+        if self.returncode is not None:
+            return
+        if signum != signal.SIGKILL:
+            self._send(op="signal", sig=int(signum))
+            return
+        self._send(op="kill")
+        try:  # the server reaps the job at once: then poll() knows, without jupyter_client's
+            self.wait(timeout=5)  # 0.1 s polling
+        except subprocess.TimeoutExpired:
+            pass
+
+    def kill(self):
+        self.send_signal(signal.SIGKILL)
+
+    def terminate(self):
+        self.send_signal(signal.SIGTERM)
+
+
+def _limit_memory():
     soft, hard = resource.getrlimit(resource.RLIMIT_AS)
     if hard == resource.RLIM_INFINITY or hard > WORKER_MEMORY:
         resource.setrlimit(resource.RLIMIT_AS, (WORKER_MEMORY, hard))
-    spec = json.loads(sys.stdin.read())
+
+
+def _run_job(spec, zygote=None):
     if spec.get("subreaper"):
         _subreaper()
     try:
-        result = Job(spec).run()
+        return Job(spec, zygote).run()
     except MemoryError:
-        result = {"status": "error: the notebook's output exhausted the grader's memory "
-                            "limit", "values": None}
+        return {"status": "error: the notebook's output exhausted the grader's memory "
+                          "limit", "values": None}
+
+
+def _say(obj):
+    data = memoryview((json.dumps(obj) + "\n").encode())
+    while data:
+        data = data[os.write(1, data):]
+
+
+def _start_zygote(how):
+    """Start the slot's warm kernel server in its sandbox; (socket, process) or (None, reason)."""
+    import socket
+
+    ours, theirs = socket.socketpair()
+    argv = [str(theirs.fileno()) if a == "{control}" else a for a in how["argv"]]
+    with open(how["err"], "ab") as err:
+        proc = subprocess.Popen(argv, env=how["env"], cwd=how["cwd"], stdin=subprocess.DEVNULL,
+                                stdout=subprocess.DEVNULL, stderr=err,
+                                pass_fds=(theirs.fileno(),), start_new_session=True)
+    theirs.close()
+    import select
+
+    ready, _, _ = select.select([ours], [], [], STARTUP_TIMEOUT)
+    line = ours.recv(1 << 16).split(b"\n", 1)[0] if ready else b""
+    msg = _parse(line)
+    if not (isinstance(msg, dict) and msg.get("ready")):
+        proc.kill()
+        proc.wait()
+        ours.close()
+        return None, (msg or {}).get("error") if isinstance(msg, dict) else "no answer"
+    return ours, proc
+
+
+def serve():
+    """A job slot's worker server: every job in a fresh process forked from this warm one.
+
+    The first line on stdin may name the slot's warm kernel server to start
+    (``{"zygote": {"argv", "env", "cwd", "err"}}``, else ``{}``); it answers
+    ``{"ready": true}`` or ``{"error": ...}``. Then each line is one job's
+    spec: a child forked for it (its own session) reads nothing else, runs
+    the job as :func:`main` would and prints ``{"result": ...}``; the server
+    prints ``{"pid": N}`` before and ``{"done": exit code}`` after it.
+    """
+    _light_imports()
+    _limit_memory()
+    import nbclient  # noqa: F401  (the imports every job needs, paid once)
+    import nbformat  # noqa: F401
+    import zmq.asyncio  # noqa: F401
+    from jupyter_client.manager import AsyncKernelManager  # noqa: F401
+
+    _client_class()
+    _quick_client_class()
+    nbformat.v4.new_notebook()  # compiles the notebook schema's validator once, here
+    stdin = sys.stdin.buffer
+    first = _parse(stdin.readline())
+    zygote = proc = None
+    if isinstance(first, dict) and first.get("zygote"):
+        zygote, proc = _start_zygote(first["zygote"])
+        if zygote is None:
+            _say({"error": f"the warm kernel server did not start ({proc})"[:200]})
+            return 1
+    _say({"ready": True})
+    while True:
+        line = stdin.readline()
+        if not line:
+            return 0
+        gate_r, gate_w = os.pipe()
+        child = os.fork()
+        if child == 0:
+            os.close(gate_w)
+            os.read(gate_r, 1)  # the server has printed the pid line
+            os.close(gate_r)
+            os.setsid()
+            code = 0
+            try:
+                spec = _parse(line)
+                result = _run_job(spec, zygote) if isinstance(spec, dict) else {
+                    "status": "error: the grading worker got no job", "values": None}
+                _say({"result": result})
+            except BaseException as exc:  # never let the child return into the server's loop
+                print(f"worker: {type(exc).__name__}: {exc}"[:500], file=sys.stderr)
+                code = 70
+            finally:
+                os._exit(code)
+        os.close(gate_r)
+        _say({"pid": child})
+        os.close(gate_w)
+        _, status = os.waitpid(child, 0)
+        _say({"done": os.waitstatus_to_exitcode(status)})
+        if proc is not None and proc.poll() is not None:
+            return 1  # the warm kernel server is gone: the grader starts the slot again
+
+
+def main():
+    if sys.argv[1:] == ["--serve"]:
+        return serve()
+    _light_imports()
+    _limit_memory()
+    spec = json.loads(sys.stdin.read())
+    result = _run_job(spec)
     sys.stdout.write(json.dumps(result) + "\n")
     sys.stdout.flush()
     return 0

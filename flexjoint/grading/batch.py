@@ -17,6 +17,34 @@ Student code is hostile input. How a batch runs:
    its own user id, limits on memory (``--memory``), processes, file size
    and CPU time. Submissions, the CSV and the feedback folder are not even
    visible inside.
+   **Warm job slots** (:mod:`flexjoint.grading.pool`; bwrap run as root, the
+   usual case): what a fresh sandbox and worker cost -- starting Python,
+   importing nbclient, ipykernel, numpy and the package -- is
+   paid once per job slot, not per submission. Each slot keeps a worker
+   server (outside the sandbox) and a kernel server (``_zygote.py``, inside
+   the slot's sandbox) that have imported everything and never run a
+   student's code; per submission each forks a fresh process from that
+   pristine memory. Isolation is the same as a sandbox per submission: the
+   forked kernel gets mount, PID, IPC, network and UTS namespaces of its own
+   -- an empty ``/tmp`` and ``/scratch``, a ``/proc`` with only its own
+   processes, its own loopback -- then the slot's user id with no
+   capabilities (bounding set emptied) and ``no_new_privs``, with every
+   inherited descriptor closed, before the notebook's first cell; the frozen
+   package stays read-only; the limits (address space, CPU seconds from zero,
+   processes, file size, the slot's control group) hold per kernel as
+   before. A module it changes, a variable it sets, a file it leaves, a
+   process it starts die with it: the job's PID namespace is killed, every
+   process in it included, before the slot's next submission starts. The
+   kernel server itself is invisible from inside (another PID namespace), so
+   nothing reaches the next fork. ``tests/exercises/test_warm_slots.py``
+   proves it against a submission that litters every such place (and fails
+   against a pool that forks without those walls). Measured on 2 cores
+   (``bench/grading.py --n 30``, one run): 0.86 s of grading per submission
+   per slot, against 1.48 s for plain nbclient execution of the same
+   notebooks (0.58x; before: a worker start ~0.9 s plus a sandboxed kernel
+   start ~1.1 s per submission, 0.91x).
+   Without root (no user id per slot) each submission gets its own sandbox
+   and worker, as before.
 3. **A worker per submission** (``flexjoint/grading/_worker.py``) runs the
    notebook's code cells in the fresh kernel under ``--timeout`` seconds,
    then the grader's own cells, which read each answer **by name** (and
@@ -52,6 +80,16 @@ batch that was killed, are kept on a restart (not graded again unless
 note; its answer is in the answer store), and the marks merged with ``python -m
 flexjoint manual`` are applied again whenever the CSV is written
 (:mod:`flexjoint.grading.manual`), so no rerun loses them.
+
+``--cluster ADDRESS`` (:mod:`flexjoint.grading.cluster`) runs steps 2 and 3
+on the workers of a Dask cluster (``local:N``: N worker processes here),
+each with its own sandbox and warm slots; steps 1 and 4, the keys, the
+journal and the CSV stay in this process, so the CSV is the one a local run
+writes, and a batch on a cluster resumes like a local one.
+
+Progress: each finished submission's line is numbered ``[n/N]``, with a bar
+and an estimate of the time left on a terminal
+(:class:`flexjoint.view.progress.Progress`).
 
 Variants: without ``--roster`` the seed stored in the notebook's metadata is
 trusted. With ``--roster roster.csv`` each submission is graded as the
@@ -104,7 +142,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                 roster: dict | None = None, sandbox_mode: str = "auto",
                 memory_mb: int = sandbox.Limits.memory_mb, warn=None, roots=None,
                 progress=None, duplicates: str = "highest",
-                resumed: Plan | None = None) -> dict:
+                resumed: Plan | None = None, cluster=None) -> dict:
     """Grade submissions: a row per submission in `out` (CSV), kept as each one finishes.
 
     Parameters
@@ -151,6 +189,11 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
         (:func:`flexjoint.grading.results.mark_duplicates`).
     resumed : flexjoint.grading.identity.Plan, optional
         Filled with what the run does with each file (its row; graded or kept).
+    cluster : int or str, optional
+        Run the jobs on a Dask cluster (``--cluster``,
+        :func:`flexjoint.grading.cluster.parse_cluster`: N for a local one of N
+        workers, else a scheduler's address); `jobs` is then at least the
+        cluster's threads. Scoring, the journal and the CSV stay here.
 
     Returns
     -------
@@ -178,7 +221,7 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     when = {k: r.get("mtime") for k, r in records.items()}
     frozen = freeze()
     rundir = new_rundir()
-    box = meter = None
+    box = meter = runner = None
     journal = Journal(out)
     answers = AnswerStore(out)
     finished = False
@@ -202,12 +245,18 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
                     default=0)
         limits = sandbox.Limits(memory_mb=memory_mb, cpu_s=int(
             timeout + GRADER_CELL_TIMEOUT * (1 + calls) + STARTUP_ALLOWANCE))
-        snapshot = frozen.write(rundir / "pkg")
-        box = sandbox.resolve(sandbox_mode, limits, rundir, snapshot, jobs) if runnable else None
-        if box is not None and box.warning and warn:
-            warn(box.warning)
-        runner = Runner(frozen, box, rundir, timeout,
-                         snapshot if box is not None and box.mode == "bwrap" else None)
+        if cluster is not None and runnable:  # the jobs run on the cluster's workers
+            from .cluster import ClusterRunner
+
+            runner = ClusterRunner(frozen, cluster, limits, sandbox_mode, timeout, warn)
+            box, jobs = runner.box, max(jobs, runner.threads())
+        else:
+            snapshot = frozen.write(rundir / "pkg")
+            box = sandbox.resolve(sandbox_mode, limits, rundir, snapshot, jobs) if runnable else None
+            if box is not None and box.warning and warn:
+                warn(box.warning)
+            runner = Runner(frozen, box, rundir, timeout,
+                            snapshot if box is not None and box.mode == "bwrap" else None)
         slots = queue.Queue()
         for i in range(max(1, jobs)):
             slots.put(i)
@@ -311,6 +360,8 @@ def grade_files(paths, out: Path, timeout: float = 60.0, jobs: int = 1,
     finally:
         if meter is not None:
             meter.close()
+        if runner is not None:
+            runner.close()  # the warm slots' servers, before their user ids are given back
         if box is not None:
             box.release()  # the user ids, for other batches
         remove(rundir)
@@ -331,7 +382,7 @@ def add_arguments(parser):
     parser : argparse.ArgumentParser
         The ``grade`` subparser; gets the ``SUBMISSION`` paths and ``--out``,
         ``--timeout`` (s), ``--jobs``, ``--feedback``, ``--regrade``,
-        ``--rescore``, ``--duplicates``, ``--roster``, ``--sandbox`` and
+        ``--rescore``, ``--duplicates``, ``--roster``, ``--sandbox``, ``--cluster`` and
         ``--memory`` (MB).
     """
     parser.add_argument("submissions", nargs="*", metavar="SUBMISSION",
@@ -362,6 +413,10 @@ def add_arguments(parser):
     parser.add_argument("--sandbox", default="auto", metavar="{auto,bwrap,none}",
                         help="isolate each submission with bubblewrap (auto: when bwrap is on "
                              "the PATH; none: limits only)")
+    parser.add_argument("--cluster", default=None, metavar="ADDRESS",
+                        help="run the jobs on a Dask cluster: a scheduler's tcp://HOST:PORT, or "
+                             "local:N for N worker processes here; each worker sandboxes its "
+                             "jobs, the keys and the scoring stay in this process")
     parser.add_argument("--memory", default=str(sandbox.Limits.memory_mb), metavar="MB",
                         help=f"address-space limit of each kernel (default "
                              f"{sandbox.Limits.memory_mb} MB)")
@@ -417,6 +472,11 @@ def run(args) -> int:
                          f"needs that much), got {memory}")
     if args.sandbox not in sandbox.MODES:
         raise UsageError(f"--sandbox must be one of {', '.join(sandbox.MODES)}, got {args.sandbox!r}")
+    cluster = None
+    if getattr(args, "cluster", None):
+        from .cluster import parse_cluster
+
+        cluster = parse_cluster(args.cluster)
     paths = expand(args.submissions)
     if not paths:
         raise UsageError("SUBMISSIONS: no files found")
@@ -439,7 +499,8 @@ def run(args) -> int:
                            regrade=args.regrade, log=log, roster=roster,
                            sandbox_mode=args.sandbox, memory_mb=memory,
                            warn=lambda line: _say(line, sys.stderr), roots=roots,
-                           progress=start, duplicates=args.duplicates, resumed=plan)
+                           progress=start, duplicates=args.duplicates, resumed=plan,
+                           cluster=cluster)
     except sandbox.SandboxError as exc:
         raise UsageError(str(exc)) from None
     except GradingStopped as exc:
@@ -507,6 +568,7 @@ def _regrade_command(args, paths) -> list[str]:
     for option, value, default in (("--roster", args.roster, None),
                                    ("--feedback", args.feedback, None),
                                    ("--sandbox", args.sandbox, "auto"),
+                                   ("--cluster", getattr(args, "cluster", None), None),
                                    ("--memory", str(args.memory), str(sandbox.Limits.memory_mb)),
                                    ("--duplicates", args.duplicates, "highest")):
         if value is not None and value != default:

@@ -21,7 +21,7 @@ from pathlib import Path
 from ..exercises._keyless import describe_bank
 from ..exercises.checks import make_key
 
-__all__ = ["Frozen", "freeze", "key_of", "package_files", "changed_files", "KEYLESS_BANK",
+__all__ = ["Frozen", "KernelPackage", "freeze", "key_of", "package_files", "changed_files", "KEYLESS_BANK",
            "BANK_FOLDER"]
 
 #: The question bank's folder in the package: the kernels' copy has only :data:`KEYLESS_BANK`
@@ -109,9 +109,50 @@ class Frozen:
     keys: dict = field(default_factory=dict)  # (sheet id, seed) -> {qid: Key}
     bank: str = ""  # bank.json of the kernels' keyless question bank
 
+    def kernel_package(self) -> "KernelPackage":
+        """The package the kernels import: every file but the question bank, which is the
+        keyless one (:data:`KEYLESS_BANK`).
+
+        Returns
+        -------
+        KernelPackage
+        """
+        files = {n: d for n, d in self.files.items() if not n.startswith(BANK_FOLDER)}
+        files[BANK_FOLDER + "__init__.py"] = KEYLESS_BANK.encode("utf-8")
+        files[BANK_FOLDER + "bank.json"] = self.bank.encode("utf-8")
+        return KernelPackage(files)
+
     def write(self, folder: Path) -> Path:
-        """Write the frozen package the kernels import into ``folder/flexjoint``, read-only:
-        every file but the question bank, which is the keyless one (:data:`KEYLESS_BANK`).
+        """Write the frozen package the kernels import into ``folder/flexjoint``, read-only
+        (:meth:`kernel_package`).
+
+        Parameters
+        ----------
+        folder : Path
+            Where the copy goes (created as needed).
+
+        Returns
+        -------
+        Path
+            `folder`.
+        """
+        return self.kernel_package().write(folder)
+
+
+@dataclass
+class KernelPackage:
+    """The keyless package copy the kernels import (no answer, no variant's hidden numbers):
+    what a machine that only runs jobs is given (``grade --cluster``).
+
+    Attributes
+    ----------
+    files : dict of str to bytes
+        Relative path inside ``flexjoint/`` -> contents.
+    """
+    files: dict
+
+    def write(self, folder: Path) -> Path:
+        """Write the package into ``folder/flexjoint``, read-only.
 
         Parameters
         ----------
@@ -124,10 +165,7 @@ class Frozen:
             `folder`.
         """
         root = folder / "flexjoint"
-        files = {n: d for n, d in self.files.items() if not n.startswith(BANK_FOLDER)}
-        files[BANK_FOLDER + "__init__.py"] = KEYLESS_BANK.encode("utf-8")
-        files[BANK_FOLDER + "bank.json"] = self.bank.encode("utf-8")
-        for name, data in files.items():
+        for name, data in self.files.items():
             target = root / name
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_bytes(data)

@@ -52,7 +52,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 __all__ = ["MODES", "Limits", "Sandbox", "resolve", "SandboxError", "LIMIT_SHIM", "UidClaim",
-           "claim_uids", "uid_claimed", "busy_uids", "JobGroups", "job_groups", "JOB_CPUS"]
+           "claim_uids", "uid_claimed", "busy_uids", "JobGroups", "job_groups", "JOB_CPUS",
+           "ZYGOTE_CAPS"]
 
 #: The values of ``--sandbox``.
 MODES = ("auto", "bwrap", "none")
@@ -80,6 +81,10 @@ LIMIT_SHIM = (
     "    resource.setrlimit(getattr(resource, name), (soft, hard))\n"
     "os.execv(sys.argv[2], sys.argv[2:])\n"
 )
+
+#: The capabilities a job slot's warm kernel server keeps in its sandbox (to give each kernel
+#: it forks mount, PID, IPC and network namespaces of its own, then drop it to the slot's user).
+ZYGOTE_CAPS = ("CAP_SYS_ADMIN", "CAP_SETUID", "CAP_SETGID", "CAP_SETPCAP")
 
 #: Where the control-group filesystems are mounted.
 CGROUP_FS = Path("/sys/fs/cgroup")
@@ -563,8 +568,42 @@ class Sandbox:
             "PYDEVD_DISABLE_FILE_VALIDATION": "1",
         }
 
+    @property
+    def warm(self) -> bool:
+        """Whether job slots can keep a warm kernel server (:meth:`zygote_command`): bwrap as root."""
+        return self.mode == "bwrap" and bool(self.uids)
+
+    def zygote_command(self, slotdir: Path, snapshot: Path, slot: int = 0) -> tuple[list, dict, str]:
+        """The command, environment and folder of a job slot's warm kernel server.
+
+        The same sandbox as :meth:`kernel_command`'s (``slotdir/ipc`` is the
+        folder of the job's sockets), but the process inside is
+        ``grading/_zygote.py`` of the frozen copy, as root in the sandbox with
+        :data:`ZYGOTE_CAPS` only: each kernel it forks gets namespaces of its
+        own and then the slot's user id, no capabilities and ``no_new_privs``
+        before any student code runs. ``{control}`` in the command stands for
+        the number of its control socket.
+
+        Parameters
+        ----------
+        slotdir : Path
+            The slot's private folder on the grader's side.
+        snapshot : Path
+            Folder holding the frozen ``flexjoint`` package.
+        slot : int
+            The job slot (0 … jobs-1).
+
+        Returns
+        -------
+        (list of str, dict, str)
+        """
+        uid = self.uids[slot % len(self.uids)]
+        command = [sys.executable, str(snapshot / "flexjoint" / "grading" / "_zygote.py"),
+                   "{control}", str(uid), str(self.limits.tmp_mb), str(self.limits.scratch_mb)]
+        return self.kernel_command(slotdir, snapshot, slot, command=command, zygote=True)
+
     def kernel_command(self, job: Path, snapshot: Path, slot: int = 0,
-                       command: list | None = None) -> tuple[list, dict, str]:
+                       command: list | None = None, zygote: bool = False) -> tuple[list, dict, str]:
         """The command, environment and working directory of one job's kernel.
 
         Parameters
@@ -578,6 +617,9 @@ class Sandbox:
             The job slot (0 … jobs-1): which user id the kernel runs as.
         command : list of str, optional
             What to run in the sandbox; by default the IPython kernel.
+        zygote : bool, default False
+            Run `command` as root in the sandbox with :data:`ZYGOTE_CAPS`
+            (:meth:`zygote_command`), not as the slot's user.
 
         Returns
         -------
@@ -620,7 +662,11 @@ class Sandbox:
             args += ["--bind" if d == ipc else "--ro-bind", d, d]
         args += ["--chdir", "/scratch"]
         nproc = None
-        if self.uids:
+        if zygote:  # root inside, with only what it needs to wall in and drop each job's kernel
+            for cap in ZYGOTE_CAPS:
+                args += ["--cap-add", cap]
+            args += ["--"]
+        elif self.uids:
             uid = self.uids[slot % len(self.uids)]
             args += ["--cap-add", "CAP_SETUID", "--cap-add", "CAP_SETGID", "--",
                      "setpriv", f"--reuid={uid}", f"--regid={uid}", "--clear-groups",

@@ -85,7 +85,7 @@ class Progress:
         self.stream = stream if stream is not None else sys.stdout
         self.clock = clock
         self.start = self.last = clock()
-        self.done = self.first = int(done)
+        self.done = self.first = self.shown = int(done)
         term = terminal if terminal is not None else sys.stderr
         self.bar = None
         if _isatty(term):
@@ -166,7 +166,7 @@ class Progress:
         if self.bar is not None:
             self.bar.update(n)
         elif self.clock() - self.last >= self.every:
-            self.last = self.clock()
+            self.last, self.shown = self.clock(), self.done
             print(self.status(), file=self.stream, flush=True)
 
     def close(self) -> None:
@@ -174,8 +174,8 @@ class Progress:
         if self.bar is not None:
             self.bar.close()
             self.bar = None
-        elif self.last != self.start:
-            self.last = self.start
+        elif self.last != self.start and self.shown != self.done:
+            self.shown = self.done
             print(self.status(), file=self.stream, flush=True)
 
 
