@@ -142,6 +142,9 @@ class _FakeRunner:
     def stop(self):
         pass
 
+    def close(self):
+        pass
+
 
 def bookkeeping(sizes, rounds: int) -> int:
     """The grader's own cost per submission at each class size; see the module docstring."""
