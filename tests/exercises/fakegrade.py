@@ -74,6 +74,9 @@ class Runner:
     def stop(self):
         pass
 
+    def close(self):
+        pass
+
 
 def install(monkeypatch):
     """Grade with :class:`Runner` until the test ends; returns the list of files it ran."""
