@@ -25,7 +25,8 @@ of each is compared). The last lines print the overhead of the sandbox
 (target: at most 1.3x) and whether 100 sandboxed submissions finish in under
 3 minutes. A peer measured in the same run, bare nbclient execution of the
 same notebooks (one fresh kernel each, nothing graded, one at a time; by
-default all of them, ``--peer N`` for the first N), says what grading costs
+default all of them, ``--peer N`` for the first N; measured in every round,
+the best kept, like the grading times), says what grading costs
 against running the notebooks at all: the sandboxed time per submission per
 job must be at most 0.67x the peer's per notebook (warm job slots,
 :mod:`flexjoint.grading.pool`, make grading cheaper than a fresh kernel).
@@ -229,7 +230,15 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="fj-bench-") as tmp:
         tmp = Path(tmp)
         paths = make_class(tmp / "class", args.n)
+        peer_n, peers = args.peer or args.n, []
         for _ in range(args.rounds):
+            # the peer in every round too, between the two modes: the machine is shared, and
+            # the best of each is compared
+            start = time.perf_counter()
+            peer(paths[:peer_n])
+            peers.append(time.perf_counter() - start)
+            print(f"peer (plain nbclient, one at a time): {peer_n} notebooks in {peers[-1]:.1f} s",
+                  flush=True)
             for mode in ("bwrap", "none"):
                 wall, rows = grade(paths, tmp / f"grades-{mode}.csv", args.jobs, mode)
                 ok = sum(row["status"] == "ok" for row in rows)
@@ -240,10 +249,8 @@ def main() -> int:
                 if ok != args.n:
                     print(f"FAIL: only {ok} of {args.n} graded ok", file=sys.stderr)
                     return 1
-        peer_n = args.peer or args.n
-        start = time.perf_counter()
-        per_peer = peer(paths[:peer_n])
-        peer_wall = time.perf_counter() - start
+        peer_wall = min(peers)
+        per_peer = peer_wall / peer_n
     best = {m: min(t) for m, t in times.items()}
     ratio = best["bwrap"] / best["none"]
     per_job = best["bwrap"] * args.jobs / args.n
