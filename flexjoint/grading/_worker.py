@@ -546,7 +546,7 @@ def _say(obj):
 
 
 def _start_zygote(how):
-    """Start the slot's warm kernel server in its sandbox; (socket, process) or (None, reason)."""
+    """Start the slot's warm kernel server in its sandbox; (its socket, its process)."""
     import socket
 
     ours, theirs = socket.socketpair()
@@ -556,6 +556,11 @@ def _start_zygote(how):
                                 stdout=subprocess.DEVNULL, stderr=err,
                                 pass_fds=(theirs.fileno(),), start_new_session=True)
     theirs.close()
+    return ours, proc
+
+
+def _zygote_ready(ours, proc):
+    """Wait for the kernel server to be warm; (socket, process) or (None, reason)."""
     import select
 
     ready, _, _ = select.select([ours], [], [], STARTUP_TIMEOUT)
@@ -581,6 +586,11 @@ def serve():
     """
     _light_imports()
     _limit_memory()
+    stdin = sys.stdin.buffer
+    first = _parse(stdin.readline())
+    zygote = proc = None
+    if isinstance(first, dict) and first.get("zygote"):  # it imports while this does
+        zygote, proc = _start_zygote(first["zygote"])
     import nbclient  # noqa: F401  (the imports every job needs, paid once)
     import nbformat  # noqa: F401
     import zmq.asyncio  # noqa: F401
@@ -589,11 +599,8 @@ def serve():
     _client_class()
     _quick_client_class()
     nbformat.v4.new_notebook()  # compiles the notebook schema's validator once, here
-    stdin = sys.stdin.buffer
-    first = _parse(stdin.readline())
-    zygote = proc = None
-    if isinstance(first, dict) and first.get("zygote"):
-        zygote, proc = _start_zygote(first["zygote"])
+    if zygote is not None:
+        zygote, proc = _zygote_ready(zygote, proc)
         if zygote is None:
             _say({"error": f"the warm kernel server did not start ({proc})"[:200]})
             return 1
