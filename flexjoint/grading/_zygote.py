@@ -43,8 +43,9 @@ import signal
 import sys
 
 #: Modules every kernel imports (a sheet's setup cell and the grader's cells included).
-#: (Not matplotlib: no sheet uses it, and what a kernel has imported counts against its
-#: address-space limit, ``--memory``, as in a kernel started for the job.)
+#: (Not matplotlib: only a sheet with a figure question needs it, and what a kernel has
+#: imported counts against its address-space limit, ``--memory``, as in a kernel started for
+#: the job.)
 WARM = ("ipykernel.kernelapp", "ipykernel.ipkernel", "ipykernel.zmqshell", "ipykernel.debugger",
         "IPython", "IPython.core.debugger", "IPython.core.completerlib",
         "IPython.extensions.storemagic", "numpy", "flexjoint", "flexjoint.checks")
