@@ -40,7 +40,6 @@ from __future__ import annotations
 import csv
 import io
 import math
-import re
 import sys
 from dataclasses import dataclass
 
@@ -61,6 +60,7 @@ from .files import (
     sheet_ids,
     write_csv,
 )
+from .manual import has_pending
 from .results import counted
 
 __all__ = ["CANVAS_COLUMNS", "GRADES_COLUMNS", "FORMATS", "MISSING", "POINTS_POSSIBLE", "Grade",
@@ -172,7 +172,7 @@ def read_grades(path, warn=None) -> list[Grade]:
                 warn(f"warning: GRADES line {n} ({who}): sheet {sheet[:40]!r} is not in the "
                      f"question bank (known sheets: {', '.join(SHEETS)}); the row is left out")
                 continue
-            if re.search(r"(^|; )manual: \d+ questions? to mark", row.get("note") or ""):
+            if has_pending(row.get("note")):
                 pending.append(row.get("submission") or who)
             seed = (row.get("seed") or "").strip()
             out.append(Grade(n, row.get("submission") or "", student, sheet, status, score,

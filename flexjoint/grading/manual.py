@@ -293,6 +293,24 @@ def mark_graded(graded: dict, key: str, marks: dict, digests: dict) -> None:
 _NOTE = re.compile(r"manual: [^;]*(; )?")
 
 
+def has_pending(note) -> bool:
+    """Whether a row's note says, as :func:`pending_note` writes it, that questions are to mark.
+
+    Only a part of the note of its own counts (at its start or after ``"; "``): other notes
+    write a student's ``;`` as ``\\;``, so no file name can make one look like it.
+
+    Parameters
+    ----------
+    note : str
+        The row's note.
+
+    Returns
+    -------
+    bool
+    """
+    return bool(re.search(r"(^|; )manual: \d+ questions? to mark", note or ""))
+
+
 def pending_note(note, pending, changed=()) -> str:
     """A row's note with what is still to mark said once (the old saying replaced).
 
