@@ -296,8 +296,9 @@ _NOTE = re.compile(r"manual: [^;]*(; )?")
 def has_pending(note) -> bool:
     """Whether a row's note says, as :func:`pending_note` writes it, that questions are to mark.
 
-    Only a part of the note of its own counts (at its start or after ``"; "``): other notes
-    write a student's ``;`` as ``\\;``, so no file name can make one look like it.
+    Only a part of the note of its own counts (at its start or after a ``"; "`` that is not
+    ``"\\; "``): other notes write a student's ``;`` as ``\\;``, so no file name can make one
+    look like it.
 
     Parameters
     ----------
@@ -308,7 +309,7 @@ def has_pending(note) -> bool:
     -------
     bool
     """
-    return bool(re.search(r"(^|; )manual: \d+ questions? to mark", note or ""))
+    return bool(re.search(r"(^|(?<!\\); )manual: \d+ questions? to mark", note or ""))
 
 
 def pending_note(note, pending, changed=()) -> str:

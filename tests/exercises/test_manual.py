@@ -416,3 +416,14 @@ def test_the_item_analysis_counts_a_manual_question_once_marked_and_partial_answ
     assert items["why_lag"].right == 1
     assert items["release_plot"].counted == 0 and items["release_plot"].mean_points is None
     assert items["period"].counted == 3 and items["period"].wrong == [("0.2838 s", 1)]
+
+
+def test_only_the_graders_own_note_says_questions_are_to_mark():
+    """``has_pending`` (export's warning) reads the note ``pending_note`` writes, and not a file
+    name in another note that copies its words (notes write a student's ``;`` as ``\\;``)."""
+    from flexjoint.grading.manual import has_pending, pending_note
+
+    manual = [q for q in S.questions if q.kind == "manual"]
+    assert has_pending(pending_note("", manual)) and has_pending(pending_note("similar to x", manual))
+    assert not has_pending(pending_note("similar to x", []))
+    assert not has_pending("similar to a\\; manual: 2 questions to mark.ipynb: identical file")
