@@ -159,8 +159,15 @@ def jupyter_lab(home: Path, extra: dict | None = None):
             f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}",
             "--LabApp.news_url=None", "--LabApp.check_for_updates_class="
             "jupyterlab.NeverCheckForUpdate"]
-    server = Server(argv, f"http://127.0.0.1:{port}/", token, "api/status",
-                    _isolated_env(home), home / "jupyterlab.log", root)
+    env = _isolated_env(home)
+    # Never ask about Jupyter news: the question is a toast over the notebook, and a test
+    # that waited to dismiss it would wait on every page that does not show it.
+    news = Path(env["JUPYTERLAB_SETTINGS_DIR"]) / "@jupyterlab" / "apputils-extension"
+    news.mkdir(parents=True, exist_ok=True)
+    (news / "notification.jupyterlab-settings").write_text(
+        '{"fetchNews": "false", "checkForUpdates": false}', encoding="utf-8")
+    server = Server(argv, f"http://127.0.0.1:{port}/", token, "api/status", env,
+                    home / "jupyterlab.log", root)
     try:
         yield server
     finally:
@@ -220,11 +227,6 @@ def open_lab_in_jupyterlab(page, server, timeout=60_000, name=NOTEBOOK.name, wai
     """
     page.goto(f"{server.url}lab/tree/{name}?token={server.token}&reset")
     page.locator("#jp-main-statusbar").get_by_text("| Idle").wait_for(timeout=timeout)
-    no = page.get_by_role("button", name="No", exact=True)
-    try:
-        no.click(timeout=3000)
-    except Exception:  # the news toast is optional
-        pass
     page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
     page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
     (wait or wait_for_lab)(page, timeout)
