@@ -6,8 +6,12 @@ each, with a visible focus ring; a key press changes readouts and chart; the
 static copy saved for GitHub is hidden. Lesson 06's choice slider reads out its
 option ("0.005 s"). axe-core finds no serious or critical violation inside the
 notebook outputs of a lesson and of the lab, in JupyterLab and on the Voila page,
-and the Voila page shows no notebook-only text. Lesson 01's figures carry their
-descriptions as alt text in JupyterLab (axe's image-alt passes on them).
+and the Voila page shows no notebook-only text. Lesson 06's figures carry their
+descriptions as alt text in JupyterLab (axe's image-alt passes on them). Lesson 03's
+panel keeps computing after its kernel is shut down.
+
+Each lesson opened here costs a JupyterLab page and a Run All (about 10 s of Chromium's
+time), so the tests share the lessons they open: 03 and 06.
 """
 
 from __future__ import annotations
@@ -154,10 +158,11 @@ def _wait_for_figures(page, timeout=60_000, count=2):
 
 
 def test_axe_finds_no_figure_without_alt_text_in_a_lesson(notebook):
-    # Lesson 01's figures are Charts: JupyterLab shows their text/html, an <img> whose alt is
+    # Lesson 06's figures are Charts: JupyterLab shows their text/html, an <img> whose alt is
     # the description (it ignores the alt in the output's metadata, which gave 20 images
     # without one across the lessons).
-    page = notebook("01_two_coordinates.ipynb", wait=_wait_for_figures, viewport=VIEWPORT)
+    page = _open_lesson(notebook, "06_numerical_check.ipynb")
+    _wait_for_figures(page)
     figures = page.evaluate("""() => [...document.querySelectorAll('.jp-OutputArea-output img')]
         .map(i => ({alt: (i.getAttribute('alt') || '').trim(), drawn: i.naturalWidth > 0}))""")
     assert len(figures) >= 2, figures
@@ -240,17 +245,36 @@ def _run_cell(page, code) -> str:
     return out.first.inner_text()
 
 
-def test_a_panel_answers_after_its_kernel_is_shut_down(jupyterlab, notebook):
+def _slider_value(page, name) -> float:
+    """The number a panel slider reads out (its ``aria-valuetext`` without the unit)."""
+    text = page.locator(f".fj-panel .fj-slider-{name} input").get_attribute("aria-valuetext")
+    return float(text.split()[0])
+
+
+def test_a_panel_answers_after_its_kernel_is_shut_down(jupyterlab, notebook, _opened):
     # The kernel learns a slider move; then the kernel goes (a culled hub server, a crash,
     # Kernel > Shut Down) and the panel keeps computing in the browser, as Python would.
+    # Lesson 03's tab is shared and earlier tests moved its sliders: the values come from
+    # the kernel. The tab has no kernel afterwards, so the session forgets it.
+    from flexjoint.lessons import modal
+
+    page = _open_lesson(notebook)
+    try:
+        _kernel_goes_and_the_panel_stays(jupyterlab, page, modal)
+    finally:
+        del _opened[LESSON]  # closed by the context at the end of the session
+
+
+def _kernel_goes_and_the_panel_stays(jupyterlab, page, lesson):
+    import ast
     import urllib.request
 
-    page = _open_lesson(notebook, "02_twist_under_load.ipynb")
     page.locator(".fj-panel .fj-slider-k input").focus()
     page.keyboard.press("ArrowRight")
     settle_panel(page)
-    assert "'k': 8.5" in _run_cell(page, "print(panel.values)")  # the kernel has learnt it
-    kernel = _kernel_of(jupyterlab, "02_twist_under_load.ipynb")
+    values = ast.literal_eval(_run_cell(page, "print(panel.values)").strip())
+    assert values["k"] == _slider_value(page, "k")  # the kernel has learnt the move
+    kernel = _kernel_of(jupyterlab, LESSON)
     page.locator(".lm-MenuBar-itemLabel", has_text="Kernel").click()
     page.get_by_role("menuitem", name="Shut Down Kernel").click()
     page.locator("#jp-main-statusbar").get_by_text("No Kernel").wait_for(timeout=30_000)
@@ -258,8 +282,9 @@ def test_a_panel_answers_after_its_kernel_is_shut_down(jupyterlab, notebook):
         assert kernel not in r.read().decode(), "the server still runs the lesson's kernel"
     page.locator(".fj-panel").first.scroll_into_view_if_needed()
     seen = readouts_during_key_press(page, ".fj-panel", "k")
-    from flexjoint.lessons import twist
-    want = dict(twist.panel_view(k=9.0, load=0.5).readouts)
+    moved = _slider_value(page, "k")
+    assert moved > values["k"]
+    want = dict(lesson.panel_view(**{**values, "k": moved}).readouts)
     assert seen["during"] != seen["before"]
     for label, value in want.items():
         assert value in seen["during"], (label, value)
