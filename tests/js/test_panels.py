@@ -4,8 +4,7 @@ A lesson with a panel has ``panel_view(**values)`` in ``flexjoint/lessons/<name>
 twin ``panelView(values)`` in ``flexjoint/lessons/<name>.js``, which the browser runs on every
 slider move. For every such lesson (found by the two files, so a new lesson is covered
 without editing this test), both are run at the panel's starting values, at each slider's
-two ends and at :data:`SETTINGS` random settings on the sliders' own grid (numpy's
-``default_rng`` with a fixed seed per lesson), and:
+two ends and at :data:`SETTINGS` random settings on the sliders' own grid, and:
 
 * every curve (x and y, broadcast as the chart receives them, before any float32 packing)
   agrees within :data:`RTOL` of that curve's scale, the largest magnitude it holds (a
@@ -36,10 +35,16 @@ from jsrun import Batch
 from flexjoint.view.live import plot_spec
 from flexjoint.view.panel import readout_html
 
+pytestmark = pytest.mark.slow
+
 LESSONS = Path(__file__).resolve().parents[2] / "flexjoint" / "lessons"
 PANELS = Path(__file__).with_name("panels.mjs")
-#: Random settings per panel, besides the starting values and each slider's two ends.
-SETTINGS = 200
+#: Random settings per panel, besides the starting values and each slider's two ends. They are
+#: a Latin hypercube on the sliders' grids (:func:`grid_values`): every slider's range is cut
+#: into this many equal strata and each stratum is visited once, in an order drawn for each
+#: slider on its own, so every part of every range is reached, which as many independent
+#: draws would not promise (200 of them left stretches of a 200-step slider unvisited).
+SETTINGS = 64
 #: Largest difference between the two languages, relative to a curve's scale.
 RTOL = 1e-12
 #: How far a difference of two computed curves may differ, in last places of its operands.
@@ -72,11 +77,16 @@ def build(name):
     return panel, {key: getattr(s, "slider", s) for key, s in panel.sliders.items()}
 
 
-def grid_value(slider, rng):
+def grid_values(slider, rng, count):
+    """`count` values on `slider`'s grid, one from each of `count` equal strata, shuffled."""
     if slider.options:
-        return float(slider.options[int(rng.integers(len(slider.options)))][1])
-    n = int(round((slider.max - slider.min) / slider.step))
-    return round(slider.min + int(rng.integers(n + 1)) * slider.step, slider.decimals + 2)
+        points = [float(value) for _, value in slider.options]
+    else:
+        n = int(round((slider.max - slider.min) / slider.step))
+        points = [round(slider.min + i * slider.step, slider.decimals + 2) for i in range(n + 1)]
+    where = (np.arange(count) + rng.random(count)) / count  # one in each stratum of [0, 1)
+    index = np.minimum((where * len(points)).astype(int), len(points) - 1)
+    return [points[i] for i in rng.permutation(index)]
 
 
 def settings(name):
@@ -87,8 +97,9 @@ def settings(name):
     for key, s in sliders.items():
         ends = ([s.options[0][1], s.options[-1][1]] if s.options else [s.min, s.max])
         out += [{**start, key: float(v)} for v in ends]
-    rng = np.random.default_rng(sum(map(ord, name)))
-    out += [{key: grid_value(s, rng) for key, s in sliders.items()} for _ in range(SETTINGS)]
+    rng = np.random.default_rng(sum(map(ord, name)))  # a fixed draw per lesson
+    columns = {key: grid_values(s, rng, SETTINGS) for key, s in sliders.items()}
+    out += [{key: column[i] for key, column in columns.items()} for i in range(SETTINGS)]
     return panel, out
 
 
