@@ -15,7 +15,7 @@ from flexjoint.exercises.questions import SHEETS, seed_for
 
 pytestmark = pytest.mark.slow
 
-TIMEOUT = 20  # s per notebook: well above a sheet's ~2 s even on a loaded machine; one endless loop pays it once
+TIMEOUT = 12  # s per notebook: six times a sheet's ~2 s (a loaded machine); one endless loop pays it once
 
 
 def _master_function(sid, qid):

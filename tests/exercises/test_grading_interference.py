@@ -127,13 +127,17 @@ def test_a_correct_batch_graded_under_cpu_load_gets_full_marks(fjx, tmp_path):
     sheets, 03 and 04, among them): every row ok with full marks, none "could not read the answers" (the
     masters work from the formulas, so the look-up rule takes nothing from them either).
 
-    The busy processes stay in this test's session, so under the kernel's per-session
-    scheduling (autogroup) they load the grader without starving the rest of the machine
-    (another test worker runs beside this one)."""
+    The grader's kernels each run in a session of their own, and Linux shares the CPU
+    between sessions first (autogroup): the busy processes, in this test's session, load the
+    machine against them as any other program would. They run at the lowest priority, which
+    only counts inside their session, where the other test workers are: alone, this test
+    loads the grader fully; beside other tests, the busy processes yield to those instead
+    of starving them."""
     subs = [fjx.write(fjx.read(fjx.SOLUTIONS / f"{sid}.ipynb"), tmp_path / "subs" / f"{sid}.ipynb")
             for sid in SHEETS]
     cores = len(os.sched_getaffinity(0))
-    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"], stdin=subprocess.DEVNULL)
+    busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"], stdin=subprocess.DEVNULL,
+                             preexec_fn=lambda: os.nice(19))
             for _ in range(min(2 * cores, 16))]
     out = tmp_path / "grades.csv"
     try:
