@@ -11,6 +11,12 @@ Every test gets an ``xdist_group``; a group runs on one worker, in order:
 Grading tests run beside each other: each batch claims sandbox user ids no other batch
 holds (``flexjoint.grading.sandbox.claim_uids``), so one batch's process bombs and
 leftover-process checks never reach another.
+
+Groups are handed out longest first (``--no-loadscope-reorder`` keeps the order set here;
+xdist's own order is by number of tests, which put a few long grading runs last and left
+one worker waiting for the other): the browser group, then every group with a test marked
+``slow``, then the rest, each in collection order. The many short groups at the end even
+out the two workers.
 """
 
 from __future__ import annotations
@@ -36,6 +42,16 @@ def pytest_configure(config):
         config.option.nbval_sanitize_with = str(ROOT / name)
 
 
+def pytest_xdist_auto_num_workers(config):
+    """``-n auto``: one worker more than the cores this process may run on.
+
+    Part of the suite waits rather than computes (a kernel past its timeout, the pauses a
+    hostile submission needs, a JupyterLab page loading): with a worker per core, that
+    core sat idle (60 of 683 core-seconds on 2 cores); the extra worker fills the gaps.
+    """
+    return len(os.sched_getaffinity(0)) + 1
+
+
 def group_of(path: Path) -> str:
     """The xdist group of a test collected from `path`."""
     rel = path.resolve().relative_to(ROOT)
@@ -44,8 +60,21 @@ def group_of(path: Path) -> str:
     return rel.as_posix()
 
 
+def _group(item) -> str:
+    mark = item.get_closest_marker("xdist_group")
+    return mark.kwargs.get("name", mark.args[0] if mark.args else "") if mark else ""
+
+
 @pytest.hookimpl(tryfirst=True)  # before xdist reads the marks
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.get_closest_marker("xdist_group") is None:
             item.add_marker(pytest.mark.xdist_group(group_of(Path(str(item.fspath)))))
+    rank, first = {}, {}
+    for i, item in enumerate(items):
+        group = _group(item)
+        first.setdefault(group, i)
+        slow = 0 if group == "browser" else 1 if item.get_closest_marker("slow") else 2
+        rank[group] = min(rank.get(group, 2), slow)
+    # stable: a group's tests keep their order (a notebook's cells run in order)
+    items.sort(key=lambda item: (rank[_group(item)], first[_group(item)]))

@@ -8,6 +8,8 @@ import pytest
 
 from flexjoint.core.validate import UsageError
 
+pytestmark = pytest.mark.slow
+
 
 def _class(fjx, folder):
     """A small class: two full solutions, a blank sheet, a cell that raises, a file that is no notebook."""

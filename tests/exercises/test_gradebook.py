@@ -18,6 +18,8 @@ from flexjoint.exercises.checks import make_key
 from flexjoint.exercises.questions import SHEETS, seed_for
 from flexjoint.grading.results import BASE_COLUMNS
 
+pytestmark = pytest.mark.slow
+
 
 def read_csv(path):
     with open(path, newline="", encoding="utf-8") as fh:

@@ -18,6 +18,8 @@ from test_grading import TIMEOUT, answers_cell
 from flexjoint.exercises.questions import SHEETS, seed_for
 from flexjoint.exercises.sheets import build_exercise
 
+pytestmark = pytest.mark.slow
+
 SID = "02_twist_under_load"
 
 #: An answer cell of some length (well over MIN_TOKENS tokens).

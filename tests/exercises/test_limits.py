@@ -23,6 +23,8 @@ import pytest
 from flexjoint.grading import sandbox
 from flexjoint.grading.runner import new_rundir, remove
 
+pytestmark = pytest.mark.slow
+
 
 def _run(code: str, memory_mb: int, mode: str = "bwrap", timeout: float = 120):
     """Run `code` as one job's kernel would run (slot 0 of a fresh batch's sandbox)."""

@@ -25,6 +25,8 @@ import time
 import psutil
 import pytest
 
+pytestmark = pytest.mark.slow
+
 MARK = "fjw-" + os.urandom(4).hex()
 
 LITTER = f'''
