@@ -92,6 +92,28 @@ def page(browser, request):
 
 
 @pytest.fixture(scope="session")
+def _voila_tab(voila_server, browser):
+    """The lab as a Voila page, loaded once (each load runs the notebook in a new kernel)."""
+    tab = _new_tab(browser[0])
+    tab.goto(f"{voila_server.url}?token={voila_server.token}")
+    servers.wait_for_lab(tab)
+    yield tab
+    tab.close()
+
+
+@pytest.fixture
+def voila_page(_voila_tab, request):
+    """The session's Voila page of the lab, as earlier tests left it.
+
+    Page errors are cleared after each test, so the first test also sees those of the
+    load. On failure the page is saved as a screenshot in test-artifacts/.
+    """
+    yield _voila_tab
+    _screenshot_on_failure(request, [_voila_tab])
+    _voila_tab.page_errors.clear()
+
+
+@pytest.fixture(scope="session")
 def _opened(browser, jupyterlab):
     """Notebooks opened (and run) once in the session's JupyterLab: name -> tab."""
     tabs = {}

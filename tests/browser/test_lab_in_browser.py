@@ -12,7 +12,6 @@ import pytest
 from servers import (
     readout,
     settle,
-    wait_for_lab,
 )
 
 import flexjoint as fj
@@ -244,10 +243,10 @@ def test_reset_after_moving_only_a_speed_redraws_the_charts(notebook):
     assert not page.page_errors, page.page_errors
 
 
-def test_lab_as_voila_page_offline(voila_server, browser, page):
+def test_lab_as_voila_page_offline(browser, voila_page):
     _, blocked = browser
-    page.goto(f"{voila_server.url}?token={voila_server.token}")
-    wait_for_lab(page)
+    page = voila_page
+    page.set_viewport_size({"width": 1400, "height": 2200})  # the context's own size
     # The static report is the notebook's last output: every cell has run.
     page.wait_for_function("() => [...document.querySelectorAll('pre')]"
                            ".some(p => p.textContent.includes('Energy balance residual'))",

@@ -179,10 +179,9 @@ def _axe(page, context) -> dict:
     return Axe().run(page, context=context).response
 
 
-def test_voila_lab_page_reads_stand_alone_and_passes_axe(voila_server, browser, page):
+def test_voila_lab_page_reads_stand_alone_and_passes_axe(voila_page):
+    page = voila_page
     page.set_viewport_size(VIEWPORT)
-    page.goto(f"{voila_server.url}?token={voila_server.token}")
-    wait_for_lab(page)
     settle(page)
     text = page.inner_text("body")
     assert not re.search(r"\bkernel|\bcells?\b|GitHub|JupyterLab", text), text[:2000]
