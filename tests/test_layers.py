@@ -53,3 +53,23 @@ def test_every_module_of_the_site_has_its_place_in_the_site_layers():
     modules = {info.name for info in pkgutil.iter_modules(flexjoint.site.__path__)}
     assert modules - placed == set(), "add these modules of flexjoint/site/ to its layers in pyproject.toml"
     assert placed - modules == set(), "the site's layers name modules that do not exist"
+
+
+#: A module this long says at its top why it is one module: "(About N lines, ...)".
+LONG = 600
+
+
+def test_every_long_module_says_why_it_is_one_module():
+    import ast
+
+    unexplained = []
+    for path in sorted((ROOT / "flexjoint").rglob("*.py")):
+        text = path.read_text(encoding="utf-8")
+        lines = text.count("\n")
+        if lines <= LONG:
+            continue
+        doc = ast.get_docstring(ast.parse(text)) or ""
+        said = re.search(r"\(About (\d[\d,]*) lines\b", doc)
+        if not said or abs(int(said.group(1).replace(",", "")) - lines) > 100:
+            unexplained.append(f"{path.relative_to(ROOT)} ({lines} lines)")
+    assert unexplained == [], f"modules over {LONG} lines without their reason: {unexplained}"

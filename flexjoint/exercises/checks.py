@@ -1,5 +1,10 @@
 """Checking answers: the one-line check in a notebook, and the scorer the grader uses.
 
+(About 800 lines, one job: judging an answer. Each kind of answer -- a number, a
+choice, a function, a figure or a text -- has its evaluator beside the key it is judged
+against, and the notebook's check and the grader go through the same functions, so what
+counts as right is read in one file.)
+
 :func:`evaluate` decides one answer against one question and returns a
 :class:`Verdict` -- ``correct``, ``wrong`` (with the matching hint, or a
 plain "not yet") or ``unanswered``. It never raises for a bad answer: a

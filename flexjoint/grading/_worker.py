@@ -1,5 +1,9 @@
 """The grading worker: run one submission in a fresh (sandboxed) kernel, print one JSON result.
 
+(About 650 lines: this is the standalone worker, which imports nothing from
+``flexjoint``, so its notebook clients, the forked kernel and the job loop cannot live in
+other modules of the package.)
+
 The grader starts ``python -I grading/_worker.py`` from its frozen copy of the
 package, writes the job (JSON) to the worker's stdin and reads one JSON line
 from its stdout. This file imports nothing from ``flexjoint``: everything it

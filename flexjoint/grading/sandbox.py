@@ -1,5 +1,9 @@
 """The sandbox a student's kernel runs in when the grader runs a submission.
 
+(About 800 lines, one job: all that isolates a kernel -- the limits, the user ids, the
+cgroups and the bubblewrap command -- is here, so what a submission can reach is reviewed
+in one file.)
+
 ``python -m flexjoint grade --sandbox {auto,bwrap,none}`` resolves to a
 :class:`Sandbox` once per batch (:func:`resolve`); each submission's kernel
 is then started with :meth:`Sandbox.kernel_command`.

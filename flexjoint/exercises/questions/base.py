@@ -1,5 +1,8 @@
 """What a question and a sheet are: :class:`Question`, :class:`Hint`, :class:`Sheet`.
 
+(About 630 lines: the two classes every sheet's module builds on, with the few helpers
+their definitions use, as the sheets' modules beside it read them.)
+
 A :class:`Sheet` is one lesson's exercise sheet: its parameters (the
 standard numbers are variant 0), how a per-student variant draws them, the
 numbers its setup cell shows, and its :class:`Question` objects. A question
