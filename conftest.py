@@ -16,7 +16,7 @@ Groups are handed out longest first (``--no-loadscope-reorder`` keeps the order 
 xdist's own order is by number of tests, which put a few long grading runs last and left
 one worker waiting for the other): the browser group, then every group with a test marked
 ``slow``, then the rest, each in collection order. The many short groups at the end even
-out the two workers.
+out the workers' finishing times.
 """
 
 from __future__ import annotations
