@@ -1,6 +1,7 @@
-"""Independent references for the core tests (scipy's matrix exponential).
+"""Independent references for the core tests (scipy's matrix exponential), and the browser.
 
-Kept small on purpose: other test folders add their own conftest files.
+Kept small on purpose: other test folders add their own conftest files. The session's
+headless Chromium is here (:func:`browser`) because tests outside ``tests/browser`` use it too.
 
 The reference integrates nothing of flexjoint's modal split. It writes the two
 original equations of motion as ``z' = A z`` for the augmented state
@@ -10,8 +11,14 @@ and evaluates ``expm(A t) z0`` with :func:`scipy.linalg.expm`.
 
 from __future__ import annotations
 
+import os
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
+
+sys.path.insert(0, str(Path(__file__).with_name("browser")))  # servers.py
 
 
 def augmented_matrix(joint, u=0.0, load=0.0):
@@ -85,3 +92,29 @@ def chart_layout_problems(chart):
 def layout_problems():
     """``layout_problems(chart)``: list of clipping/overlap problems (empty when fine)."""
     return chart_layout_problems
+
+
+@pytest.fixture(scope="session")
+def need_browser():
+    """Skip without ``/usr/bin/chromium``, unless ``FLEXJOINT_REQUIRE_BROWSER=1`` (CI) makes it a failure."""
+    import servers
+
+    if servers.CHROMIUM.exists():
+        return
+    message = f"{servers.CHROMIUM} is missing (install it with: apt-get install -y chromium)"
+    if os.environ.get("FLEXJOINT_REQUIRE_BROWSER") == "1":
+        pytest.fail(message + "; FLEXJOINT_REQUIRE_BROWSER=1 requires the browser tests")
+    pytest.skip(message)
+
+
+@pytest.fixture(scope="session")
+def browser(need_browser, tmp_path_factory):
+    """``(context, blocked)``: one headless Chromium for the session; non-local requests are aborted.
+
+    Playwright's sync API runs one instance per process, so every test that drives Chromium
+    takes it from here (and is put in the ``browser`` xdist group, the one worker that has it).
+    """
+    import servers
+
+    with servers.chromium(tmp_path_factory.mktemp("chromium")) as pair:
+        yield pair

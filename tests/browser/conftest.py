@@ -1,14 +1,12 @@
-"""Fixtures for the real-browser tests: JupyterLab, Voila and headless Chromium.
+"""Fixtures for the real-browser tests: JupyterLab and Voila, in the session's Chromium.
 
-Every server and browser is started here and stopped in teardown. Without
-``/usr/bin/chromium`` the tests skip, unless ``FLEXJOINT_REQUIRE_BROWSER=1``
-(CI), where a missing browser is a failure. A failing test leaves a
+Every server is started here and stopped in teardown; the browser itself, and the check
+that it is there, are ``tests/conftest.py``'s (a test outside this folder may use them). A failing test leaves a
 screenshot in ``test-artifacts/`` (git-ignored).
 """
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 
@@ -20,15 +18,6 @@ import servers  # noqa: E402
 ARTIFACTS = servers.REPO / "test-artifacts"
 
 
-def _need_browser():
-    if servers.CHROMIUM.exists():
-        return
-    message = f"{servers.CHROMIUM} is missing (install it with: apt-get install -y chromium)"
-    if os.environ.get("FLEXJOINT_REQUIRE_BROWSER") == "1":
-        pytest.fail(message + "; FLEXJOINT_REQUIRE_BROWSER=1 requires the browser tests")
-    pytest.skip(message)
-
-
 @pytest.hookimpl(hookwrapper=True)
 def pytest_runtest_makereport(item, call):
     outcome = yield
@@ -37,27 +26,17 @@ def pytest_runtest_makereport(item, call):
 
 
 @pytest.fixture(scope="session")
-def jupyterlab(tmp_path_factory):
+def jupyterlab(need_browser, tmp_path_factory):
     """One JupyterLab server on 127.0.0.1 for the session, serving copies of the lessons."""
-    _need_browser()
     with servers.jupyter_lab(tmp_path_factory.mktemp("jupyterlab")) as server:
         yield server
 
 
 @pytest.fixture(scope="session")
-def voila_server(tmp_path_factory):
+def voila_server(need_browser, tmp_path_factory):
     """One Voila server on 127.0.0.1 for the session, serving the lab notebook as a page."""
-    _need_browser()
     with servers.voila(tmp_path_factory.mktemp("voila")) as server:
         yield server
-
-
-@pytest.fixture(scope="session")
-def browser(tmp_path_factory):
-    """``(context, blocked)``: one headless Chromium for the session; non-local requests are aborted."""
-    _need_browser()
-    with servers.chromium(tmp_path_factory.mktemp("chromium")) as pair:
-        yield pair
 
 
 def _new_tab(context):

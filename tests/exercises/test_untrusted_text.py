@@ -141,27 +141,25 @@ def test_a_long_field_is_cut_with_a_note():
     assert markdown_text("---") == "\\---" and markdown_text("-0.5 N m") == "-0.5 N m"
 
 
-def test_feedback_in_a_browser_runs_no_script(tmp_path):
+@pytest.mark.browser
+@pytest.mark.xdist_group("browser")  # the worker with the session's Chromium
+def test_feedback_in_a_browser_runs_no_script(tmp_path, browser):
     """The hostile feedback, turned into HTML by mistune, in headless Chromium: no dialog."""
-    if not Path("/usr/bin/chromium").exists():
-        pytest.skip("no /usr/bin/chromium")
-    playwright = pytest.importorskip("playwright.sync_api")
     page_file = tmp_path / "feedback.html"
     page_file.write_text("<!doctype html><meta charset=utf-8><body>"
                          + _renderings(_hostile_feedback(tmp_path))["mistune"], encoding="utf-8")
     dialogs = []
-    with playwright.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path="/usr/bin/chromium",
-                                    args=["--headless", "--no-sandbox", "--disable-gpu"])
-        try:
-            page = browser.new_page()
-            page.on("dialog", lambda d: (dialogs.append(d.message), d.dismiss()))
-            page.goto(page_file.as_uri())
-            page.wait_for_timeout(300)
-            found = page.evaluate("document.querySelectorAll('script, img, iframe, a').length")
-            text = page.evaluate("document.body.innerText")
-        finally:
-            browser.close()
+    page = browser[0].new_page()
+    try:
+        # the session's browser aborts every request not to 127.0.0.1; this file is local
+        page.route("file://**", lambda route: route.continue_())
+        page.on("dialog", lambda d: (dialogs.append(d.message), d.dismiss()))
+        page.goto(page_file.as_uri())
+        page.wait_for_timeout(300)
+        found = page.evaluate("document.querySelectorAll('script, img, iframe, a').length")
+        text = page.evaluate("document.body.innerText")
+    finally:
+        page.close()
     assert dialogs == [] and found == 0
     assert SCRIPT in text
 
