@@ -268,11 +268,12 @@ def _kernel_goes_and_the_panel_stays(jupyterlab, page, lesson):
     import ast
     import urllib.request
 
+    before = _slider_value(page, "k")
     page.locator(".fj-panel .fj-slider-k input").focus()
     page.keyboard.press("ArrowRight")
     settle_panel(page)
     values = ast.literal_eval(_run_cell(page, "print(panel.values)").strip())
-    assert values["k"] == _slider_value(page, "k")  # the kernel has learnt the move
+    assert values["k"] == _slider_value(page, "k") > before  # the kernel has learnt the move
     kernel = _kernel_of(jupyterlab, LESSON)
     page.locator(".lm-MenuBar-itemLabel", has_text="Kernel").click()
     page.get_by_role("menuitem", name="Shut Down Kernel").click()
