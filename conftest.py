@@ -6,7 +6,10 @@ Every test gets an ``xdist_group``; a group runs on one worker, in order:
 * every other test file is its own group, so a module-scoped fixture (a graded class,
   a sheet's variants) is built once, on one worker;
 * all browser tests are one group, so they share one JupyterLab, one Voila and one
-  Chromium (session fixtures in ``tests/browser/conftest.py``).
+  Chromium (session fixtures in ``tests/browser/conftest.py`` and ``tests/conftest.py``):
+  those in ``tests/browser`` and any other test that asks for the ``browser`` fixture
+  (Playwright's sync API runs once per process, so a second Chromium cannot start beside
+  the session's).
 
 Grading tests run beside each other: each batch claims sandbox user ids no other batch
 holds (``flexjoint.grading.sandbox.claim_uids``), so one batch's process bombs and
@@ -52,10 +55,10 @@ def pytest_xdist_auto_num_workers(config):
     return len(os.sched_getaffinity(0)) + 1
 
 
-def group_of(path: Path) -> str:
-    """The xdist group of a test collected from `path`."""
+def group_of(path: Path, fixtures=()) -> str:
+    """The xdist group of a test collected from `path` that uses `fixtures`."""
     rel = path.resolve().relative_to(ROOT)
-    if rel.parts[:2] == ("tests", "browser"):
+    if rel.parts[:2] == ("tests", "browser") or "browser" in fixtures:
         return "browser"
     return rel.as_posix()
 
@@ -69,7 +72,8 @@ def _group(item) -> str:
 def pytest_collection_modifyitems(config, items):
     for item in items:
         if item.get_closest_marker("xdist_group") is None:
-            item.add_marker(pytest.mark.xdist_group(group_of(Path(str(item.fspath)))))
+            item.add_marker(pytest.mark.xdist_group(
+                group_of(Path(str(item.fspath)), getattr(item, "fixturenames", ()))))
     rank, first = {}, {}
     for i, item in enumerate(items):
         group = _group(item)

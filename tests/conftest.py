@@ -112,7 +112,8 @@ def browser(need_browser, tmp_path_factory):
     """``(context, blocked)``: one headless Chromium for the session; non-local requests are aborted.
 
     Playwright's sync API runs one instance per process, so every test that drives Chromium
-    takes it from here (and is put in the ``browser`` xdist group, the one worker that has it).
+    takes it from here; the root ``conftest.py`` puts every test that asks for it in the
+    ``browser`` xdist group, so one worker has it.
     """
     import servers
 

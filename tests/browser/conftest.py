@@ -1,19 +1,15 @@
 """Fixtures for the real-browser tests: JupyterLab and Voila, in the session's Chromium.
 
 Every server is started here and stopped in teardown; the browser itself, and the check
-that it is there, are ``tests/conftest.py``'s (a test outside this folder may use them). A failing test leaves a
-screenshot in ``test-artifacts/`` (git-ignored).
+that it is there, are ``tests/conftest.py``'s (a test outside this folder may use them,
+and that file also puts this folder on ``sys.path`` for ``servers``). A failing test leaves
+a screenshot in ``test-artifacts/`` (git-ignored).
 """
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
-
-sys.path.insert(0, str(Path(__file__).parent))
-import servers  # noqa: E402
+import servers
 
 ARTIFACTS = servers.REPO / "test-artifacts"
 

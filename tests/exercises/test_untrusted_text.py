@@ -142,7 +142,6 @@ def test_a_long_field_is_cut_with_a_note():
 
 
 @pytest.mark.browser
-@pytest.mark.xdist_group("browser")  # the worker with the session's Chromium
 def test_feedback_in_a_browser_runs_no_script(tmp_path, browser):
     """The hostile feedback, turned into HTML by mistune, in headless Chromium: no dialog."""
     page_file = tmp_path / "feedback.html"
